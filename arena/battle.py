@@ -1,0 +1,156 @@
+"""Run a whole battle of plugin bots: the one path tournaments use.
+
+``run_battle(["corners", "walls"], rounds=35, seed=1)`` returns a ``BattleResult`` with every
+round's score components. The same bots and seed always give the same battle.
+"""
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from collections import Counter
+from typing import Callable, Sequence
+
+from arena.engine import Arena, ArenaConfig
+from arena.events import RoundEndedEvent, SkippedTurnEvent
+from arena.results import BattleResult, RoundResult
+from arena.rules import MAX_SKIPPED_TURNS
+from arena.scoring import Score
+from bots.driver import BotDriver
+from bots.registry import bot_name, resolve
+
+
+class BotTimeout(Exception):
+    """A bot's code ran far past its per-tick budget (it is treated like a crash)."""
+
+
+def robot_names(names: Sequence[str]) -> list[str]:
+    """Robocode-style unique names: duplicates become 'corners (1)', 'corners (2)', ..."""
+    counts = Counter(names)
+    seen: Counter = Counter()
+    out = []
+    for n in names:
+        if counts[n] > 1:
+            seen[n] += 1
+            out.append(f"{n} ({seen[n]})")
+        else:
+            out.append(n)
+    return out
+
+
+def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, width: int = 800,
+               height: int = 600, gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
+               turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
+               on_tick: Callable[[Arena], None] | None = None) -> BattleResult:
+    """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
+
+    ``turn_budget_ms`` is the time a bot may use per tick (None: unlimited). A slower tick is
+    skipped (its commands are dropped and the bot gets a SkippedTurnEvent); after
+    ``max_skipped_turns`` in a row, or one tick 100x over budget, the robot is disabled for
+    the round, as is a robot whose code raises. ``on_tick(arena)`` is called after every tick
+    (for recording or rendering).
+    """
+    if rounds < 1:
+        raise ValueError("rounds must be at least 1")
+    if len(bots) < 2:
+        raise ValueError("a battle needs at least two bots")
+    classes = [resolve(b) for b in bots]
+    names = robot_names([bot_name(b) for b in bots])
+    config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, rounds)
+    arena = Arena(names, [bool(getattr(c, "advanced", False)) for c in classes], config, seed)
+    drivers = [BotDriver(c, n) for c, n in zip(classes, names)]
+    result = BattleResult(names=names, bots=[b if isinstance(b, str) else b.__name__ for b in bots],
+                          seed=seed, crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0))
+    guard = _TickGuard(turn_budget_ms, max_skipped_turns)
+    total_turns = 0
+    for _ in range(rounds):
+        arena.start_round()
+        bodies = arena.bodies
+        guard.start_round(len(bodies))
+        intents = [guard.call(i, d.start_round, arena.status(b)) for i, (d, b) in enumerate(zip(drivers, bodies))]
+        dead = [False] * len(bodies)
+        crashed = [False] * len(bodies)
+        while not arena.round_over:
+            events = arena.tick(intents)
+            for i, b in enumerate(bodies):
+                d = drivers[i]
+                if b.alive:
+                    evs = events[i]
+                    if guard.pending_skips[i]:
+                        evs = evs + [SkippedTurnEvent(guard.pending_skips[i], time=arena.time)]
+                        guard.pending_skips[i] = 0
+                    intents[i] = guard.call(i, d.step, arena.status(b), evs)
+                    if guard.disabled[i] and not d.crashed:
+                        d.crashed = True
+                        d.error = "skipped too many turns"
+                    if d.crashed and not crashed[i]:
+                        crashed[i] = True
+                        result.crashes[b.name] += 1
+                        arena.drain(i)
+                elif not dead[i]:
+                    dead[i] = True
+                    intents[i] = None
+                    d.died(arena.status(b), events[i])
+            if on_tick is not None:
+                on_tick(arena)
+        total_turns += arena.time
+        for d in drivers:
+            d.end_round(RoundEndedEvent(round=arena.round_num, turns=arena.time, total_turns=total_turns,
+                                        time=arena.time))
+        result.rounds.append(RoundResult(
+            scores={b.name: _copy(b.score) for b in bodies}, ticks=arena.time,
+            survivors=[b.name for b in bodies if b.alive]))
+        for i, n in enumerate(names):
+            result.skipped_turns[n] += guard.skipped_total[i]
+    return result
+
+
+def _copy(score: Score) -> Score:
+    return Score.from_dict(score.as_dict())
+
+
+class _TickGuard:
+    """Times each bot's tick against its budget; interrupts a bot that hangs."""
+
+    def __init__(self, budget_ms: float | None, max_skipped: int):
+        self.budget = None if budget_ms is None else budget_ms / 1000.0
+        self.max_skipped = max_skipped
+        self.use_alarm = (self.budget is not None and hasattr(signal, "setitimer")
+                          and threading.current_thread() is threading.main_thread())
+
+    def start_round(self, n: int) -> None:
+        self.consecutive = [0] * n
+        self.pending_skips = [0] * n
+        self.skipped_total = [0] * n
+        self.disabled = [False] * n
+
+    def call(self, i: int, fn, *args):
+        if self.budget is None:
+            return fn(*args)
+        if self.disabled[i]:
+            return None
+        hard = max(0.5, 100 * self.budget)
+        if self.use_alarm:
+            old = signal.signal(signal.SIGALRM, _raise_timeout)
+            signal.setitimer(signal.ITIMER_REAL, hard)
+        start = time.perf_counter()
+        try:
+            intent = fn(*args)
+        finally:
+            if self.use_alarm:
+                signal.setitimer(signal.ITIMER_REAL, 0)
+                signal.signal(signal.SIGALRM, old)
+        elapsed = time.perf_counter() - start
+        if elapsed <= self.budget:
+            self.consecutive[i] = 0
+            return intent
+        self.skipped_total[i] += 1
+        self.consecutive[i] += 1
+        self.pending_skips[i] += 1
+        if self.consecutive[i] >= self.max_skipped or elapsed >= hard:
+            self.disabled[i] = True
+        return None
+
+
+def _raise_timeout(signum, frame):
+    raise BotTimeout("the bot's code did not return within its tick budget")

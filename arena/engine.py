@@ -1,0 +1,549 @@
+"""The Robocode tick: one round of robots and bullets, stepped in the order of ``Battle.runTurn``.
+
+The engine knows nothing of bots or learning: each tick it takes one ``Intent`` per robot and
+returns each robot's events. Plain Python floats on purpose: for a handful of robots they beat a
+numpy call per robot per tick (see ``python -m arena.bench``).
+"""
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass
+
+from arena import rules
+from arena.commands import Intent
+from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent,
+                          DeathEvent, Event, HitByBulletEvent, HitRobotEvent, HitWallEvent,
+                          RobotDeathEvent, ScannedRobotEvent, WinEvent)
+from arena.geometry import box_intersects_segment, boxes_overlap, segments_intersect, sector_intersects_box
+from arena.scoring import Score
+from arena.status import RobotStatus
+
+_sin = math.sin
+_cos = math.cos
+_rad = math.radians
+_inf = math.inf
+normalize = rules.normalize
+normalize_absolute = rules.normalize_absolute
+
+
+@dataclass(frozen=True)
+class ArenaConfig:
+    """Battle rules that Robocode exposes as battle settings."""
+
+    width: int = 800
+    height: int = 600
+    gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE
+    inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME
+    num_rounds: int = 1
+
+    def __post_init__(self) -> None:
+        if self.width < 2 * rules.ROBOT_SIZE + 1 or self.height < 2 * rules.ROBOT_SIZE + 1:
+            raise ValueError(f"battlefield {self.width}x{self.height} is too small: "
+                             f"use at least {int(2 * rules.ROBOT_SIZE + 1)} px on each side")
+        if self.gun_cooling_rate <= 0:
+            raise ValueError("gun_cooling_rate must be positive (Robocode's default is 0.1)")
+        if self.inactivity_time < 0:
+            raise ValueError("inactivity_time must be >= 0 (Robocode's default is 450)")
+
+
+class Body:
+    """Engine-side state of one robot (Robocode's ``RobotPeer``)."""
+
+    __slots__ = (
+        "index", "name", "advanced", "x", "y", "heading", "gun_heading", "radar_heading",
+        "velocity", "energy", "gun_heat", "distance", "body_turn", "gun_turn", "radar_turn",
+        "max_velocity", "max_turn_rate", "adjust_gun", "adjust_radar_body", "adjust_radar_gun",
+        "scan", "fire_power", "fire_assist_heading", "alive", "in_collision", "overdriving",
+        "last_heading", "last_gun_heading", "last_radar_heading", "events", "score",
+        "damage_to", "place", "scanned_headings", "halted",
+    )
+
+    def __init__(self, index: int, name: str, advanced: bool):
+        self.index = index
+        self.name = name
+        self.advanced = advanced
+        self.events: list[Event] = []
+        self.score = Score()
+        self.damage_to: dict[str, float] = {}
+        self.scanned_headings: list[float] = []
+
+    def reset(self, x: float, y: float, heading: float) -> None:
+        self.x, self.y = x, y
+        self.heading = self.gun_heading = self.radar_heading = heading
+        self.last_heading = self.last_gun_heading = self.last_radar_heading = heading
+        self.velocity = 0.0
+        self.energy = rules.START_ENERGY
+        self.gun_heat = rules.START_GUN_HEAT
+        self.distance = self.body_turn = self.gun_turn = self.radar_turn = 0.0
+        self.max_velocity = rules.MAX_VELOCITY
+        self.max_turn_rate = rules.MAX_TURN_RATE
+        self.adjust_gun = self.adjust_radar_body = self.adjust_radar_gun = False
+        self.scan = False
+        self.fire_power = 0.0
+        self.fire_assist_heading = None
+        self.alive = True
+        self.in_collision = False
+        self.overdriving = False
+        self.halted = False
+        self.events = []
+        self.score = Score()
+        self.damage_to = {}
+        self.place = 0
+        self.scanned_headings = []
+
+
+class Bullet:
+    __slots__ = ("owner", "power", "heading", "x", "y", "last_x", "last_y", "dx", "dy",
+                 "active", "info")
+
+    def __init__(self, owner: Body, power: float, heading: float):
+        self.owner = owner
+        self.power = power
+        self.heading = heading
+        self.x = self.last_x = owner.x
+        self.y = self.last_y = owner.y
+        speed = rules.bullet_speed(power)
+        self.dx = speed * _sin(_rad(heading))
+        self.dy = speed * _cos(_rad(heading))
+        self.active = True
+        self.info = BulletInfo(owner.name, power, heading, self.x, self.y)
+
+    def sync_info(self, victim: str | None = None) -> BulletInfo:
+        info = self.info
+        info.x, info.y, info.active = self.x, self.y, self.active
+        if victim is not None:
+            info.victim = victim
+        return info
+
+
+class Arena:
+    """One battle's world: robots, bullets and the rules that step them.
+
+    ``start_round()`` places the robots; ``tick(intents)`` advances one turn and returns each
+    robot's new events; ``round_over`` says when the round has ended (about 150 ticks after
+    the last death, as in Robocode).
+    """
+
+    def __init__(self, names: list[str], advanced: list[bool], config: ArenaConfig | None = None,
+                 seed: int = 0):
+        if len(names) < 1:
+            raise ValueError("an arena needs at least one robot")
+        if len(set(names)) != len(names):
+            raise ValueError(f"robot names must be unique, got {names}")
+        self.config = config or ArenaConfig()
+        self.rng = random.Random(seed)
+        self.bodies = [Body(i, n, a) for i, (n, a) in enumerate(zip(names, advanced))]
+        self.by_name = {b.name: b for b in self.bodies}
+        self.bullets: list[Bullet] = []
+        self.time = 0
+        self.round_num = -1
+        self.round_over = True
+        self.end_timer = 0
+        self.inactive_turns = 0
+        self.inactivity_energy = 0.0
+
+    # ------------------------------------------------------------------ round start
+    def start_round(self, positions: list[tuple[float, float, float]] | None = None) -> None:
+        """Place every robot for a new round (random, or ``positions`` as (x, y, heading))."""
+        cfg = self.config
+        self.round_num += 1
+        self.time = 0
+        self.bullets = []
+        self.round_over = False
+        self.end_timer = 0
+        self.inactive_turns = 0
+        self.inactivity_energy = 0.0
+        placed: list[tuple[float, float]] = []
+        rand = self.rng.random
+        for i, body in enumerate(self.bodies):
+            if positions is not None:
+                x, y, heading = positions[i]
+            else:
+                for _ in range(1000):
+                    x = rules.ROBOT_SIZE + rand() * (cfg.width - 2 * rules.ROBOT_SIZE)
+                    y = rules.ROBOT_SIZE + rand() * (cfg.height - 2 * rules.ROBOT_SIZE)
+                    if not any(boxes_overlap(x, y, px, py) for px, py in placed):
+                        break
+                heading = 360.0 * rand()
+            placed.append((x, y))
+            body.reset(x, y, heading)
+
+    # ------------------------------------------------------------------ the tick
+    def tick(self, intents: list[Intent | None]) -> list[list[Event]]:
+        """Advance one turn. ``intents[i]`` is robot i's commands (None keeps the last ones)."""
+        if self.round_over:
+            raise RuntimeError("the round is over: call start_round() first")
+        self.time += 1
+        bodies = self.bodies
+        for b in bodies:
+            b.events = []
+        order = bodies[:]
+        self.rng.shuffle(order)
+        for b in order:                              # 1. load commands, create shots
+            if b.alive and not b.halted:
+                intent = intents[b.index]
+                if intent is not None:
+                    self._load(b, intent)
+                if b.fire_power > 0.0:
+                    self._fire(b)
+        if self.bullets:                             # 2. bullets
+            self._move_bullets()
+        zap = rules.INACTIVITY_ZAP if self.inactive_turns > self.config.inactivity_time else 0.0
+        self.rng.shuffle(order)
+        for b in order:                              # 3. robots
+            if b.alive:
+                self._move_robot(b, zap)
+        self.rng.shuffle(order)
+        for b in order:                              # 4. radar
+            if b.alive and b.scan:
+                self._scan(b)
+        self._handle_deaths()                        # 5. deaths, places, survival
+        alive = [b for b in bodies if b.alive]
+        if len(alive) <= 1:                          # 6. round end bookkeeping
+            self._shutdown_turn(alive)
+        self.inactive_turns += 1                     # 7.
+        return [b.events for b in bodies]
+
+    def _load(self, b: Body, c: Intent) -> None:
+        b.distance = _finite_or(c.distance, 0.0, allow_inf=True)
+        b.body_turn = _finite_or(c.body_turn, 0.0)
+        b.gun_turn = _finite_or(c.gun_turn, 0.0)
+        b.radar_turn = _finite_or(c.radar_turn, 0.0)
+        b.max_velocity = min(abs(_finite_or(c.max_velocity, rules.MAX_VELOCITY)), rules.MAX_VELOCITY)
+        b.max_turn_rate = min(abs(_finite_or(c.max_turn_rate, rules.MAX_TURN_RATE)), rules.MAX_TURN_RATE)
+        b.adjust_gun = bool(c.adjust_gun_for_body)
+        b.adjust_radar_body = bool(c.adjust_radar_for_body)
+        b.adjust_radar_gun = bool(c.adjust_radar_for_gun)
+        b.scan = bool(c.scan)
+        b.fire_power = _finite_or(c.fire_power, 0.0)
+        b.fire_assist_heading = c.fire_assist_heading
+        if b.energy == 0.0:                          # disabled: nothing moves
+            b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
+
+    def _fire(self, b: Body) -> None:
+        requested = b.fire_power
+        b.fire_power = 0.0
+        if b.gun_heat > 0.0 or b.energy <= 0.0:
+            return
+        power = min(b.energy, rules.clamp_power(requested))
+        heading = b.gun_heading
+        assist = b.fire_assist_heading
+        if (assist is not None and not b.advanced and b.gun_heading == b.radar_heading
+                and any(abs(assist - h) < 1e-9 for h in b.scanned_headings)):
+            heading = assist
+        self._set_energy(b, b.energy - power, counts_as_activity=True)
+        b.gun_heat += rules.gun_heat(power)
+        self.bullets.append(Bullet(b, power, heading))
+
+    # ------------------------------------------------------------------ bullets
+    def _move_bullets(self) -> None:
+        cfg = self.config
+        bullets = self.bullets[:]
+        self.rng.shuffle(bullets)
+        r = rules.BULLET_RADIUS
+        for bl in bullets:
+            if not bl.active:
+                continue
+            bl.last_x, bl.last_y = bl.x, bl.y
+            bl.x += bl.dx
+            bl.y += bl.dy
+            if bl.x - r <= 0 or bl.y - r <= 0 or bl.x + r >= cfg.width or bl.y + r >= cfg.height:
+                bl.active = False
+                bl.owner.events.append(BulletMissedEvent(bl.sync_info(), time=self.time))
+                continue
+            victim = None
+            for b in self.bodies:
+                if b is not bl.owner and b.alive and box_intersects_segment(
+                        b.x, b.y, bl.last_x, bl.last_y, bl.x, bl.y):
+                    victim = b
+                    break
+            if victim is not None:
+                self._bullet_hit(bl, victim)
+                continue
+            for other in bullets:
+                if (other is not bl and other.active and other.owner is not bl.owner
+                        and segments_intersect(bl.last_x, bl.last_y, bl.x, bl.y,
+                                               other.last_x, other.last_y, other.x, other.y)):
+                    bl.active = other.active = False
+                    mine, theirs = bl.sync_info(), other.sync_info()
+                    bl.owner.events.append(BulletHitBulletEvent(mine, theirs, time=self.time))
+                    other.owner.events.append(BulletHitBulletEvent(theirs, mine, time=self.time))
+                    break
+        self.bullets = [bl for bl in self.bullets if bl.active]
+
+    def _bullet_hit(self, bl: Bullet, victim: Body) -> None:
+        owner = bl.owner
+        damage = rules.bullet_damage(bl.power)
+        dealt = min(damage, victim.energy)
+        self._set_energy(victim, victim.energy - damage, counts_as_activity=True)
+        owner.score.bullet_damage += dealt
+        owner.damage_to[victim.name] = owner.damage_to.get(victim.name, 0.0) + dealt
+        if victim.energy <= 0.0 and victim.alive:
+            self._kill(victim)
+            owner.score.bullet_kill_bonus += (
+                rules.BULLET_KILL_BONUS_FRACTION * owner.damage_to.get(victim.name, 0.0))
+        if owner.alive:
+            self._set_energy(owner, owner.energy + rules.bullet_hit_bonus(bl.power), counts_as_activity=True)
+        bl.active = False
+        info = bl.sync_info(victim.name)
+        victim.events.append(HitByBulletEvent(owner.name, bl.power,
+                                              normalize(bl.heading + 180.0 - victim.heading),
+                                              bl.heading, time=self.time))
+        owner.events.append(BulletHitEvent(victim.name, victim.energy, info, time=self.time))
+
+    # ------------------------------------------------------------------ robots
+    def _move_robot(self, b: Body, zap: float) -> None:
+        cooled = b.gun_heat - self.config.gun_cooling_rate
+        b.gun_heat = cooled if cooled > 0.0 else 0.0
+        b.last_heading, b.last_gun_heading, b.last_radar_heading = b.heading, b.gun_heading, b.radar_heading
+        last_x, last_y = b.x, b.y
+        if not b.in_collision:
+            self._turn_body(b)
+        self._turn_gun(b)
+        self._turn_radar(b)
+        self._move(b)
+        self._check_walls(b)
+        self._check_rams(b)
+        if not b.scan:
+            b.scan = (b.last_heading != b.heading or b.last_gun_heading != b.gun_heading
+                      or b.last_radar_heading != b.radar_heading or last_x != b.x or last_y != b.y)
+        if b.alive and zap:
+            self._zap(b, zap)
+
+    def _turn_body(self, b: Body) -> None:
+        remaining = b.body_turn
+        if remaining == 0.0:
+            return
+        rate = min(b.max_turn_rate, rules.body_turn_rate(b.velocity))
+        turn = max(-rate, min(rate, remaining))
+        b.heading = normalize_absolute(b.heading + turn)
+        b.gun_heading = normalize_absolute(b.gun_heading + turn)
+        b.radar_heading = normalize_absolute(b.radar_heading + turn)
+        b.body_turn = 0.0 if turn == remaining else remaining - turn
+        if b.adjust_gun:
+            b.gun_turn -= turn
+        if b.adjust_radar_body:
+            b.radar_turn -= turn
+
+    def _turn_gun(self, b: Body) -> None:
+        remaining = b.gun_turn
+        if remaining == 0.0:
+            return
+        rate = rules.GUN_TURN_RATE
+        turn = max(-rate, min(rate, remaining))
+        b.gun_heading = normalize_absolute(b.gun_heading + turn)
+        b.radar_heading = normalize_absolute(b.radar_heading + turn)
+        b.gun_turn = 0.0 if turn == remaining else remaining - turn
+        if b.adjust_radar_gun:
+            b.radar_turn -= turn
+
+    def _turn_radar(self, b: Body) -> None:
+        remaining = b.radar_turn
+        if remaining == 0.0:
+            return
+        rate = rules.RADAR_TURN_RATE
+        turn = max(-rate, min(rate, remaining))
+        b.radar_heading = normalize_absolute(b.radar_heading + turn)
+        b.radar_turn = 0.0 if turn == remaining else remaining - turn
+
+    def _move(self, b: Body) -> None:
+        distance = b.distance
+        v = rules.new_velocity(b.velocity, distance, b.max_velocity)
+        b.velocity = v
+        if b.overdriving and abs(v) < 1e-5:
+            distance = 0.0
+            b.overdriving = False
+        if not distance * v < 0.0:   # Robocode: signum(distance * v) != -1 (NaN included)
+            b.overdriving = _stopping_distance(v) > abs(distance)
+        b.distance = distance - v
+        if v != 0.0:
+            h = _rad(b.heading)
+            b.x += v * _sin(h)
+            b.y += v * _cos(h)
+
+    def _check_walls(self, b: Body) -> None:
+        cfg = self.config
+        half = rules.HALF_ROBOT
+        fix_x = fix_y = 0.0
+        bearing = 0.0
+        hit = False
+        if b.x > cfg.width - half:
+            hit, fix_x, bearing = True, cfg.width - half - b.x, normalize(90.0 - b.heading)
+        if b.x < half:
+            hit, fix_x, bearing = True, half - b.x, normalize(270.0 - b.heading)
+        if b.y > cfg.height - half:
+            hit, fix_y, bearing = True, cfg.height - half - b.y, normalize(-b.heading)
+        if b.y < half:
+            hit, fix_y, bearing = True, half - b.y, normalize(180.0 - b.heading)
+        if not hit:
+            return
+        b.events.append(HitWallEvent(bearing, time=self.time))
+        if b.heading % 90.0 != 0.0:
+            # push back along the heading line, not just perpendicular to the wall
+            tan_h = math.tan(_rad(b.heading))
+            if fix_x == 0.0:
+                fix_x = fix_y * tan_h
+            elif fix_y == 0.0:
+                fix_y = fix_x / tan_h
+            elif abs(fix_x / tan_h) > abs(fix_y):
+                fix_y = fix_x / tan_h
+            elif abs(fix_y * tan_h) > abs(fix_x):
+                fix_x = fix_y * tan_h
+        b.x = min(max(b.x + fix_x, half), cfg.width - half)
+        b.y = min(max(b.y + fix_y, half), cfg.height - half)
+        if b.advanced:
+            self._set_energy(b, b.energy - rules.wall_hit_damage(b.velocity), counts_as_activity=False)
+        b.distance = 0.0
+        b.velocity = 0.0
+
+    def _check_rams(self, b: Body) -> None:
+        b.in_collision = False
+        for other in self.bodies:
+            if other is b or not other.alive or not boxes_overlap(b.x, b.y, other.x, other.y):
+                continue
+            angle = math.degrees(math.atan2(other.x - b.x, other.y - b.y))
+            bearing = normalize(angle - b.heading)
+            v = b.velocity
+            if not ((v > 0.0 and -90.0 < bearing < 90.0) or (v < 0.0 and (bearing < -90.0 or bearing > 90.0))):
+                continue
+            b.in_collision = True
+            h = _rad(b.heading)
+            b.x -= v * _sin(h)
+            b.y -= v * _cos(h)
+            b.velocity = 0.0
+            b.distance = 0.0
+            b.score.ram_damage += rules.ROBOT_HIT_BONUS
+            b.damage_to[other.name] = b.damage_to.get(other.name, 0.0) + rules.ROBOT_HIT_DAMAGE
+            self._set_energy(b, b.energy - rules.ROBOT_HIT_DAMAGE, counts_as_activity=True)
+            self._set_energy(other, other.energy - rules.ROBOT_HIT_DAMAGE, counts_as_activity=True)
+            if other.energy == 0.0 and other.alive:
+                self._kill(other)
+                b.score.ram_kill_bonus += rules.RAM_KILL_BONUS_FRACTION * b.damage_to.get(other.name, 0.0)
+            b.events.append(HitRobotEvent(other.name, bearing, other.energy, True, time=self.time))
+            other.events.append(HitRobotEvent(b.name, normalize(180.0 + angle - other.heading),
+                                              b.energy, False, time=self.time))
+
+    def _zap(self, b: Body, amount: float) -> None:
+        if b.energy == 0.0:
+            self._kill(b)
+            return
+        b.energy -= amount
+        if b.energy < rules.INACTIVITY_ZAP:
+            b.energy = 0.0
+            self._disable(b)
+
+    # ------------------------------------------------------------------ energy and death
+    def _set_energy(self, b: Body, energy: float, counts_as_activity: bool) -> None:
+        if counts_as_activity and energy < b.energy:
+            self.inactivity_energy += b.energy - energy
+            while self.inactivity_energy >= rules.INACTIVITY_ENERGY_STEP:
+                self.inactivity_energy -= rules.INACTIVITY_ENERGY_STEP
+                self.inactive_turns = 0
+        b.energy = energy
+        if energy < rules.DISABLED_ENERGY:
+            b.energy = 0.0
+            self._disable(b)
+
+    @staticmethod
+    def _disable(b: Body) -> None:
+        b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
+
+    def _kill(self, b: Body) -> None:
+        self.inactive_turns = 0
+        if b.alive:
+            b.alive = False
+            b.velocity = 0.0
+            b.events.append(DeathEvent(time=self.time))
+
+    def _handle_deaths(self) -> None:
+        dead = [b for b in self.bodies if not b.alive and b.place == 0]
+        if not dead:
+            return
+        alive = [b for b in self.bodies if b.alive]
+        for d in dead:
+            for other in alive:
+                other.score.survival += rules.SURVIVAL_SCORE
+            d.place = len(alive) + 1
+            if d.place == 1:
+                d.score.firsts += 1
+            elif d.place == 2:
+                d.score.seconds += 1
+            elif d.place == 3:
+                d.score.thirds += 1
+            for other in alive:
+                other.events.append(RobotDeathEvent(d.name, time=self.time))
+
+    def _shutdown_turn(self, alive: list[Body]) -> None:
+        if self.end_timer == 0:
+            for b in alive:
+                b.score.last_survivor_bonus += rules.LAST_SURVIVOR_BONUS_PER_ROBOT * (len(self.bodies) - 1)
+                b.score.firsts += 1
+                b.place = 1
+                b.events.append(WinEvent(time=self.time))
+        if self.end_timer == rules.WIN_HALT_TICKS:
+            for b in self.bodies:
+                b.halted = True
+        self.end_timer += 1
+        if self.end_timer > rules.ROUND_END_TICKS:
+            self.round_over = True
+
+    # ------------------------------------------------------------------ radar
+    def _scan(self, b: Body) -> None:
+        b.scan = False
+        start = b.last_radar_heading
+        extent = normalize(b.radar_heading - start)
+        found = b.scanned_headings = []
+        for other in self.bodies:
+            if other is b or not other.alive:
+                continue
+            if not sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.x, other.y):
+                continue
+            dx, dy = other.x - b.x, other.y - b.y
+            angle = math.degrees(math.atan2(dx, dy))
+            found.append(normalize_absolute(b.heading + normalize(angle - b.heading)))
+            b.events.append(ScannedRobotEvent(other.name, normalize(angle - b.heading), math.hypot(dx, dy),
+                                              other.energy, other.heading, other.velocity, time=self.time))
+
+    def drain(self, index: int) -> None:
+        """Set a robot's energy to 0 (disabled), as Robocode does to a robot whose code failed."""
+        b = self.bodies[index]
+        if b.alive:
+            b.energy = 0.0
+            self._disable(b)
+
+    # ------------------------------------------------------------------ views
+    def status(self, b: Body) -> RobotStatus:
+        """What robot ``b`` knows about itself now."""
+        cfg = self.config
+        return RobotStatus(
+            b.name, b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.velocity, b.energy,
+            b.gun_heat, b.distance, b.body_turn, b.gun_turn, b.radar_turn,
+            sum(1 for o in self.bodies if o.alive and o is not b), self.time, self.round_num,
+            cfg.num_rounds, cfg.width, cfg.height, cfg.gun_cooling_rate, b.alive)
+
+    def round_scores(self) -> dict[str, Score]:
+        return {b.name: b.score for b in self.bodies}
+
+
+def _finite_or(value: float, default: float, allow_inf: bool = False) -> float:
+    """A malformed command number (NaN, or inf where not allowed) becomes ``default``."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        return default
+    if value != value:
+        return default
+    if not allow_inf and value in (_inf, -_inf):
+        return default
+    return value
+
+
+def _stopping_distance(velocity: float) -> float:
+    """Distance covered while braking from ``velocity`` to a stop."""
+    speed = abs(velocity)
+    distance = 0.0
+    while speed > 0.0:
+        speed = rules.new_velocity(speed, 0.0, rules.MAX_VELOCITY)
+        distance += speed
+    return distance

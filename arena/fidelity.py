@@ -1,0 +1,680 @@
+"""Differential testing of robozoo against the real Robocode engine (Debian's ``robocode`` 1.9.3.9).
+
+The same battles run headless in real Robocode (one JVM per battle, ``-DRANDOMSEED`` for
+repeatability) and in robozoo (``arena.battle.run_battle``); ``leaderboards/fidelity.md`` compares
+them. Real-engine results are cached in ``leaderboards/fidelity-real.json`` keyed by
+(robots, rounds, seed), so the report can be regenerated without Java (``--robozoo-only``).
+
+    python -m arena.fidelity                       # all 55 pairs + melee, seeds 1,2, 35 rounds
+    python -m arena.fidelity --real-only --jobs 1  # only fill the real-engine cache
+    python -m arena.fidelity --robozoo-only        # no Java: cached real results vs robozoo
+    python -m arena.fidelity --trace corners,walls --seed 1 --trace-ticks 50   # per-tick JSON
+    python -m arena.fidelity --speed               # real-engine timings (leaderboards/real-engine-speed.md)
+"""
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import os
+import re
+import shlex
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable, Sequence
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_CACHE = ROOT / "leaderboards" / "fidelity-real.json"
+DEFAULT_REPORT = ROOT / "leaderboards" / "fidelity.md"
+DEFAULT_SPEED_REPORT = ROOT / "leaderboards" / "real-engine-speed.md"
+DEFAULT_WORKDIR = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "robozoo" / "robocode"
+
+# robozoo registry name -> Robocode class of the sample robot it ports
+BOTS = {
+    "sittingduck": "sample.SittingDuck", "corners": "sample.Corners", "walls": "sample.Walls",
+    "tracker": "sample.Tracker", "spinbot": "sample.SpinBot", "ramfire": "sample.RamFire",
+    "crazy": "sample.Crazy", "fire": "sample.Fire", "trackfire": "sample.TrackFire",
+    "velocirobot": "sample.VelociRobot", "myfirstrobot": "sample.MyFirstRobot", "target": "sample.Target",
+}
+CLASS_TO_BOT = {v: k for k, v in BOTS.items()}
+PAIR_BOTS = ["sittingduck", "corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "fire",
+             "trackfire", "velocirobot", "myfirstrobot"]
+MELEE_BOTS = ["corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "velocirobot", "myfirstrobot"]
+SCORE_KEYS = ("survival", "last_survivor_bonus", "bullet_damage", "bullet_kill_bonus",
+              "ram_damage", "ram_kill_bonus", "firsts", "seconds", "thirds")
+ADD_OPENS = "--add-opens=java.base/sun.net.www.protocol.jar=ALL-UNNAMED"
+
+
+class FidelityError(Exception):
+    """A problem the user can fix; the CLI prints it as one line."""
+
+
+# ------------------------------------------------------------------------------------------------
+# The real engine: locate, prepare a working dir, write .battle files, run, parse
+# ------------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class RealEngine:
+    java: str
+    jar: Path              # /usr/share/java/robocode.jar
+    data: Path             # /usr/share/games/robocode (robots/, config/, battles/)
+
+
+def find_engine(jar: str | None = None, java: str | None = None, install: bool = False) -> RealEngine:
+    """Locate Java and Debian's robocode (installing it with apt-get when ``install``)."""
+    jar_path = Path(jar or "/usr/share/java/robocode.jar")
+    data = Path("/usr/share/games/robocode")
+    java_bin = java or shutil.which("java")
+    if (not jar_path.exists() or java_bin is None) and install:
+        if shutil.which("apt-get") is None:
+            raise FidelityError("real Robocode not found and apt-get is unavailable: install Robocode 1.9.3.9 "
+                                "and pass --robocode-jar PATH")
+        print("installing Debian's robocode (apt-get install -y robocode) ...", file=sys.stderr)
+        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+        for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "robocode"]):
+            if subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL).returncode != 0:
+                raise FidelityError(f"`{' '.join(cmd)}` failed: install robocode by hand (needs root), "
+                                    "or use --robozoo-only with the cached real results")
+        java_bin = java or shutil.which("java")
+    if not jar_path.exists():
+        raise FidelityError(f"real Robocode not found ({jar_path} missing): run `apt-get install robocode` "
+                            "(or pass --install / --robocode-jar PATH), or use --robozoo-only")
+    if java_bin is None:
+        raise FidelityError("java not found on PATH: `apt-get install default-jre-headless`, or pass --java PATH")
+    if not (data / "robots" / "sample").is_dir():
+        raise FidelityError(f"Robocode's sample robots not found under {data}/robots: reinstall the robocode package")
+    return RealEngine(java=java_bin, jar=jar_path, data=data)
+
+
+def prepare_workdir(engine: RealEngine, wd: Path) -> Path:
+    """A writable Robocode working dir (robots, config, battles copied once)."""
+    wd.mkdir(parents=True, exist_ok=True)
+    for sub in ("robots", "config", "battles"):
+        if not (wd / sub).exists():
+            shutil.copytree(engine.data / sub, wd / sub)
+    return wd
+
+
+def battle_file_text(classes: Sequence[str], rounds: int, width: int = 800, height: int = 600,
+                     gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
+                     positions: str | None = None) -> str:
+    """Contents of a Robocode ``.battle`` file."""
+    lines = ["#Battle Properties (written by arena.fidelity)",
+             f"robocode.battleField.width={width}", f"robocode.battleField.height={height}",
+             f"robocode.battle.numRounds={rounds}", f"robocode.battle.gunCoolingRate={gun_cooling_rate}",
+             f"robocode.battle.rules.inactivityTime={inactivity_time}",
+             "robocode.battle.hideEnemyNames=false",
+             f"robocode.battle.selectedRobots={','.join(classes)}"]
+    if positions:  # "(x,y,heading),(x,y,heading)", heading in degrees, '?' = random
+        lines.append(f"robocode.battle.initialPositions={positions}")
+    return "\n".join(lines) + "\n"
+
+
+def java_command(engine: RealEngine, wd: Path, battle: Path, results: Path, seed: int,
+                 record_xml: Path | None = None) -> list[str]:
+    """The headless command line (section 1 of robocode-rules.md)."""
+    cmd = [engine.java, "-Xmx512M", "-Djava.awt.headless=true", ADD_OPENS,
+           f"-DWORKINGDIRECTORY={wd}", f"-DRANDOMSEED={seed}", "-cp", str(engine.jar), "robocode.Robocode",
+           "-battle", str(battle), "-nodisplay", "-nosound", "-tps", "10000", "-results", str(results)]
+    if record_xml is not None:
+        cmd += ["-recordXML", str(record_xml)]
+    return cmd
+
+
+_RESULT_LINE = re.compile(r"^\s*(\d+)\w*:\s*(.+?)\s*$")
+
+
+def parse_results(text: str) -> list[dict]:
+    """Parse a Robocode ``-results`` file into one dict per robot, in rank order.
+
+    Line format (tab separated): ``RANK: name  total (pct%)  survival  survBonus  bulletDmg
+    bulletBonus  ramDmg*2  ramBonus  1sts  2nds  3rds``.
+    """
+    rows = []
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.split("\t")]
+        cells = [c for c in cells if c != ""]
+        if len(cells) < 11 or not re.match(r"^\d+\w*:", cells[0]):
+            continue
+        m = _RESULT_LINE.match(cells[0])
+        tm = re.match(r"^(-?\d+)\s*\((\d+)%\)$", cells[1])
+        if m is None or tm is None:
+            raise FidelityError(f"malformed Robocode results line: {line!r}")
+        nums = [int(c) for c in cells[2:11]]
+        row = {"rank": int(m.group(1)), "name": m.group(2), "total": int(tm.group(1)), "pct": int(tm.group(2))}
+        row.update(zip(SCORE_KEYS, nums))
+        rows.append(row)
+    if not rows:
+        raise FidelityError("no robot lines in the Robocode results file (did the battle run?)")
+    return rows
+
+
+def class_to_name(robocode_name: str) -> str:
+    """``sample.Walls`` -> ``walls``; ``sample.Walls (1)`` -> ``walls (1)`` (robozoo's naming)."""
+    m = re.match(r"^(\S+?)\*?(\s+\(\d+\))?$", robocode_name)
+    if m and m.group(1) in CLASS_TO_BOT:
+        return CLASS_TO_BOT[m.group(1)] + (m.group(2) or "")
+    return robocode_name
+
+
+def read_ticks_per_round(xml_path: Path) -> list[int]:
+    """Ticks of each round from the ``<recordInfo>`` header of a ``-recordXML`` file (read only the head)."""
+    ticks: list[int] = []
+    with open(xml_path, encoding="utf-8") as f:
+        for line in f:
+            m = re.search(r'<turns value="(\d+)"', line)
+            if m:
+                ticks.append(int(m.group(1)))
+            if "</recordInfo>" in line:
+                break
+    return ticks
+
+
+def run_real_battle(engine: RealEngine, wd: Path, bots: Sequence[str], rounds: int, seed: int,
+                    record_ticks: bool = True, timeout_s: float = 1800, width: int = 800,
+                    height: int = 600) -> dict:
+    """Run one battle in real Robocode and return its cache entry."""
+    classes = [BOTS[b] for b in bots]
+    tag = f"{'+'.join(bots)}-r{rounds}-s{seed}"
+    battle, results, log = wd / f"{tag}.battle", wd / f"{tag}.results", wd / f"{tag}.log"
+    xml = wd / f"{tag}.xml" if record_ticks else None
+    battle.write_text(battle_file_text(classes, rounds, width, height))
+    results.unlink(missing_ok=True)
+    t0 = time.perf_counter()
+    with open(log, "w") as lf:
+        try:
+            subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
+                           stderr=subprocess.STDOUT, timeout=timeout_s, check=False)
+        except subprocess.TimeoutExpired:
+            raise FidelityError(f"real Robocode battle {tag} ran over {timeout_s:.0f} s (log: {log})") from None
+    wall = time.perf_counter() - t0
+    if not results.exists():  # the engine exits 0 even when it could not run the battle
+        tail = log.read_text(errors="replace").strip().splitlines()[-3:]
+        raise FidelityError(f"real Robocode wrote no results for {tag} (log {log}: {' | '.join(tail)})")
+    text = results.read_text()
+    ticks = []
+    if xml is not None and xml.exists():
+        ticks = read_ticks_per_round(xml)
+        xml.unlink()
+    scores = {}
+    for row in parse_results(text):
+        row = dict(row)
+        scores[class_to_name(row.pop("name"))] = row
+    for p in (battle, results, log):
+        p.unlink(missing_ok=True)
+    return {"robots": list(bots), "classes": classes, "rounds": rounds, "seed": seed, "width": width,
+            "height": height, "scores": scores, "ticks_per_round": ticks, "wall_s": round(wall, 2),
+            "recorded": xml is not None, "results_text": text}
+
+
+# ------------------------------------------------------------------------------------------------
+# Cache of real-engine results
+# ------------------------------------------------------------------------------------------------
+
+def cache_key(bots: Sequence[str], rounds: int, seed: int) -> str:
+    return f"{'+'.join(bots)}|r{rounds}|s{seed}"
+
+
+def load_cache(path: Path) -> dict:
+    if not path.exists():
+        return {"engine": "Robocode 1.9.3.9 (Debian package robocode), OpenJDK 17", "battles": {}}
+    try:
+        data = json.loads(path.read_text())
+        data["battles"]
+    except (ValueError, KeyError, TypeError):
+        raise FidelityError(f"{path} is not a fidelity cache: delete it to rebuild it from the real engine") from None
+    return data
+
+
+def save_cache(path: Path, cache: dict) -> None:
+    cache["battles"] = dict(sorted(cache["battles"].items()))
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(cache, indent=1) + "\n")
+    tmp.replace(path)
+
+
+def fill_real_cache(engine: RealEngine, workdir: Path, cache: dict, cache_path: Path,
+                    battles: list[tuple[tuple[str, ...], int, int]], jobs: int = 1,
+                    refresh: bool = False, record_ticks: bool = True) -> None:
+    """Run every battle not yet cached (at most ``jobs`` JVMs at once), saving after each."""
+    todo = [b for b in battles if refresh or cache_key(*b) not in cache["battles"]]
+    if not todo:
+        return
+    wds = [prepare_workdir(engine, workdir / f"job{i}") for i in range(max(1, jobs))]
+    from rich.progress import Progress
+    with Progress() as progress, ThreadPoolExecutor(max_workers=len(wds)) as pool:
+        task = progress.add_task("real Robocode", total=len(todo))
+        free = list(wds)
+
+        def one(b):
+            wd = free.pop()
+            try:
+                return b, run_real_battle(engine, wd, b[0], b[1], b[2], record_ticks=record_ticks)
+            finally:
+                free.append(wd)
+
+        for b, entry in pool.map(one, todo):
+            cache["battles"][cache_key(*b)] = entry
+            save_cache(cache_path, cache)
+            progress.advance(task)
+
+
+# ------------------------------------------------------------------------------------------------
+# The robozoo side
+# ------------------------------------------------------------------------------------------------
+
+def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
+    """Run one battle in robozoo and return an entry shaped like a real-engine cache entry."""
+    from arena.battle import run_battle
+    t0 = time.perf_counter()
+    result = run_battle(list(bots), rounds=rounds, seed=seed)
+    wall = time.perf_counter() - t0
+    totals = result.totals
+    scores = {}
+    for rank, name in enumerate(result.ranking(), 1):
+        d = totals[name].as_dict()
+        scores[name] = {"rank": rank, **{k: d[k] for k in SCORE_KEYS}, "total": d["total"]}
+    return {"robots": list(bots), "rounds": rounds, "seed": seed, "scores": scores,
+            "ticks_per_round": [r.ticks for r in result.rounds], "wall_s": round(wall, 2),
+            "crashes": dict(result.crashes)}
+
+
+def robozoo_available() -> str | None:
+    """None if ``arena.battle.run_battle`` can be imported, else the reason."""
+    try:
+        from arena.battle import run_battle  # noqa: F401
+    except Exception as e:  # noqa: BLE001 - any import failure means "not available yet"
+        return f"arena.battle not importable ({type(e).__name__}: {e})"
+    return None
+
+
+def run_robozoo_all(battles: list[tuple[tuple[str, ...], int, int]]) -> dict[str, dict]:
+    """Run every battle in robozoo; a battle that cannot run maps to {'error': one line}."""
+    out: dict[str, dict] = {}
+    reason = robozoo_available()
+    from rich.progress import Progress
+    with Progress() as progress:
+        task = progress.add_task("robozoo", total=len(battles))
+        for b in battles:
+            key = cache_key(*b)
+            if reason:
+                out[key] = {"error": reason}
+            else:
+                try:
+                    out[key] = run_robozoo_battle(*b)
+                except Exception as e:  # noqa: BLE001 - recorded in the report, the run goes on
+                    msg = str(e).splitlines()[0] if str(e) else ""
+                    out[key] = {"error": f"{type(e).__name__}: {msg}"[:200]}
+            progress.advance(task)
+    return out
+
+
+# ------------------------------------------------------------------------------------------------
+# Comparison and report
+# ------------------------------------------------------------------------------------------------
+
+def share(entry: dict, a: str, b: str) -> float:
+    """Score share of ``a`` in a 1v1 entry: total_a / (total_a + total_b)."""
+    ta, tb = entry["scores"][a]["total"], entry["scores"][b]["total"]
+    return ta / (ta + tb) if ta + tb > 0 else 0.5
+
+
+def melee_shares(entry: dict) -> dict[str, float]:
+    tot = sum(s["total"] for s in entry["scores"].values())
+    return {n: (s["total"] / tot if tot else 0.0) for n, s in entry["scores"].items()}
+
+
+def _mean(xs: Iterable[float]) -> float:
+    xs = list(xs)
+    return sum(xs) / len(xs) if xs else math.nan
+
+
+def _f(x: float, nd: int = 3) -> str:
+    return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{nd}f}"
+
+
+def _sum_field(entries: list[dict], name: str, key: str) -> float:
+    """Per-battle mean of one score field over seeds."""
+    return _mean(e["scores"][name][key] for e in entries)
+
+
+def compare_pair(a: str, b: str, real: list[dict], rz: list[dict]) -> dict:
+    """Figures for one pair: real shares per seed, noise, robozoo shares, difference."""
+    rs = [share(e, a, b) for e in real]
+    zs = [share(e, a, b) for e in rz]
+    row = {"a": a, "b": b, "real_shares": rs, "real_share": _mean(rs),
+           "real_noise": (max(rs) - min(rs)) if len(rs) > 1 else math.nan,
+           "rz_shares": zs, "rz_share": _mean(zs) if zs else math.nan,
+           "rz_noise": (max(zs) - min(zs)) if len(zs) > 1 else math.nan}
+    row["diff"] = row["rz_share"] - row["real_share"] if zs else math.nan
+    for side, entries in (("real", real), ("rz", rz)):
+        for key in ("firsts", "bullet_damage", "ram_damage", "total"):
+            row[f"{side}_{key}"] = ((_sum_field(entries, a, key), _sum_field(entries, b, key))
+                                    if entries else (math.nan, math.nan))
+        ticks = [t for e in entries for t in e.get("ticks_per_round", [])]
+        row[f"{side}_ticks"] = _mean(ticks) if ticks else math.nan
+    return row
+
+
+def _pair_text(x: tuple[float, float], nd: int = 0) -> str:
+    return "—" if any(math.isnan(v) for v in x) else f"{x[0]:.{nd}f} / {x[1]:.{nd}f}"
+
+
+def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, ...] | None, rounds: int,
+                  seeds: Sequence[int], cache: dict, rz: dict[str, dict], flag: float) -> str:
+    """The Markdown report comparing both engines."""
+    rows, missing_real, rz_errors = [], [], {}
+    for a, b in pairs:
+        real = [cache["battles"][k] for s in seeds if (k := cache_key((a, b), rounds, s)) in cache["battles"]]
+        zk = [cache_key((a, b), rounds, s) for s in seeds]
+        zz = [rz[k] for k in zk if k in rz and "error" not in rz[k]]
+        errs = [rz[k]["error"] for k in zk if k in rz and "error" in rz[k]]
+        if not real:
+            missing_real.append(f"{a} vs {b}")
+            continue
+        if errs and not zz:
+            rz_errors[f"{a} vs {b}"] = errs[0]
+        rows.append(compare_pair(a, b, real, zz))
+    compared = [r for r in rows if not math.isnan(r["diff"])]
+    mad = _mean(abs(r["diff"]) for r in compared)
+    noise = _mean(r["real_noise"] for r in rows if not math.isnan(r["real_noise"]))
+    flagged = sorted((r for r in compared if abs(r["diff"]) > flag), key=lambda r: -abs(r["diff"]))
+
+    out = ["# Fidelity: robozoo vs real Robocode 1.9.3.9", "",
+           f"Produced by: `{command}`", "",
+           f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')}, headless, 800x600, gun cooling 0.1, "
+           f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `arena.battle.run_battle` "
+           f"with seed = {', '.join(map(str, seeds))}. {rounds} rounds per battle. "
+           "Share = A total / (A total + B total), averaged over the seeds; "
+           "real noise = |share(seed 1) − share(seed 2)| in the real engine (its own run-to-run spread); "
+           "diff = robozoo share − real share. Damage and firsts are per battle (mean over seeds), A / B. "
+           "Ticks = mean ticks per round (real: turns in the `-recordXML` record).", "",
+           "## Summary", "",
+           f"* pairs with real results: {len(rows)}; compared with robozoo: {len(compared)}",
+           f"* mean |share diff| over compared pairs: **{_f(mad)}**",
+           f"* mean real seed-to-seed noise: {_f(noise)}",
+           f"* pairs off by more than {flag:.2f}: **{len(flagged)}**"
+           + (": " + ", ".join(f"{r['a']} vs {r['b']} ({r['diff']:+.2f})" for r in flagged) if flagged else ""),
+           ]
+    if missing_real:
+        out.append(f"* no real-engine result cached for: {', '.join(missing_real)}")
+    if rz_errors:
+        out.append(f"* not run in robozoo ({len(rz_errors)} pairs): "
+                   + "; ".join(f"{p}: {e}" for p, e in list(rz_errors.items())[:5])
+                   + (" …" if len(rz_errors) > 5 else ""))
+    out += ["", "## Score share of A", "",
+            "| A vs B | real s" + " | real s".join(map(str, seeds)) + " | real noise | robozoo | robozoo noise | diff | |",
+            "|---" * (len(seeds) + 6) + "|"]
+    for r in rows:
+        mark = "**OFF**" if not math.isnan(r["diff"]) and abs(r["diff"]) > flag else ""
+        out.append(f"| {r['a']} vs {r['b']} | " + " | ".join(_f(s) for s in r["real_shares"])
+                   + " |" * (len(seeds) - len(r["real_shares"]))
+                   + f" {_f(r['real_noise'])} | {_f(r['rz_share'])} | {_f(r['rz_noise'])} | "
+                   + ("—" if math.isnan(r["diff"]) else f"{r['diff']:+.3f}") + f" | {mark} |")
+    out += ["", "## Components per pair (A / B, per battle)", "",
+            "| A vs B | firsts real | firsts robozoo | bullet dmg real | bullet dmg robozoo "
+            "| ram dmg real | ram dmg robozoo | ticks/round real | robozoo |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| {r['a']} vs {r['b']} | {_pair_text(r['real_firsts'], 1)} | {_pair_text(r['rz_firsts'], 1)} "
+                   f"| {_pair_text(r['real_bullet_damage'])} | {_pair_text(r['rz_bullet_damage'])} "
+                   f"| {_pair_text(r['real_ram_damage'])} | {_pair_text(r['rz_ram_damage'])} "
+                   f"| {_f(r['real_ticks'], 0)} | {_f(r['rz_ticks'], 0)} |")
+    if melee:
+        out += render_melee(melee, rounds, seeds, cache, rz)
+    return "\n".join(out) + "\n"
+
+
+def render_melee(melee: tuple[str, ...], rounds: int, seeds: Sequence[int], cache: dict,
+                 rz: dict[str, dict]) -> list[str]:
+    real = [cache["battles"][k] for s in seeds if (k := cache_key(melee, rounds, s)) in cache["battles"]]
+    zz = [rz[k] for s in seeds if (k := cache_key(melee, rounds, s)) in rz and "error" not in rz[k]]
+    out = ["", f"## Melee of {len(melee)} ({rounds} rounds)", ""]
+    if not real:
+        return out + ["No real-engine result cached."]
+    rsh = [melee_shares(e) for e in real]
+    zsh = [melee_shares(e) for e in zz]
+    mean_r = {n: _mean(s[n] for s in rsh) for n in melee}
+    mean_z = {n: _mean(s[n] for s in zsh) for n in melee} if zsh else {}
+    rank_r = {n: i for i, n in enumerate(sorted(melee, key=lambda n: -mean_r[n]), 1)}
+    rank_z = {n: i for i, n in enumerate(sorted(melee, key=lambda n: -mean_z[n]), 1)} if mean_z else {}
+    out += ["| real rank | bot | real share s" + " | real share s".join(map(str, seeds))
+            + " | robozoo share | robozoo rank | diff | firsts real | firsts robozoo |",
+            "|---" * (len(seeds) + 7) + "|"]
+    for n in sorted(melee, key=lambda n: rank_r[n]):
+        fr = _mean(e["scores"][n]["firsts"] for e in real)
+        fz = _mean(e["scores"][n]["firsts"] for e in zz) if zz else math.nan
+        d = (mean_z[n] - mean_r[n]) if mean_z else math.nan
+        out.append(f"| {rank_r[n]} | {n} | " + " | ".join(_f(s[n]) for s in rsh)
+                   + f" | {_f(mean_z.get(n, math.nan))} | {rank_z.get(n, '—')} | "
+                   + ("—" if math.isnan(d) else f"{d:+.3f}") + f" | {_f(fr, 1)} | {_f(fz, 1)} |")
+    if mean_z:
+        mad = _mean(abs(mean_z[n] - mean_r[n]) for n in melee)
+        out += ["", f"Mean |share diff| in the melee: {_f(mad)}; ranks equal for "
+                    f"{sum(rank_r[n] == rank_z[n] for n in melee)} of {len(melee)} bots."]
+    return out
+
+
+# ------------------------------------------------------------------------------------------------
+# Per-tick traces from the real engine (-recordXML)
+# ------------------------------------------------------------------------------------------------
+
+def parse_record_xml(xml_path: Path, round_index: int = 0, max_ticks: int = 100) -> list[dict]:
+    """Per-tick snapshots (robots and bullets) of one round of a ``-recordXML`` record.
+
+    Headings are converted to degrees (0 = north, clockwise). Reading stops after ``max_ticks``.
+    """
+    ticks: list[dict] = []
+    for _, el in ET.iterparse(xml_path, events=("end",)):
+        if el.tag != "turn":
+            continue
+        rnd, turn = int(el.get("round")), int(el.get("turn"))
+        if rnd == round_index:
+            robots, names = {}, {}
+            for r in el.iter("robot"):
+                names[r.get("id")] = name = class_to_name(r.get("name"))
+                robots[name] = {
+                    "x": float(r.get("x")), "y": float(r.get("y")),
+                    "heading": math.degrees(float(r.get("bodyHeading"))),
+                    "gun_heading": math.degrees(float(r.get("gunHeading"))),
+                    "radar_heading": math.degrees(float(r.get("radarHeading"))),
+                    "velocity": float(r.get("velocity")), "energy": float(r.get("energy")),
+                    "gun_heat": float(r.get("gunHeat")), "state": r.get("state"),
+                }
+            bullets = [{"id": b.get("id"), "owner": names.get(b.get("id", "").split("-")[0]),
+                        "state": b.get("state"), "power": float(b.get("power")),
+                        "x": float(b.get("x")), "y": float(b.get("y"))} for b in el.iter("bullet")]
+            ticks.append({"round": rnd, "turn": turn, "robots": robots, "bullets": bullets})
+        el.clear()
+        if rnd > round_index or len(ticks) >= max_ticks:
+            break
+    return ticks
+
+
+def real_trace(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: int, max_ticks: int,
+               round_index: int = 0, positions: str | None = None) -> dict:
+    """Run a short real battle with ``-recordXML`` and return the first ticks of one round."""
+    wd = prepare_workdir(engine, workdir / "trace")
+    battle, results, xml = wd / "trace.battle", wd / "trace.results", wd / "trace.xml"
+    battle.write_text(battle_file_text([BOTS[b] for b in bots], round_index + 1, positions=positions))
+    with open(wd / "trace.log", "w") as lf:
+        subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
+                       stderr=subprocess.STDOUT, timeout=600, check=False)
+    if not xml.exists():
+        raise FidelityError(f"real Robocode wrote no record (see {wd / 'trace.log'})")
+    ticks = parse_record_xml(xml, round_index, max_ticks)
+    xml.unlink()
+    return {"engine": "real Robocode 1.9.3.9", "robots": list(bots), "seed": seed, "round": round_index,
+            "positions": positions, "units": "px, degrees (0 = north, clockwise), px/tick", "ticks": ticks}
+
+
+# ------------------------------------------------------------------------------------------------
+# Real-engine speed (issue 2)
+# ------------------------------------------------------------------------------------------------
+
+def speed_figures(engine: RealEngine, workdir: Path, bots: Sequence[str], rounds_list: Sequence[int],
+                  repeat: int, seed: int = 1) -> dict:
+    """Whole-process wall time of real battles (no recording), plus the ticks they ran (recorded once)."""
+    wd = prepare_workdir(engine, workdir / "speed")
+    run_real_battle(engine, wd, bots, 1, seed, record_ticks=False)   # warm-up: robot database, CPU constant
+    rows = []
+    for rounds in rounds_list:
+        walls = [run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)["wall_s"]
+                 for _ in range(repeat)]
+        ticks = sum(run_real_battle(engine, wd, bots, rounds, seed, record_ticks=True)["ticks_per_round"])
+        rows.append({"rounds": rounds, "wall_s": walls, "median_s": statistics.median(walls), "ticks": ticks})
+    # wall(rounds) ~ start + per_tick * ticks: least squares over the configurations
+    xs, ys = [r["ticks"] for r in rows], [r["median_s"] for r in rows]
+    if len(rows) >= 2:
+        mx, my = _mean(xs), _mean(ys)
+        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        start = my - slope * mx
+    else:
+        slope, start = math.nan, math.nan
+    return {"bots": list(bots), "rows": rows, "start_s": start, "s_per_tick": slope}
+
+
+def render_speed(command: str, fig: dict) -> str:
+    a, b = fig["bots"]
+    out = ["# Real Robocode 1.9.3.9: speed of a headless battle", "", f"Produced by: `{command}`", "",
+           f"{a} vs {b} (`{BOTS[a]}`, `{BOTS[b]}`), 800x600, `-tps 10000 -nodisplay -nosound`, one JVM per battle "
+           "(OpenJDK 17), no recording. Wall = whole process (JVM start, engine start, robot loading, battle, "
+           "results file). Ticks counted in a separate run of the same battle with `-recordXML`. "
+           "Machine: 2 shared CPU cores.", "",
+           "| rounds | wall s (each run) | median s | ticks | ticks/round | ticks/s incl. start |",
+           "|---|---|---|---|---|---|"]
+    for r in fig["rows"]:
+        out.append(f"| {r['rounds']} | {', '.join(f'{w:.2f}' for w in r['wall_s'])} | {r['median_s']:.2f} "
+                   f"| {r['ticks']} | {r['ticks'] / r['rounds']:.0f} | {r['ticks'] / r['median_s']:.0f} |")
+    if not math.isnan(fig["s_per_tick"]):
+        out += ["", f"Linear fit wall = start + ticks / rate: start (JVM + engine + robot loading) "
+                    f"≈ **{fig['start_s']:.2f} s**, battle rate ≈ **{1 / fig['s_per_tick']:.0f} ticks/s** "
+                    "(both robots' code included)."]
+    return "\n".join(out) + "\n"
+
+
+# ------------------------------------------------------------------------------------------------
+# CLI
+# ------------------------------------------------------------------------------------------------
+
+def _bot_list(text: str) -> list[str]:
+    bots = [b.strip() for b in text.split(",") if b.strip()]
+    unknown = [b for b in bots if b not in BOTS]
+    if unknown:
+        raise FidelityError(f"unknown bot(s) {', '.join(unknown)}: choose from {', '.join(BOTS)}")
+    return bots
+
+
+def _pairs(text: str | None, bots: list[str]) -> list[tuple[str, str]]:
+    if not text or text == "all":
+        return list(itertools.combinations(bots, 2))
+    out = []
+    for p in text.split(","):
+        ab = _bot_list(p.replace(":", ","))
+        if len(ab) != 2:
+            raise FidelityError(f"bad pair {p!r}: write pairs as a:b,c:d (e.g. corners:walls)")
+        out.append((ab[0], ab[1]))
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m arena.fidelity", description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--pairs", default="all", help="'all' (every pair of --bots) or a:b,c:d")
+    p.add_argument("--bots", default=",".join(PAIR_BOTS), help="bots whose pairs 'all' means")
+    p.add_argument("--rounds", type=int, default=35)
+    p.add_argument("--seeds", default="1,2", help="seeds (-DRANDOMSEED in Robocode, seed= in robozoo)")
+    p.add_argument("--melee", default=",".join(MELEE_BOTS), help="bots of the melee battle ('' = no melee)")
+    p.add_argument("--real-only", action="store_true", help="only run/cache real battles; no robozoo, no report")
+    p.add_argument("--robozoo-only", action="store_true", help="never start Java; use the cached real results")
+    p.add_argument("--refresh", action="store_true", help="re-run real battles even if cached")
+    p.add_argument("--no-ticks", action="store_true", help="skip -recordXML (no ticks/round; faster)")
+    p.add_argument("--jobs", type=int, default=1, help="real-engine JVMs at once")
+    p.add_argument("--flag", type=float, default=0.10, help="flag pairs whose share differs by more")
+    p.add_argument("--cache", type=Path, default=DEFAULT_CACHE)
+    p.add_argument("--report", type=Path, default=DEFAULT_REPORT)
+    p.add_argument("--workdir", type=Path, default=DEFAULT_WORKDIR, help="Robocode working dirs live here")
+    p.add_argument("--robocode-jar", default=None)
+    p.add_argument("--java", default=None)
+    p.add_argument("--install", action="store_true", help="apt-get install robocode if it is missing")
+    g = p.add_argument_group("trace (per-tick real-engine snapshots as JSON)")
+    g.add_argument("--trace", metavar="A,B", help="trace this battle instead of the comparison")
+    g.add_argument("--seed", type=int, default=1, help="seed of the traced battle")
+    g.add_argument("--trace-ticks", type=int, default=100)
+    g.add_argument("--trace-round", type=int, default=0, help="0-based round to trace")
+    g.add_argument("--positions", default=None,
+                   help="fixed start '(x,y,heading),(x,y,heading)' (degrees; same every round)")
+    g.add_argument("--out", type=Path, default=None, help="trace JSON file (default stdout)")
+    g = p.add_argument_group("speed (real-engine timings)")
+    g.add_argument("--speed", action="store_true", help="time real battles and write --speed-report")
+    g.add_argument("--speed-bots", default="corners,walls")
+    g.add_argument("--speed-rounds", default="1,35,100")
+    g.add_argument("--repeat", type=int, default=3)
+    g.add_argument("--speed-report", type=Path, default=DEFAULT_SPEED_REPORT)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(argv)
+    command = "python -m arena.fidelity" + ("" if not argv else " " + shlex.join(argv))
+    try:
+        if args.trace:
+            bots = _bot_list(args.trace)
+            engine = find_engine(args.robocode_jar, args.java, args.install)
+            trace = real_trace(engine, args.workdir, bots, args.seed, args.trace_ticks, args.trace_round,
+                               args.positions)
+            text = json.dumps(trace, indent=1)
+            if args.out:
+                args.out.write_text(text + "\n")
+                print(f"wrote {len(trace['ticks'])} ticks to {args.out}", file=sys.stderr)
+            else:
+                print(text)
+            return 0
+        if args.speed:
+            engine = find_engine(args.robocode_jar, args.java, args.install)
+            bots = _bot_list(args.speed_bots)
+            fig = speed_figures(engine, args.workdir, bots, [int(r) for r in args.speed_rounds.split(",")],
+                                args.repeat)
+            args.speed_report.write_text(render_speed(command, fig))
+            print(f"wrote {args.speed_report}", file=sys.stderr)
+            return 0
+        if args.real_only and args.robozoo_only:
+            raise FidelityError("--real-only and --robozoo-only exclude each other: pick one")
+        seeds = [int(s) for s in args.seeds.split(",") if s.strip()]
+        pairs = _pairs(args.pairs, _bot_list(args.bots))
+        melee = tuple(_bot_list(args.melee)) if args.melee.strip() else None
+        battles = [((a, b), args.rounds, s) for a, b in pairs for s in seeds]
+        if melee:
+            battles += [(melee, args.rounds, s) for s in seeds]
+        cache = load_cache(args.cache)
+        if not args.robozoo_only:
+            engine = find_engine(args.robocode_jar, args.java, args.install)
+            fill_real_cache(engine, args.workdir, cache, args.cache, battles, args.jobs, args.refresh,
+                            record_ticks=not args.no_ticks)
+        if args.real_only:
+            print(f"real-engine results cached in {args.cache}", file=sys.stderr)
+            return 0
+        rz = run_robozoo_all([b for b in battles if cache_key(*b) in cache["battles"]])
+        args.report.write_text(render_report(command, pairs, melee, args.rounds, seeds, cache, rz, args.flag))
+        print(f"wrote {args.report}", file=sys.stderr)
+        return 0
+    except FidelityError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

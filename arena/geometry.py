@@ -1,0 +1,114 @@
+"""Hit tests on the robots' 36x36 axis-aligned boxes: bullets, rams and radar sweeps."""
+from __future__ import annotations
+
+import math
+
+from arena.rules import HALF_ROBOT, ROBOT_SIZE, normalize
+
+
+def boxes_overlap(x1: float, y1: float, x2: float, y2: float) -> bool:
+    """Two robot boxes centred at (x1, y1) and (x2, y2) overlap (touching is not overlap)."""
+    return abs(x1 - x2) < ROBOT_SIZE and abs(y1 - y2) < ROBOT_SIZE
+
+
+def box_intersects_segment(cx: float, cy: float, x1: float, y1: float, x2: float, y2: float) -> bool:
+    """The segment (x1, y1)-(x2, y2) touches the robot box centred at (cx, cy) (Liang-Barsky)."""
+    xmin, xmax = cx - HALF_ROBOT, cx + HALF_ROBOT
+    ymin, ymax = cy - HALF_ROBOT, cy + HALF_ROBOT
+    if max(x1, x2) < xmin or min(x1, x2) > xmax or max(y1, y2) < ymin or min(y1, y2) > ymax:
+        return False
+    dx, dy = x2 - x1, y2 - y1
+    t0, t1 = 0.0, 1.0
+    for p, q in ((-dx, x1 - xmin), (dx, xmax - x1), (-dy, y1 - ymin), (dy, ymax - y1)):
+        if p == 0.0:
+            if q < 0.0:
+                return False
+        else:
+            t = q / p
+            if p < 0.0:
+                if t > t1:
+                    return False
+                if t > t0:
+                    t0 = t
+            else:
+                if t < t0:
+                    return False
+                if t < t1:
+                    t1 = t
+    return True
+
+
+def segments_intersect(ax: float, ay: float, bx: float, by: float,
+                       cx: float, cy: float, dx: float, dy: float) -> bool:
+    """Segments AB and CD intersect (collinear overlaps included)."""
+    d1 = _orient(cx, cy, dx, dy, ax, ay)
+    d2 = _orient(cx, cy, dx, dy, bx, by)
+    d3 = _orient(ax, ay, bx, by, cx, cy)
+    d4 = _orient(ax, ay, bx, by, dx, dy)
+    if ((d1 > 0 > d2) or (d1 < 0 < d2)) and ((d3 > 0 > d4) or (d3 < 0 < d4)):
+        return True
+    return ((d1 == 0 and _on_segment(cx, cy, dx, dy, ax, ay)) or (d2 == 0 and _on_segment(cx, cy, dx, dy, bx, by))
+            or (d3 == 0 and _on_segment(ax, ay, bx, by, cx, cy)) or (d4 == 0 and _on_segment(ax, ay, bx, by, dx, dy)))
+
+
+def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
+    return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
+
+
+def _on_segment(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> bool:
+    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+
+
+def _heading_to(x: float, y: float, px: float, py: float) -> float:
+    return math.degrees(math.atan2(px - x, py - y))
+
+
+def _within_sweep(heading: float, start: float, extent: float) -> bool:
+    rel = normalize(heading - start)
+    if extent >= 0.0:
+        return -1e-12 <= rel <= extent + 1e-12
+    return extent - 1e-12 <= rel <= 1e-12
+
+
+def sector_intersects_box(x: float, y: float, radius: float, start: float, extent: float,
+                          cx: float, cy: float) -> bool:
+    """A radar sweep hits a robot box.
+
+    The sweep is the pie slice of ``radius`` around (x, y) from heading ``start`` turning by
+    ``extent`` degrees (clockwise positive), plus its starting ray, so that a radar that did not
+    turn still sees along its line (as Robocode's scan does).
+    """
+    hs = math.radians(start)
+    if box_intersects_segment(cx, cy, x, y, x + radius * math.sin(hs), y + radius * math.cos(hs)):
+        return True
+    if extent == 0.0:
+        return False
+    he = math.radians(start + extent)
+    if box_intersects_segment(cx, cy, x, y, x + radius * math.sin(he), y + radius * math.cos(he)):
+        return True
+    r2 = radius * radius
+    corners = ((cx - HALF_ROBOT, cy - HALF_ROBOT), (cx + HALF_ROBOT, cy - HALF_ROBOT),
+               (cx + HALF_ROBOT, cy + HALF_ROBOT), (cx - HALF_ROBOT, cy + HALF_ROBOT))
+    for px, py in corners:
+        if (px - x) ** 2 + (py - y) ** 2 <= r2 and _within_sweep(_heading_to(x, y, px, py), start, extent):
+            return True
+    # the arc itself may cross a box edge while all corners lie outside the circle
+    for i in range(4):
+        (ax, ay), (bx, by) = corners[i], corners[(i + 1) % 4]
+        for px, py in _circle_segment_points(x, y, radius, ax, ay, bx, by):
+            if _within_sweep(_heading_to(x, y, px, py), start, extent):
+                return True
+    return False
+
+
+def _circle_segment_points(x: float, y: float, r: float, ax: float, ay: float, bx: float, by: float):
+    dx, dy = bx - ax, by - ay
+    fx, fy = ax - x, ay - y
+    a = dx * dx + dy * dy
+    b = 2 * (fx * dx + fy * dy)
+    c = fx * fx + fy * fy - r * r
+    disc = b * b - 4 * a * c
+    if a == 0.0 or disc < 0.0:
+        return ()
+    s = math.sqrt(disc)
+    return tuple((ax + t * dx, ay + t * dy) for t in ((-b - s) / (2 * a), (-b + s) / (2 * a)) if 0.0 <= t <= 1.0)

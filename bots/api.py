@@ -1,0 +1,403 @@
+"""The robot API Robocode users know, in Python style.
+
+A robot's ``run`` is a generator that reads like a Robocode robot::
+
+    class Spinner(Robot):
+        def run(self):
+            while True:
+                yield from self.turn_right(90)
+                yield from self.ahead(100)
+
+        def on_scanned_robot(self, e):
+            yield from self.fire(1)
+
+Every blocking call (``ahead``, ``turn_gun_left``, ``fire``, ``scan``, ...) is a generator
+that costs whole ticks, exactly as in Robocode; use it with ``yield from``. Event handlers may
+be plain methods or generators. Handlers run *inside* the blocking call that was waiting, with
+Robocode's priorities, so a ``stop()`` in ``on_scanned_robot`` halts an ``ahead()`` in
+progress. No threads.
+
+A new robot object is made for every round; state that must last the whole battle (Robocode's
+``static`` fields) goes on ``self.battle``, a namespace kept for this robot across rounds.
+"""
+from __future__ import annotations
+
+import math
+from types import GeneratorType, SimpleNamespace
+from typing import Callable, Iterator
+
+from arena import rules
+from arena.commands import Intent
+from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletMissedEvent, DeathEvent, Event,
+                          HitByBulletEvent, HitRobotEvent, HitWallEvent, RobotDeathEvent,
+                          RoundEndedEvent, ScannedRobotEvent, SkippedTurnEvent, WinEvent)
+from arena.status import RobotStatus
+
+Blocking = Iterator[None]
+
+
+class Condition:
+    """A custom event condition (Robocode's ``Condition``): fires ``on_custom_event`` when true."""
+
+    priority = 80
+
+    def __init__(self, test: Callable[[], bool] | None = None, name: str = "", priority: int = 80):
+        self._test = test
+        self.name = name
+        self.priority = priority
+
+    def test(self) -> bool:
+        return bool(self._test()) if self._test else False
+
+
+class CustomEvent(Event):
+    __slots__ = ("condition",)
+
+    def __init__(self, condition: Condition, time: int):
+        self.condition = condition
+        self.time = time
+
+    @property
+    def priority(self) -> int:  # type: ignore[override]
+        return self.condition.priority
+
+
+class EventInterrupted(Exception):
+    """Unwinds an interruptible handler so that a newer event of its priority restarts it."""
+
+    def __init__(self, priority: int):
+        super().__init__(priority)
+        self.priority = priority
+
+
+HANDLERS: dict[type, str] = {
+    ScannedRobotEvent: "on_scanned_robot", HitByBulletEvent: "on_hit_by_bullet",
+    HitWallEvent: "on_hit_wall", HitRobotEvent: "on_hit_robot", BulletHitEvent: "on_bullet_hit",
+    BulletHitBulletEvent: "on_bullet_hit_bullet", BulletMissedEvent: "on_bullet_missed",
+    RobotDeathEvent: "on_robot_death", WinEvent: "on_win", SkippedTurnEvent: "on_skipped_turn",
+    RoundEndedEvent: "on_round_ended", DeathEvent: "on_death", CustomEvent: "on_custom_event",
+}
+_NO_PRIORITY = -(10 ** 9)
+
+
+class Robot:
+    """A basic Robocode robot: blocking calls, no wall damage, fire assist from ``on_scanned_robot``."""
+
+    advanced = False
+
+    # ---------------------------------------------------------------- engine plumbing
+    def _attach(self, status: RobotStatus, battle: SimpleNamespace) -> None:
+        self.battle = battle
+        self._status = status
+        self._cmd = Intent()
+        self._queue: list[Event] = []
+        self._top_priority = _NO_PRIORITY
+        self._top_event: Event | None = None
+        self._interruptible: set[int] = set()
+        self._conditions: list[Condition] = []
+        self._stopped: tuple[float, float, float, float] | None = None
+
+    def _update(self, status: RobotStatus, events: list[Event]) -> None:
+        """After a tick: the new status, remaining amounts, and the tick's events."""
+        self._status = status
+        c = self._cmd
+        c.distance = status.distance_remaining
+        c.body_turn = status.turn_remaining
+        c.gun_turn = status.gun_turn_remaining
+        c.radar_turn = status.radar_turn_remaining
+        c.fire_power = 0.0
+        c.fire_assist_heading = None
+        c.scan = False
+        if events:
+            self._queue.extend(events)
+
+    def _main(self) -> Blocking:
+        body = self.run()
+        if isinstance(body, GeneratorType):
+            yield from body
+        while True:                 # run() returned: the robot idles, still handling events
+            yield from self.execute()
+
+    def _process_events(self) -> Blocking:
+        """Robocode's EventManager.processEvents: dispatch by time, then priority."""
+        now = self._status.time
+        queue = self._queue
+        if queue:
+            queue[:] = [e for e in queue if e.critical or e.time >= now - rules.EVENT_MAX_AGE]
+        for cond in self._conditions:
+            if cond.test():
+                queue.append(CustomEvent(cond, now))
+        while queue:
+            queue.sort(key=_event_order)
+            event = queue[0]
+            priority = event.priority
+            if priority < self._top_priority:
+                return
+            if priority == self._top_priority:
+                if priority in self._interruptible:
+                    self._interruptible.discard(priority)
+                    raise EventInterrupted(priority)
+                return
+            del queue[0]
+            outer_priority, outer_event = self._top_priority, self._top_event
+            self._top_priority, self._top_event = priority, event
+            try:
+                handler = getattr(self, HANDLERS.get(type(event), "on_event"), None)
+                if handler is not None:
+                    result = handler(event)
+                    if isinstance(result, GeneratorType):
+                        yield from result
+                self._interruptible.discard(priority)
+            except EventInterrupted as interrupted:
+                if interrupted.priority != priority:
+                    raise
+                self._top_event = None
+            finally:
+                self._top_priority, self._top_event = outer_priority, outer_event
+
+    # ---------------------------------------------------------------- the robot's program
+    def run(self) -> Blocking | None:
+        """The robot's main loop; override it. The default does nothing."""
+        return None
+
+    # ---------------------------------------------------------------- blocking calls
+    def execute(self) -> Blocking:
+        """Send this tick's commands and wait one tick (then handle events)."""
+        yield
+        yield from self._process_events()
+
+    def ahead(self, distance: float) -> Blocking:
+        """Move ``distance`` px forward (negative: back); returns when the move is done."""
+        self._cmd.distance = float(distance)
+        yield from self.execute()
+        while self._cmd.distance != 0.0:
+            yield from self.execute()
+
+    def back(self, distance: float) -> Blocking:
+        yield from self.ahead(-distance)
+
+    def turn_right(self, degrees: float) -> Blocking:
+        """Turn the body clockwise; returns when the turn is done."""
+        self._cmd.body_turn = float(degrees)
+        yield from self.execute()
+        while self._cmd.body_turn != 0.0:
+            yield from self.execute()
+
+    def turn_left(self, degrees: float) -> Blocking:
+        yield from self.turn_right(-degrees)
+
+    def turn_gun_right(self, degrees: float) -> Blocking:
+        self._cmd.gun_turn = float(degrees)
+        yield from self.execute()
+        while self._cmd.gun_turn != 0.0:
+            yield from self.execute()
+
+    def turn_gun_left(self, degrees: float) -> Blocking:
+        yield from self.turn_gun_right(-degrees)
+
+    def turn_radar_right(self, degrees: float) -> Blocking:
+        self._cmd.radar_turn = float(degrees)
+        yield from self.execute()
+        while self._cmd.radar_turn != 0.0:
+            yield from self.execute()
+
+    def turn_radar_left(self, degrees: float) -> Blocking:
+        yield from self.turn_radar_right(-degrees)
+
+    def fire(self, power: float) -> Blocking:
+        """Fire (if the gun is cool) and wait one tick."""
+        self.set_fire(power)
+        yield from self.execute()
+
+    def scan(self) -> Blocking:
+        """Scan this tick even without movement. Inside ``on_scanned_robot`` a new sighting
+        restarts the handler from the top."""
+        self._cmd.scan = True
+        self._interruptible.add(ScannedRobotEvent.priority)
+        yield from self.execute()
+
+    def stop(self, overwrite: bool = False) -> Blocking:
+        """Save and clear all movement and turning, then wait one tick (see ``resume``)."""
+        self.set_stop(overwrite)
+        yield from self.execute()
+
+    def resume(self) -> Blocking:
+        """Restore the movement saved by ``stop`` and wait one tick."""
+        self.set_resume()
+        yield from self.execute()
+
+    def do_nothing(self) -> Blocking:
+        yield from self.execute()
+
+    # ---------------------------------------------------------------- non-blocking settings
+    def set_fire(self, power: float) -> None:
+        power = float(power)
+        if not math.isfinite(power) or self._status.gun_heat > 0.0 or self._status.energy <= 0.0:
+            return
+        c = self._cmd
+        c.fire_power = power
+        event, status = self._top_event, self._status
+        if (not self.advanced and isinstance(event, ScannedRobotEvent) and event.time == status.time
+                and status.gun_heading == status.radar_heading):
+            c.fire_assist_heading = rules.normalize_absolute(status.heading + event.bearing)
+
+    def set_stop(self, overwrite: bool = False) -> None:
+        c = self._cmd
+        if self._stopped is None or overwrite:
+            self._stopped = (c.distance, c.body_turn, c.gun_turn, c.radar_turn)
+        c.distance = c.body_turn = c.gun_turn = c.radar_turn = 0.0
+
+    def set_resume(self) -> None:
+        if self._stopped is not None:
+            c = self._cmd
+            c.distance, c.body_turn, c.gun_turn, c.radar_turn = self._stopped
+            self._stopped = None
+
+    def set_adjust_gun_for_robot_turn(self, adjust: bool) -> None:
+        self._cmd.adjust_gun_for_body = bool(adjust)
+
+    def set_adjust_radar_for_robot_turn(self, adjust: bool) -> None:
+        self._cmd.adjust_radar_for_body = bool(adjust)
+        self._radar_body_set = True
+
+    def set_adjust_radar_for_gun_turn(self, adjust: bool) -> None:
+        self._cmd.adjust_radar_for_gun = bool(adjust)
+        if not getattr(self, "_radar_body_set", False):
+            self._cmd.adjust_radar_for_body = bool(adjust)
+
+    # ---------------------------------------------------------------- status
+    @property
+    def name(self) -> str:
+        return self._status.name
+
+    @property
+    def x(self) -> float:
+        return self._status.x
+
+    @property
+    def y(self) -> float:
+        return self._status.y
+
+    @property
+    def heading(self) -> float:
+        return self._status.heading
+
+    @property
+    def gun_heading(self) -> float:
+        return self._status.gun_heading
+
+    @property
+    def radar_heading(self) -> float:
+        return self._status.radar_heading
+
+    @property
+    def velocity(self) -> float:
+        return self._status.velocity
+
+    @property
+    def energy(self) -> float:
+        return self._status.energy
+
+    @property
+    def gun_heat(self) -> float:
+        return self._status.gun_heat
+
+    @property
+    def others(self) -> int:
+        return self._status.others
+
+    @property
+    def time(self) -> int:
+        return self._status.time
+
+    @property
+    def round_num(self) -> int:
+        return self._status.round_num
+
+    @property
+    def num_rounds(self) -> int:
+        return self._status.num_rounds
+
+    @property
+    def battlefield_width(self) -> float:
+        return self._status.battlefield_width
+
+    @property
+    def battlefield_height(self) -> float:
+        return self._status.battlefield_height
+
+    @property
+    def gun_cooling_rate(self) -> float:
+        return self._status.gun_cooling_rate
+
+    @property
+    def distance_remaining(self) -> float:
+        return self._cmd.distance
+
+    @property
+    def turn_remaining(self) -> float:
+        return self._cmd.body_turn
+
+    @property
+    def gun_turn_remaining(self) -> float:
+        return self._cmd.gun_turn
+
+    @property
+    def radar_turn_remaining(self) -> float:
+        return self._cmd.radar_turn
+
+
+class AdvancedRobot(Robot):
+    """Robocode's AdvancedRobot: non-blocking ``set_*`` calls sent by ``execute``; takes wall damage."""
+
+    advanced = True
+
+    def set_ahead(self, distance: float) -> None:
+        self._cmd.distance = float(distance)
+
+    def set_back(self, distance: float) -> None:
+        self._cmd.distance = -float(distance)
+
+    def set_turn_right(self, degrees: float) -> None:
+        self._cmd.body_turn = float(degrees)
+
+    def set_turn_left(self, degrees: float) -> None:
+        self._cmd.body_turn = -float(degrees)
+
+    def set_turn_gun_right(self, degrees: float) -> None:
+        self._cmd.gun_turn = float(degrees)
+
+    def set_turn_gun_left(self, degrees: float) -> None:
+        self._cmd.gun_turn = -float(degrees)
+
+    def set_turn_radar_right(self, degrees: float) -> None:
+        self._cmd.radar_turn = float(degrees)
+
+    def set_turn_radar_left(self, degrees: float) -> None:
+        self._cmd.radar_turn = -float(degrees)
+
+    def set_max_velocity(self, velocity: float) -> None:
+        self._cmd.max_velocity = min(abs(float(velocity)), rules.MAX_VELOCITY)
+
+    def set_max_turn_rate(self, degrees: float) -> None:
+        self._cmd.max_turn_rate = min(abs(float(degrees)), rules.MAX_TURN_RATE)
+
+    def set_scan(self) -> None:
+        self._cmd.scan = True
+
+    def add_custom_event(self, condition: Condition) -> None:
+        self._conditions.append(condition)
+
+    def remove_custom_event(self, condition: Condition) -> None:
+        self._conditions.remove(condition)
+
+    def wait_for(self, condition: Condition | Callable[[], bool]) -> Blocking:
+        """Tick (at least once) until the condition holds."""
+        test = condition.test if isinstance(condition, Condition) else condition
+        yield from self.execute()
+        while not test():
+            yield from self.execute()
+
+
+def _event_order(e: Event) -> tuple[int, int]:
+    return (e.time, -e.priority)
