@@ -8,8 +8,8 @@ from arena.engine import Arena, ArenaConfig
 
 
 def parallel_env(**kwargs):
-    """The arena as a PettingZoo ParallelEnv (see ``arena.env.RobocodeParallelEnv``)."""
-    from arena.env import RobocodeParallelEnv
+    """The arena as a PettingZoo ParallelEnv (see ``arena.pettingzoo_env.RobocodeParallelEnv``)."""
+    from arena.pettingzoo_env import RobocodeParallelEnv
     return RobocodeParallelEnv(**kwargs)
 
 
