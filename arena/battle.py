@@ -41,13 +41,15 @@ def robot_names(names: Sequence[str]) -> list[str]:
 def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, width: int = 800,
                height: int = 600, gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
                turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
+               hang_timeout_s: float = 10.0,
                on_tick: Callable[[Arena], None] | None = None) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
 
     ``turn_budget_ms`` is the time a bot may use per tick (None: unlimited). A slower tick is
     skipped (its commands are dropped and the bot gets a SkippedTurnEvent); after
     ``max_skipped_turns`` in a row, or one tick 100x over budget, the robot is disabled for
-    the round, as is a robot whose code raises. ``on_tick(arena)`` is called after every tick
+    the round, as is a robot whose code raises, or runs ``hang_timeout_s`` in one tick (this
+    guard is on even without a budget). ``on_tick(arena)`` is called after every tick
     (for recording or rendering).
     """
     if rounds < 1:
@@ -61,17 +63,27 @@ def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, widt
     drivers = [BotDriver(c, n) for c, n in zip(classes, names)]
     result = BattleResult(names=names, bots=[b if isinstance(b, str) else b.__name__ for b in bots],
                           seed=seed, crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0))
-    guard = _TickGuard(turn_budget_ms, max_skipped_turns)
+    with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s) as guard:
+        _play_rounds(arena, drivers, guard, result, rounds, on_tick)
+    return result
+
+
+def _play_rounds(arena: Arena, drivers: list[BotDriver], guard: "_TickGuard", result: BattleResult,
+                 rounds: int, on_tick: Callable[[Arena], None] | None) -> None:
+    names = result.names
     total_turns = 0
     for _ in range(rounds):
         arena.start_round()
         bodies = arena.bodies
         guard.start_round(len(bodies))
+        guard.arm(len(bodies))
         intents = [guard.call(i, d.start_round, arena.status(b)) for i, (d, b) in enumerate(zip(drivers, bodies))]
+        guard.disarm()
         dead = [False] * len(bodies)
         crashed = [False] * len(bodies)
         while not arena.round_over:
             events = arena.tick(intents)
+            guard.arm(len(bodies))
             for i, b in enumerate(bodies):
                 d = drivers[i]
                 if b.alive:
@@ -91,6 +103,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, widt
                     dead[i] = True
                     intents[i] = None
                     d.died(arena.status(b), events[i])
+            guard.disarm()
             if on_tick is not None:
                 on_tick(arena)
         total_turns += arena.time
@@ -102,7 +115,6 @@ def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, widt
             survivors=[b.name for b in bodies if b.alive]))
         for i, n in enumerate(names):
             result.skipped_turns[n] += guard.skipped_total[i]
-    return result
 
 
 def _copy(score: Score) -> Score:
@@ -110,13 +122,38 @@ def _copy(score: Score) -> Score:
 
 
 class _TickGuard:
-    """Times each bot's tick against its budget; interrupts a bot that hangs."""
+    """Times each bot's tick against its budget and interrupts a bot that hangs.
 
-    def __init__(self, budget_ms: float | None, max_skipped: int):
+    One SIGALRM timer is armed per tick (not per bot call): a bot whose code never returns is
+    interrupted inside its own frame, so the exception lands on the right bot. Without a
+    budget only the generous ``hang_timeout_s`` applies, so results never depend on timing.
+    """
+
+    def __init__(self, budget_ms: float | None, max_skipped: int, hang_timeout_s: float):
         self.budget = None if budget_ms is None else budget_ms / 1000.0
         self.max_skipped = max_skipped
-        self.use_alarm = (self.budget is not None and hasattr(signal, "setitimer")
+        self.hard = hang_timeout_s if self.budget is None else min(hang_timeout_s, max(0.5, 100 * self.budget))
+        self.use_alarm = (self.hard > 0 and hasattr(signal, "setitimer")
                           and threading.current_thread() is threading.main_thread())
+        self._old_handler = None
+
+    def __enter__(self) -> "_TickGuard":
+        if self.use_alarm:
+            self._old_handler = signal.signal(signal.SIGALRM, _raise_timeout)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.use_alarm:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, self._old_handler)
+
+    def arm(self, calls: int) -> None:
+        if self.use_alarm:
+            signal.setitimer(signal.ITIMER_REAL, self.hard * max(1, calls))
+
+    def disarm(self) -> None:
+        if self.use_alarm:
+            signal.setitimer(signal.ITIMER_REAL, 0)
 
     def start_round(self, n: int) -> None:
         self.consecutive = [0] * n
@@ -129,17 +166,8 @@ class _TickGuard:
             return fn(*args)
         if self.disabled[i]:
             return None
-        hard = max(0.5, 100 * self.budget)
-        if self.use_alarm:
-            old = signal.signal(signal.SIGALRM, _raise_timeout)
-            signal.setitimer(signal.ITIMER_REAL, hard)
         start = time.perf_counter()
-        try:
-            intent = fn(*args)
-        finally:
-            if self.use_alarm:
-                signal.setitimer(signal.ITIMER_REAL, 0)
-                signal.signal(signal.SIGALRM, old)
+        intent = fn(*args)
         elapsed = time.perf_counter() - start
         if elapsed <= self.budget:
             self.consecutive[i] = 0
@@ -147,7 +175,7 @@ class _TickGuard:
         self.skipped_total[i] += 1
         self.consecutive[i] += 1
         self.pending_skips[i] += 1
-        if self.consecutive[i] >= self.max_skipped or elapsed >= hard:
+        if self.consecutive[i] >= self.max_skipped or elapsed >= self.hard:
             self.disabled[i] = True
         return None
 

@@ -26,6 +26,65 @@ _inf = math.inf
 normalize = rules.normalize
 normalize_absolute = rules.normalize_absolute
 
+# Robocode keeps every angle in radians and converts at the API: toRadians(deg) on the way in,
+# 180 * rad / PI on the way out. Doing the same keeps robozoo's rounding identical to the real
+# engine's (a 360-degree gun turn is 19 ticks there, not 18; headings snap to exact axes; ...).
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = math.pi / 2.0
+_MAX_TURN_RATE_RAD = math.radians(rules.MAX_TURN_RATE)
+_GUN_TURN_RATE_RAD = math.radians(rules.GUN_TURN_RATE)
+_RADAR_TURN_RATE_RAD = math.radians(rules.RADAR_TURN_RATE)
+_fmod = math.fmod
+_atan2 = math.atan2
+
+
+def _deg(rad: float) -> float:
+    """Robocode's degree getters (getBearing, getTurnRemaining, ...): 180 * rad / PI."""
+    return 180.0 * rad / _PI
+
+
+def _deg_abs(rad: float) -> float:
+    """Robocode's getHeading/getGunHeading/getRadarHeading: 180 * rad / PI wrapped to [0, 360)."""
+    d = 180.0 * rad / _PI
+    while d < 0.0:
+        d += 360.0
+    while d >= 360.0:
+        d -= 360.0
+    return d
+
+
+def _abs_angle(a: float) -> float:
+    """Utils.normalAbsoluteAngle: [0, 2 pi)."""
+    a = _fmod(a, _TWO_PI)
+    return a if a >= 0.0 else a + _TWO_PI
+
+
+def _rel_angle(a: float) -> float:
+    """Utils.normalRelativeAngle: [-pi, pi)."""
+    a = _fmod(a, _TWO_PI)
+    if a >= 0.0:
+        return a if a < _PI else a - _TWO_PI
+    return a if a >= -_PI else a + _TWO_PI
+
+
+def _near_abs_angle(a: float) -> float:
+    """Utils.normalNearAbsoluteAngle: like _abs_angle, snapping to an axis within 1e-5 rad."""
+    a = _abs_angle(a)
+    if abs(a - _PI) < 1e-5:
+        return _PI
+    if a < _PI:
+        if abs(a) < 1e-5:
+            return 0.0
+        if abs(a - _HALF_PI) < 1e-5:
+            return _HALF_PI
+    else:
+        if abs(a - 3.0 * _HALF_PI) < 1e-5:
+            return 3.0 * _HALF_PI
+        if abs(a - _TWO_PI) < 1e-5:
+            return 0.0
+    return a
+
 
 @dataclass(frozen=True)
 class ArenaConfig:
@@ -56,7 +115,10 @@ class Body:
         "max_velocity", "max_turn_rate", "adjust_gun", "adjust_radar_body", "adjust_radar_gun",
         "scan", "fire_power", "fire_assist_heading", "alive", "in_collision", "overdriving",
         "last_heading", "last_gun_heading", "last_radar_heading", "events", "score",
-        "damage_to", "place", "scanned_headings", "halted",
+        "damage_to", "place", "scanned_headings", "halted", "box_x", "box_y",
+        # the same angles in radians, as the engine steps them (the degree fields above are views)
+        "hr", "ghr", "rhr", "btr", "gtr", "rtr", "mtr", "last_hr", "last_ghr", "last_rhr",
+        "turned_radar_with_gun",
     )
 
     def __init__(self, index: int, name: str, advanced: bool):
@@ -70,8 +132,13 @@ class Body:
 
     def reset(self, x: float, y: float, heading: float) -> None:
         self.x, self.y = x, y
-        self.heading = self.gun_heading = self.radar_heading = heading
-        self.last_heading = self.last_gun_heading = self.last_radar_heading = heading
+        self.box_x, self.box_y = x, y
+        self.hr = self.ghr = self.rhr = self.last_hr = self.last_ghr = self.last_rhr = math.radians(heading)
+        self.heading = self.gun_heading = self.radar_heading = _deg_abs(self.hr)
+        self.last_heading = self.last_gun_heading = self.last_radar_heading = self.heading
+        self.btr = self.gtr = self.rtr = 0.0
+        self.mtr = _MAX_TURN_RATE_RAD
+        self.turned_radar_with_gun = False
         self.velocity = 0.0
         self.energy = rules.START_ENERGY
         self.gun_heat = rules.START_GUN_HEAT
@@ -94,20 +161,21 @@ class Body:
 
 
 class Bullet:
-    __slots__ = ("owner", "power", "heading", "x", "y", "last_x", "last_y", "dx", "dy",
+    __slots__ = ("owner", "power", "heading", "hr", "x", "y", "last_x", "last_y", "dx", "dy",
                  "active", "info")
 
-    def __init__(self, owner: Body, power: float, heading: float):
+    def __init__(self, owner: Body, power: float, heading_rad: float):
         self.owner = owner
         self.power = power
-        self.heading = heading
+        self.hr = heading_rad
+        self.heading = _deg(heading_rad)
         self.x = self.last_x = owner.x
         self.y = self.last_y = owner.y
         speed = rules.bullet_speed(power)
-        self.dx = speed * _sin(_rad(heading))
-        self.dy = speed * _cos(_rad(heading))
+        self.dx = speed * _sin(heading_rad)
+        self.dy = speed * _cos(heading_rad)
         self.active = True
-        self.info = BulletInfo(owner.name, power, heading, self.x, self.y)
+        self.info = BulletInfo(owner.name, power, self.heading, self.x, self.y)
 
     def sync_info(self, victim: str | None = None) -> BulletInfo:
         info = self.info
@@ -165,7 +233,7 @@ class Arena:
                     y = rules.ROBOT_SIZE + rand() * (cfg.height - 2 * rules.ROBOT_SIZE)
                     if not any(boxes_overlap(x, y, px, py) for px, py in placed):
                         break
-                heading = 360.0 * rand()
+                heading = _deg(_TWO_PI * rand())
             placed.append((x, y))
             body.reset(x, y, heading)
 
@@ -196,8 +264,10 @@ class Arena:
                 self._move_robot(b, zap)
         self.rng.shuffle(order)
         for b in order:                              # 4. radar
-            if b.alive and b.scan:
-                self._scan(b)
+            if b.alive:
+                b.turned_radar_with_gun = False
+                if b.scan:
+                    self._scan(b)
         self._handle_deaths()                        # 5. deaths, places, survival
         alive = [b for b in bodies if b.alive]
         if len(alive) <= 1:                          # 6. round end bookkeeping
@@ -207,11 +277,20 @@ class Arena:
 
     def _load(self, b: Body, c: Intent) -> None:
         b.distance = _finite_or(c.distance, 0.0, allow_inf=True)
-        b.body_turn = _finite_or(c.body_turn, 0.0)
-        b.gun_turn = _finite_or(c.gun_turn, 0.0)
-        b.radar_turn = _finite_or(c.radar_turn, 0.0)
+        # a command equal to the remaining amount the robot was told keeps the exact radians
+        turn = _finite_or(c.body_turn, 0.0)
+        if turn != b.body_turn:
+            b.body_turn, b.btr = turn, math.radians(turn)
+        turn = _finite_or(c.gun_turn, 0.0)
+        if turn != b.gun_turn:
+            b.gun_turn, b.gtr = turn, math.radians(turn)
+        turn = _finite_or(c.radar_turn, 0.0)
+        if turn != b.radar_turn:
+            b.radar_turn, b.rtr = turn, math.radians(turn)
         b.max_velocity = min(abs(_finite_or(c.max_velocity, rules.MAX_VELOCITY)), rules.MAX_VELOCITY)
-        b.max_turn_rate = min(abs(_finite_or(c.max_turn_rate, rules.MAX_TURN_RATE)), rules.MAX_TURN_RATE)
+        rate = min(abs(_finite_or(c.max_turn_rate, rules.MAX_TURN_RATE)), rules.MAX_TURN_RATE)
+        if rate != b.max_turn_rate:
+            b.max_turn_rate, b.mtr = rate, min(math.radians(rate), _MAX_TURN_RATE_RAD)
         b.adjust_gun = bool(c.adjust_gun_for_body)
         b.adjust_radar_body = bool(c.adjust_radar_for_body)
         b.adjust_radar_gun = bool(c.adjust_radar_for_gun)
@@ -219,7 +298,7 @@ class Arena:
         b.fire_power = _finite_or(c.fire_power, 0.0)
         b.fire_assist_heading = c.fire_assist_heading
         if b.energy == 0.0:                          # disabled: nothing moves
-            b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
+            self._disable(b)
 
     def _fire(self, b: Body) -> None:
         requested = b.fire_power
@@ -227,11 +306,12 @@ class Arena:
         if b.gun_heat > 0.0 or b.energy <= 0.0:
             return
         power = min(b.energy, rules.clamp_power(requested))
-        heading = b.gun_heading
+        heading = b.ghr
         assist = b.fire_assist_heading
-        if (assist is not None and not b.advanced and b.gun_heading == b.radar_heading
-                and any(abs(assist - h) < 1e-9 for h in b.scanned_headings)):
-            heading = assist
+        # fire assist: a basic Robot's shot from on_scanned_robot flies along the scanned bearing
+        # if its radar turned with its gun over the last scan (RobotPeer.turnedRadarWithGun)
+        if assist is not None and not b.advanced and b.turned_radar_with_gun:
+            heading = _abs_angle(math.radians(assist))
         self._set_energy(b, b.energy - power, counts_as_activity=True)
         b.gun_heat += rules.gun_heat(power)
         self.bullets.append(Bullet(b, power, heading))
@@ -255,7 +335,7 @@ class Arena:
             victim = None
             for b in self.bodies:
                 if b is not bl.owner and b.alive and box_intersects_segment(
-                        b.x, b.y, bl.last_x, bl.last_y, bl.x, bl.y):
+                        b.box_x, b.box_y, bl.last_x, bl.last_y, bl.x, bl.y):
                     victim = b
                     break
             if victim is not None:
@@ -263,9 +343,10 @@ class Arena:
                 continue
             for other in bullets:
                 if (other is not bl and other.active and other.owner is not bl.owner
-                        and segments_intersect(bl.last_x, bl.last_y, bl.x, bl.y,
-                                               other.last_x, other.last_y, other.x, other.y)):
+                        and segments_intersect(other.last_x, other.last_y, other.x, other.y,
+                                               bl.last_x, bl.last_y, bl.x, bl.y)):
                     bl.active = other.active = False
+                    bl.x, bl.y, other.x, other.y = bl.last_x, bl.last_y, other.last_x, other.last_y
                     mine, theirs = bl.sync_info(), other.sync_info()
                     bl.owner.events.append(BulletHitBulletEvent(mine, theirs, time=self.time))
                     other.owner.events.append(BulletHitBulletEvent(theirs, mine, time=self.time))
@@ -288,7 +369,7 @@ class Arena:
         bl.active = False
         info = bl.sync_info(victim.name)
         victim.events.append(HitByBulletEvent(owner.name, bl.power,
-                                              normalize(bl.heading + 180.0 - victim.heading),
+                                              _deg(_rel_angle(bl.hr + _PI - victim.hr)),
                                               bl.heading, time=self.time))
         owner.events.append(BulletHitEvent(victim.name, victim.energy, info, time=self.time))
 
@@ -297,6 +378,7 @@ class Arena:
         cooled = b.gun_heat - self.config.gun_cooling_rate
         b.gun_heat = cooled if cooled > 0.0 else 0.0
         b.last_heading, b.last_gun_heading, b.last_radar_heading = b.heading, b.gun_heading, b.radar_heading
+        b.last_hr, b.last_ghr, b.last_rhr = b.hr, b.ghr, b.rhr
         last_x, last_y = b.x, b.y
         if not b.in_collision:
             self._turn_body(b)
@@ -305,47 +387,59 @@ class Arena:
         self._move(b)
         self._check_walls(b)
         self._check_rams(b)
+        b.heading, b.gun_heading, b.radar_heading = _deg_abs(b.hr), _deg_abs(b.ghr), _deg_abs(b.rhr)
+        b.body_turn, b.gun_turn, b.radar_turn = _deg(b.btr), _deg(b.gtr), _deg(b.rtr)
         if not b.scan:
-            b.scan = (b.last_heading != b.heading or b.last_gun_heading != b.gun_heading
-                      or b.last_radar_heading != b.radar_heading or last_x != b.x or last_y != b.y)
+            b.scan = (b.last_hr != b.hr or b.last_ghr != b.ghr
+                      or b.last_rhr != b.rhr or last_x != b.x or last_y != b.y)
         if b.alive and zap:
             self._zap(b, zap)
 
     def _turn_body(self, b: Body) -> None:
-        remaining = b.body_turn
+        remaining = b.btr
         if remaining == 0.0:
-            return
-        rate = min(b.max_turn_rate, rules.body_turn_rate(b.velocity))
-        turn = max(-rate, min(rate, remaining))
-        b.heading = normalize_absolute(b.heading + turn)
-        b.gun_heading = normalize_absolute(b.gun_heading + turn)
-        b.radar_heading = normalize_absolute(b.radar_heading + turn)
-        b.body_turn = 0.0 if turn == remaining else remaining - turn
+            return                     # no turn: the heading is not re-normalized either
+        rate = min(b.mtr, (0.4 + 0.6 * (1.0 - abs(b.velocity) / rules.MAX_VELOCITY)) * _MAX_TURN_RATE_RAD)
+        if remaining > 0.0:
+            turn = remaining if remaining < rate else rate
+        else:
+            turn = remaining if remaining > -rate else -rate
+        b.btr = 0.0 if turn == remaining else remaining - turn
+        b.hr += turn
+        b.ghr += turn
+        b.rhr += turn
         if b.adjust_gun:
-            b.gun_turn -= turn
+            b.gtr -= turn
         if b.adjust_radar_body:
-            b.radar_turn -= turn
+            b.rtr -= turn
+        b.hr = _near_abs_angle(b.hr) if b.btr == 0.0 else _abs_angle(b.hr)
 
     def _turn_gun(self, b: Body) -> None:
-        remaining = b.gun_turn
-        if remaining == 0.0:
-            return
-        rate = rules.GUN_TURN_RATE
-        turn = max(-rate, min(rate, remaining))
-        b.gun_heading = normalize_absolute(b.gun_heading + turn)
-        b.radar_heading = normalize_absolute(b.radar_heading + turn)
-        b.gun_turn = 0.0 if turn == remaining else remaining - turn
-        if b.adjust_radar_gun:
-            b.radar_turn -= turn
+        remaining = b.gtr
+        if remaining != 0.0:
+            rate = _GUN_TURN_RATE_RAD
+            if remaining > 0.0:
+                turn = remaining if remaining < rate else rate
+            else:
+                turn = remaining if remaining > -rate else -rate
+            b.gtr = 0.0 if turn == remaining else remaining - turn
+            b.ghr += turn
+            b.rhr += turn
+            if b.adjust_radar_gun:
+                b.rtr -= turn
+        b.ghr = _abs_angle(b.ghr)
 
     def _turn_radar(self, b: Body) -> None:
-        remaining = b.radar_turn
-        if remaining == 0.0:
-            return
-        rate = rules.RADAR_TURN_RATE
-        turn = max(-rate, min(rate, remaining))
-        b.radar_heading = normalize_absolute(b.radar_heading + turn)
-        b.radar_turn = 0.0 if turn == remaining else remaining - turn
+        remaining = b.rtr
+        if remaining != 0.0:
+            rate = _RADAR_TURN_RATE_RAD
+            if remaining > 0.0:
+                turn = remaining if remaining < rate else rate
+            else:
+                turn = remaining if remaining > -rate else -rate
+            b.rtr = 0.0 if turn == remaining else remaining - turn
+            b.rhr += turn
+        b.rhr = _abs_angle(b.rhr)
 
     def _move(self, b: Body) -> None:
         distance = b.distance
@@ -358,9 +452,10 @@ class Arena:
             b.overdriving = _stopping_distance(v) > abs(distance)
         b.distance = distance - v
         if v != 0.0:
-            h = _rad(b.heading)
+            h = b.hr
             b.x += v * _sin(h)
             b.y += v * _cos(h)
+            b.box_x, b.box_y = b.x, b.y
 
     def _check_walls(self, b: Body) -> None:
         cfg = self.config
@@ -369,19 +464,19 @@ class Arena:
         bearing = 0.0
         hit = False
         if b.x > cfg.width - half:
-            hit, fix_x, bearing = True, cfg.width - half - b.x, normalize(90.0 - b.heading)
+            hit, fix_x, bearing = True, cfg.width - half - b.x, _rel_angle(_HALF_PI - b.hr)
         if b.x < half:
-            hit, fix_x, bearing = True, half - b.x, normalize(270.0 - b.heading)
+            hit, fix_x, bearing = True, half - b.x, _rel_angle(3.0 * _HALF_PI - b.hr)
         if b.y > cfg.height - half:
-            hit, fix_y, bearing = True, cfg.height - half - b.y, normalize(-b.heading)
+            hit, fix_y, bearing = True, cfg.height - half - b.y, _rel_angle(-b.hr)
         if b.y < half:
-            hit, fix_y, bearing = True, half - b.y, normalize(180.0 - b.heading)
+            hit, fix_y, bearing = True, half - b.y, _rel_angle(_PI - b.hr)
         if not hit:
             return
-        b.events.append(HitWallEvent(bearing, time=self.time))
-        if b.heading % 90.0 != 0.0:
+        b.events.append(HitWallEvent(_deg(bearing), time=self.time))
+        if _fmod(b.hr, _HALF_PI) != 0.0:
             # push back along the heading line, not just perpendicular to the wall
-            tan_h = math.tan(_rad(b.heading))
+            tan_h = math.tan(b.hr)
             if fix_x == 0.0:
                 fix_x = fix_y * tan_h
             elif fix_y == 0.0:
@@ -392,6 +487,7 @@ class Arena:
                 fix_x = fix_y * tan_h
         b.x = min(max(b.x + fix_x, half), cfg.width - half)
         b.y = min(max(b.y + fix_y, half), cfg.height - half)
+        b.box_x, b.box_y = b.x, b.y
         if b.advanced:
             self._set_energy(b, b.energy - rules.wall_hit_damage(b.velocity), counts_as_activity=False)
         b.distance = 0.0
@@ -400,15 +496,18 @@ class Arena:
     def _check_rams(self, b: Body) -> None:
         b.in_collision = False
         for other in self.bodies:
-            if other is b or not other.alive or not boxes_overlap(b.x, b.y, other.x, other.y):
+            if other is b or not other.alive or not boxes_overlap(b.box_x, b.box_y, other.box_x, other.box_y):
                 continue
-            angle = math.degrees(math.atan2(other.x - b.x, other.y - b.y))
-            bearing = normalize(angle - b.heading)
+            angle = _atan2(other.x - b.x, other.y - b.y)
+            bearing = _rel_angle(angle - b.hr)
             v = b.velocity
-            if not ((v > 0.0 and -90.0 < bearing < 90.0) or (v < 0.0 and (bearing < -90.0 or bearing > 90.0))):
+            if not ((v > 0.0 and -_HALF_PI < bearing < _HALF_PI)
+                    or (v < 0.0 and (bearing < -_HALF_PI or bearing > _HALF_PI))):
                 continue
             b.in_collision = True
-            h = _rad(b.heading)
+            # moved back by its step, but (as in RobotPeer) the hit box stays where the ram happened
+            # until the robot next moves: bullets, rams and radar use that box
+            h = b.hr
             b.x -= v * _sin(h)
             b.y -= v * _cos(h)
             b.velocity = 0.0
@@ -420,8 +519,8 @@ class Arena:
             if other.energy == 0.0 and other.alive:
                 self._kill(other)
                 b.score.ram_kill_bonus += rules.RAM_KILL_BONUS_FRACTION * b.damage_to.get(other.name, 0.0)
-            b.events.append(HitRobotEvent(other.name, bearing, other.energy, True, time=self.time))
-            other.events.append(HitRobotEvent(b.name, normalize(180.0 + angle - other.heading),
+            b.events.append(HitRobotEvent(other.name, _deg(bearing), other.energy, True, time=self.time))
+            other.events.append(HitRobotEvent(b.name, _deg(_rel_angle(_PI + angle - other.hr)),
                                               b.energy, False, time=self.time))
 
     def _zap(self, b: Body, amount: float) -> None:
@@ -448,6 +547,7 @@ class Arena:
     @staticmethod
     def _disable(b: Body) -> None:
         b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
+        b.btr = b.gtr = b.rtr = 0.0
 
     def _kill(self, b: Body) -> None:
         self.inactive_turns = 0
@@ -491,19 +591,17 @@ class Arena:
     # ------------------------------------------------------------------ radar
     def _scan(self, b: Body) -> None:
         b.scan = False
-        start = b.last_radar_heading
-        extent = normalize(b.radar_heading - start)
-        found = b.scanned_headings = []
+        b.turned_radar_with_gun = b.last_ghr == b.last_rhr and b.ghr == b.rhr
+        start = _deg(b.last_rhr)
+        extent = _deg(_rel_angle(b.rhr - b.last_rhr))
         for other in self.bodies:
             if other is b or not other.alive:
                 continue
-            if not sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.x, other.y):
+            if not sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.box_x, other.box_y):
                 continue
             dx, dy = other.x - b.x, other.y - b.y
-            angle = math.degrees(math.atan2(dx, dy))
-            found.append(normalize_absolute(b.heading + normalize(angle - b.heading)))
-            b.events.append(ScannedRobotEvent(other.name, normalize(angle - b.heading), math.hypot(dx, dy),
-                                              other.energy, other.heading, other.velocity, time=self.time))
+            b.events.append(ScannedRobotEvent(other.name, _deg(_rel_angle(_atan2(dx, dy) - b.hr)), math.hypot(dx, dy),
+                                              other.energy, _deg(other.hr), other.velocity, time=self.time))
 
     def drain(self, index: int) -> None:
         """Set a robot's energy to 0 (disabled), as Robocode does to a robot whose code failed."""

@@ -360,7 +360,9 @@ def compare_pair(a: str, b: str, real: list[dict], rz: list[dict]) -> dict:
         for key in ("firsts", "bullet_damage", "ram_damage", "total"):
             row[f"{side}_{key}"] = ((_sum_field(entries, a, key), _sum_field(entries, b, key))
                                     if entries else (math.nan, math.nan))
-        ticks = [t for e in entries for t in e.get("ticks_per_round", [])]
+        # the real record counts turn 0 (the start snapshot) too; robozoo counts ticks played
+        off = 1 if side == "real" else 0
+        ticks = [t - off for e in entries for t in e.get("ticks_per_round", [])]
         row[f"{side}_ticks"] = _mean(ticks) if ticks else math.nan
     return row
 
@@ -397,7 +399,7 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
            "Share = A total / (A total + B total), averaged over the seeds; "
            "real noise = |share(seed 1) − share(seed 2)| in the real engine (its own run-to-run spread); "
            "diff = robozoo share − real share. Damage and firsts are per battle (mean over seeds), A / B. "
-           "Ticks = mean ticks per round (real: turns in the `-recordXML` record).", "",
+           "Ticks = mean ticks per round (real: turns in the `-recordXML` record minus its turn 0).", "",
            "## Summary", "",
            f"* pairs with real results: {len(rows)}; compared with robozoo: {len(compared)}",
            f"* mean |share diff| over compared pairs: **{_f(mad)}**",
@@ -416,9 +418,10 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
             "|---" * (len(seeds) + 6) + "|"]
     for r in rows:
         mark = "**OFF**" if not math.isnan(r["diff"]) and abs(r["diff"]) > flag else ""
-        out.append(f"| {r['a']} vs {r['b']} | " + " | ".join(_f(s) for s in r["real_shares"])
-                   + " |" * (len(seeds) - len(r["real_shares"]))
-                   + f" {_f(r['real_noise'])} | {_f(r['rz_share'])} | {_f(r['rz_noise'])} | "
+        cells = [_f(share(e, r["a"], r["b"])) if (e := cache["battles"].get(cache_key((r["a"], r["b"]), rounds, s)))
+                 else "—" for s in seeds]
+        out.append(f"| {r['a']} vs {r['b']} | " + " | ".join(cells)
+                   + f" | {_f(r['real_noise'])} | {_f(r['rz_share'])} | {_f(r['rz_noise'])} | "
                    + ("—" if math.isnan(r["diff"]) else f"{r['diff']:+.3f}") + f" | {mark} |")
     out += ["", "## Components per pair (A / B, per battle)", "",
             "| A vs B | firsts real | firsts robozoo | bullet dmg real | bullet dmg robozoo "
@@ -517,6 +520,111 @@ def real_trace(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: int
             "positions": positions, "units": "px, degrees (0 = north, clockwise), px/tick", "ticks": ticks}
 
 
+class _StopTrace(Exception):
+    pass
+
+
+def _fixed_start(positions: list[tuple[float, float, float]]):
+    """Context manager: make ``arena.battle.run_battle`` start every round at ``positions``.
+
+    Stopgap while ``run_battle`` has no ``positions`` parameter (``Arena.start_round`` has one).
+    """
+    import contextlib
+
+    import arena.battle as ab
+
+    @contextlib.contextmanager
+    def cm():
+        original = ab.Arena
+
+        class FixedArena(original):
+            def start_round(self, positions_=None):
+                super().start_round(positions)
+
+        ab.Arena = FixedArena
+        try:
+            yield
+        finally:
+            ab.Arena = original
+    return cm()
+
+
+def parse_positions(text: str) -> list[tuple[float, float, float]]:
+    """``"(x,y,h),(x,y,h)"`` -> [(x, y, h), ...] (Robocode's initialPositions syntax, no '?')."""
+    groups = re.findall(r"\(([^)]*)\)", text)
+    try:
+        out = [tuple(float(v) for v in g.split(",")) for g in groups]
+    except ValueError:
+        out = []
+    if not out or any(len(t) != 3 for t in out):
+        raise FidelityError(f"bad --positions {text!r}: write (x,y,heading),(x,y,heading) with numbers")
+    return out  # type: ignore[return-value]
+
+
+def robozoo_trace(bots: Sequence[str], seed: int, max_ticks: int, round_index: int = 0,
+                  positions: list[tuple[float, float, float]] | None = None) -> dict:
+    """The same per-tick snapshots as ``real_trace``, from robozoo's engine (turns 1..max_ticks)."""
+    import inspect
+
+    from arena.battle import run_battle
+    ticks: list[dict] = []
+
+    def on_tick(arena) -> None:
+        if arena.round_num != round_index:
+            return
+        robots = {b.name: {"x": b.x, "y": b.y, "heading": b.heading, "gun_heading": b.gun_heading,
+                           "radar_heading": b.radar_heading, "velocity": b.velocity, "energy": b.energy,
+                           "gun_heat": b.gun_heat, "state": "ACTIVE" if b.alive else "DEAD"}
+                  for b in arena.bodies}
+        bullets = [{"owner": bl.owner.name, "power": bl.power, "x": bl.x, "y": bl.y, "active": bl.active}
+                   for bl in arena.bullets]
+        ticks.append({"round": round_index, "turn": arena.time, "robots": robots, "bullets": bullets})
+        if len(ticks) >= max_ticks:
+            raise _StopTrace
+
+    kwargs = {}
+    has_param = "positions" in inspect.signature(run_battle).parameters
+    if positions is not None and has_param:
+        kwargs["positions"] = positions
+    import contextlib
+    ctx = _fixed_start(positions) if positions is not None and not has_param else contextlib.nullcontext()
+    with ctx:
+        try:
+            run_battle(list(bots), rounds=round_index + 1, seed=seed, on_tick=on_tick, **kwargs)
+        except _StopTrace:
+            pass
+    return {"engine": "robozoo", "robots": list(bots), "seed": seed, "round": round_index,
+            "positions": positions, "units": "px, degrees (0 = north, clockwise), px/tick", "ticks": ticks}
+
+
+TRACE_TOLERANCE = {"x": 0.01, "y": 0.01, "heading": 0.01, "gun_heading": 0.01, "radar_heading": 0.01,
+                   "velocity": 0.001, "energy": 0.001, "gun_heat": 0.001}
+
+
+def first_divergence(real: dict, rz: dict) -> dict | None:
+    """The first turn and field where the two traces disagree beyond ``TRACE_TOLERANCE``."""
+    rz_by_turn = {t["turn"]: t for t in rz["ticks"]}
+    for t in real["ticks"]:
+        z = rz_by_turn.get(t["turn"])
+        if z is None:
+            continue
+        for name, r in t["robots"].items():
+            zr = z["robots"].get(name)
+            if zr is None:
+                continue
+            if (r["state"] == "DEAD") != (zr["state"] == "DEAD"):  # real states: ACTIVE, HIT_WALL, HIT_ROBOT, DEAD
+                return {"turn": t["turn"], "robot": name, "field": "alive", "real": r["state"],
+                        "robozoo": zr["state"]}
+            for field, tol in TRACE_TOLERANCE.items():
+                a, b = r[field], zr[field]
+                d = abs(a - b)
+                if "heading" in field:
+                    d = min(d, 360 - d)
+                if d > tol:
+                    return {"turn": t["turn"], "robot": name, "field": field, "real": a, "robozoo": b}
+    return None
+
+
 # ------------------------------------------------------------------------------------------------
 # Real-engine speed (issue 2)
 # ------------------------------------------------------------------------------------------------
@@ -530,7 +638,8 @@ def speed_figures(engine: RealEngine, workdir: Path, bots: Sequence[str], rounds
     for rounds in rounds_list:
         walls = [run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)["wall_s"]
                  for _ in range(repeat)]
-        ticks = sum(run_real_battle(engine, wd, bots, rounds, seed, record_ticks=True)["ticks_per_round"])
+        per_round = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=True)["ticks_per_round"]
+        ticks = sum(per_round) - len(per_round)   # the record also counts turn 0 of each round
         rows.append({"rounds": rounds, "wall_s": walls, "median_s": statistics.median(walls), "ticks": ticks})
     # wall(rounds) ~ start + per_tick * ticks: least squares over the configurations
     xs, ys = [r["ticks"] for r in rows], [r["median_s"] for r in rows]
@@ -613,6 +722,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--trace-round", type=int, default=0, help="0-based round to trace")
     g.add_argument("--positions", default=None,
                    help="fixed start '(x,y,heading),(x,y,heading)' (degrees; same every round)")
+    g.add_argument("--trace-engine", choices=("real", "robozoo", "both"), default="real",
+                   help="both: robozoo starts where the real engine started; reports the first divergence")
     g.add_argument("--out", type=Path, default=None, help="trace JSON file (default stdout)")
     g = p.add_argument_group("speed (real-engine timings)")
     g.add_argument("--speed", action="store_true", help="time real battles and write --speed-report")
@@ -630,13 +741,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.trace:
             bots = _bot_list(args.trace)
-            engine = find_engine(args.robocode_jar, args.java, args.install)
-            trace = real_trace(engine, args.workdir, bots, args.seed, args.trace_ticks, args.trace_round,
-                               args.positions)
+            fixed = parse_positions(args.positions) if args.positions else None
+            trace: dict = {}
+            if args.trace_engine in ("real", "both"):
+                engine = find_engine(args.robocode_jar, args.java, args.install)
+                trace = real_trace(engine, args.workdir, bots, args.seed, args.trace_ticks, args.trace_round,
+                                   args.positions)
+            if args.trace_engine in ("robozoo", "both"):
+                if fixed is None and trace.get("ticks"):  # start robozoo where the real engine started
+                    first = trace["ticks"][0]["robots"]
+                    fixed = [(first[b]["x"], first[b]["y"], first[b]["heading"]) for b in bots]
+                zoo = robozoo_trace(bots, args.seed, args.trace_ticks, args.trace_round, fixed)
+                trace = zoo if not trace else {"real": trace, "robozoo": zoo,
+                                               "first_divergence": first_divergence(trace, zoo)}
             text = json.dumps(trace, indent=1)
+            if "first_divergence" in trace:
+                print(f"first divergence: {trace['first_divergence']}", file=sys.stderr)
             if args.out:
                 args.out.write_text(text + "\n")
-                print(f"wrote {len(trace['ticks'])} ticks to {args.out}", file=sys.stderr)
+                print(f"wrote {args.out}", file=sys.stderr)
             else:
                 print(text)
             return 0

@@ -40,23 +40,20 @@ def box_intersects_segment(cx: float, cy: float, x1: float, y1: float, x2: float
 
 def segments_intersect(ax: float, ay: float, bx: float, by: float,
                        cx: float, cy: float, dx: float, dy: float) -> bool:
-    """Segments AB and CD intersect (collinear overlaps included)."""
-    d1 = _orient(cx, cy, dx, dy, ax, ay)
-    d2 = _orient(cx, cy, dx, dy, bx, by)
-    d3 = _orient(ax, ay, bx, by, cx, cy)
-    d4 = _orient(ax, ay, bx, by, dx, dy)
-    if ((d1 > 0 > d2) or (d1 < 0 < d2)) and ((d3 > 0 > d4) or (d3 < 0 < d4)):
-        return True
-    return ((d1 == 0 and _on_segment(cx, cy, dx, dy, ax, ay)) or (d2 == 0 and _on_segment(cx, cy, dx, dy, bx, by))
-            or (d3 == 0 and _on_segment(ax, ay, bx, by, cx, cy)) or (d4 == 0 and _on_segment(ax, ay, bx, by, dx, dy)))
+    """Bullet segments AB and CD cross (Robocode's ``BulletPeer.intersect``).
 
-
-def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
-    return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
-
-
-def _on_segment(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> bool:
-    return min(ax, bx) <= px <= max(ax, bx) and min(ay, by) <= py <= max(ay, by)
+    Solved parametrically, so parallel or collinear segments (and a zero-length one, like a
+    bullet that has not moved yet) never intersect: two bullets flying along the same line in
+    opposite directions pass through each other, as in Robocode.
+    """
+    denom = (dy - cy) * (bx - ax) - (dx - cx) * (by - ay)
+    if denom == 0.0:
+        return False
+    ua = ((dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)) / denom
+    if ua < 0.0 or ua > 1.0:
+        return False
+    ub = ((bx - ax) * (ay - cy) - (by - ay) * (ax - cx)) / denom
+    return 0.0 <= ub <= 1.0
 
 
 def _heading_to(x: float, y: float, px: float, py: float) -> float:

@@ -4,9 +4,10 @@ from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, Bull
                           ScannedRobotEvent, SkippedTurnEvent, WinEvent)
 from arena.rules import normalize, normalize_absolute
 from bots.api import AdvancedRobot, Condition, CustomEvent, Robot
+from bots.ratecontrol import RateControlRobot
 
 __all__ = [
-    "Robot", "AdvancedRobot", "Condition", "CustomEvent", "normalize", "normalize_absolute",
+    "Robot", "AdvancedRobot", "RateControlRobot", "Condition", "CustomEvent", "normalize", "normalize_absolute",
     "BulletHitBulletEvent", "BulletHitEvent", "BulletInfo", "BulletMissedEvent", "DeathEvent",
     "HitByBulletEvent", "HitRobotEvent", "HitWallEvent", "RobotDeathEvent", "RoundEndedEvent",
     "ScannedRobotEvent", "SkippedTurnEvent", "WinEvent",

@@ -95,7 +95,9 @@ class Robot:
         self._top_event: Event | None = None
         self._interruptible: set[int] = set()
         self._conditions: list[Condition] = []
-        self._stopped: tuple[float, float, float, float] | None = None
+        # Robocode starts every round "stopped" with nothing saved (StandardRobotProxy.initializeRound),
+        # so the first stop() saves nothing and the first resume() restores zero movement.
+        self._stopped: tuple[float, float, float, float] | None = (0.0, 0.0, 0.0, 0.0)
 
     def _update(self, status: RobotStatus, events: list[Event]) -> None:
         """After a tick: the new status, remaining amounts, and the tick's events."""
@@ -116,14 +118,15 @@ class Robot:
         if isinstance(body, GeneratorType):
             yield from body
         while True:                 # run() returned: the robot idles, still handling events
-            yield from self.execute()
+            yield from self._tick()
 
     def _process_events(self) -> Blocking:
         """Robocode's EventManager.processEvents: dispatch by time, then priority."""
         now = self._status.time
         queue = self._queue
         if queue:
-            queue[:] = [e for e in queue if e.critical or e.time >= now - rules.EVENT_MAX_AGE]
+            # EventQueue.clear(now - 2) drops every event of time <= now - 2: only this and the last tick's live
+            queue[:] = [e for e in queue if e.critical or e.time > now - rules.EVENT_MAX_AGE]
         for cond in self._conditions:
             if cond.test():
                 queue.append(CustomEvent(cond, now))
@@ -163,15 +166,20 @@ class Robot:
     # ---------------------------------------------------------------- blocking calls
     def execute(self) -> Blocking:
         """Send this tick's commands and wait one tick (then handle events)."""
+        yield from self._tick()
+
+    def _tick(self) -> Blocking:
+        # The blocking calls use this, not ``execute``: in Robocode they tick the peer directly,
+        # so a subclass's ``execute`` override (RateControlRobot) only runs when the robot calls it.
         yield
         yield from self._process_events()
 
     def ahead(self, distance: float) -> Blocking:
         """Move ``distance`` px forward (negative: back); returns when the move is done."""
         self._cmd.distance = float(distance)
-        yield from self.execute()
+        yield from self._tick()
         while self._cmd.distance != 0.0:
-            yield from self.execute()
+            yield from self._tick()
 
     def back(self, distance: float) -> Blocking:
         yield from self.ahead(-distance)
@@ -179,27 +187,27 @@ class Robot:
     def turn_right(self, degrees: float) -> Blocking:
         """Turn the body clockwise; returns when the turn is done."""
         self._cmd.body_turn = float(degrees)
-        yield from self.execute()
+        yield from self._tick()
         while self._cmd.body_turn != 0.0:
-            yield from self.execute()
+            yield from self._tick()
 
     def turn_left(self, degrees: float) -> Blocking:
         yield from self.turn_right(-degrees)
 
     def turn_gun_right(self, degrees: float) -> Blocking:
         self._cmd.gun_turn = float(degrees)
-        yield from self.execute()
+        yield from self._tick()
         while self._cmd.gun_turn != 0.0:
-            yield from self.execute()
+            yield from self._tick()
 
     def turn_gun_left(self, degrees: float) -> Blocking:
         yield from self.turn_gun_right(-degrees)
 
     def turn_radar_right(self, degrees: float) -> Blocking:
         self._cmd.radar_turn = float(degrees)
-        yield from self.execute()
+        yield from self._tick()
         while self._cmd.radar_turn != 0.0:
-            yield from self.execute()
+            yield from self._tick()
 
     def turn_radar_left(self, degrees: float) -> Blocking:
         yield from self.turn_radar_right(-degrees)
@@ -207,27 +215,34 @@ class Robot:
     def fire(self, power: float) -> Blocking:
         """Fire (if the gun is cool) and wait one tick."""
         self.set_fire(power)
-        yield from self.execute()
+        yield from self._tick()
 
     def scan(self) -> Blocking:
         """Scan this tick even without movement. Inside ``on_scanned_robot`` a new sighting
         restarts the handler from the top."""
         self._cmd.scan = True
-        self._interruptible.add(ScannedRobotEvent.priority)
-        yield from self.execute()
+        priority = ScannedRobotEvent.priority
+        if self._top_priority != priority:       # not inside on_scanned_robot: just a scan
+            yield from self._tick()
+            return
+        was = priority in self._interruptible    # BasicRobotProxy.rescan: interruptible for this tick
+        self._interruptible.add(priority)
+        yield from self._tick()
+        if not was:
+            self._interruptible.discard(priority)
 
     def stop(self, overwrite: bool = False) -> Blocking:
         """Save and clear all movement and turning, then wait one tick (see ``resume``)."""
         self.set_stop(overwrite)
-        yield from self.execute()
+        yield from self._tick()
 
     def resume(self) -> Blocking:
         """Restore the movement saved by ``stop`` and wait one tick."""
         self.set_resume()
-        yield from self.execute()
+        yield from self._tick()
 
     def do_nothing(self) -> Blocking:
-        yield from self.execute()
+        yield from self._tick()
 
     # ---------------------------------------------------------------- non-blocking settings
     def set_fire(self, power: float) -> None:
@@ -394,9 +409,9 @@ class AdvancedRobot(Robot):
     def wait_for(self, condition: Condition | Callable[[], bool]) -> Blocking:
         """Tick (at least once) until the condition holds."""
         test = condition.test if isinstance(condition, Condition) else condition
-        yield from self.execute()
+        yield from self._tick()
         while not test():
-            yield from self.execute()
+            yield from self._tick()
 
 
 def _event_order(e: Event) -> tuple[int, int]:

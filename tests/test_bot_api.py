@@ -60,7 +60,7 @@ def test_blocking_calls_cost_ticks():
 class StopOnSight(Robot):
     def __init__(self):
         self.seen_at = []
-        self.restored = None
+        self.restored = []
 
     def run(self):
         while True:
@@ -72,7 +72,7 @@ class StopOnSight(Robot):
         for _ in range(5):
             yield from self.do_nothing()
         yield from self.resume()
-        self.restored = self.distance_remaining
+        self.restored.append(self.distance_remaining)
 
 
 def test_stop_in_a_handler_halts_the_move_and_resume_restores_it():
@@ -83,9 +83,14 @@ def test_stop_in_a_handler_halts_the_move_and_resume_restores_it():
     for _ in range(6):                          # stop() and 5 x do_nothing(): standing still
         s.tick()
         assert body.velocity == 0 and body.y == pytest.approx(101)
-    s.tick()                                    # resume(): the ahead(300) goes on
-    assert body.velocity == 1
-    assert s.bot.restored == pytest.approx(298)
+    s.tick()                                    # resume()
+    # Robocode's quirk: a round starts "stopped" with nothing saved, so the first resume()
+    # restores no movement and the interrupted ahead(300) ends; run() starts a new one
+    assert s.bot.restored == [0]
+    s.tick()
+    assert body.velocity == 1 and s.bot.seen_at == [1, 9]
+    s.tick(7)                                   # seen again: this time stop() saves, resume() restores
+    assert s.bot.restored == [0, pytest.approx(298)] and body.velocity == 1
 
 
 class Dispatch(AdvancedRobot):
@@ -206,6 +211,11 @@ class Counter(Robot):
         self.battle.rounds = getattr(self.battle, "rounds", 0) + 1
         LOG.append((self.per_round, self.battle.rounds))
         yield from self.ahead(10)
+
+
+def test_a_hanging_bot_is_stopped_even_without_a_budget():
+    result = run_battle([Hanger, "sittingduck"], rounds=2, seed=1, hang_timeout_s=0.3)
+    assert result.crashes["hanger"] == 2 and result.skipped_turns["hanger"] == 0
 
 
 def test_per_battle_state_survives_rounds_per_round_state_resets():

@@ -1,0 +1,219 @@
+"""The ``dqn`` bot: the paper's agent as an ordinary robozoo robot.
+
+Every decision is one blocking Robocode command that completes before the next decision
+(section 3.3): turn right 10 deg, turn left 10 deg, ahead 5 px, back 5 px, fire power 1.
+The gun and radar are fixed to the body (no adjust flags), so the agent aims and scans by turning.
+
+What the agent knows, and so what its frames show, is only what a Robocode robot can know
+(``agents.dqn.knowledge``): its own position and heading, each rival's position and heading at
+its last scan, and enemy bullets *inferred* from the rivals' energy drops (Robocode robots cannot
+see bullets; the paper's agent sent "the locations of enemy bullets" without saying how).
+
+Reward (eq. 3): r_t = (A_t - A_{t-1}) + (R_{t-1} - R_t), A = own energy, R = the sum of the
+rivals' last known energies (a dead rival counts 0; before a rival is first seen its energy is
+the start energy 100). With one rival this is exactly the paper's formula.
+
+A policy object decides: ``policy.observe(frame, reward)`` returns the next action and
+``policy.finish(reward, done)`` closes a round. The default policy loads the shipped checkpoint
+``agents/dqn/checkpoints/dqn.pt`` (or ``$ROBOZOO_DQN_CHECKPOINT``) and acts (nearly) greedily;
+training (``agents.dqn.train``) plugs in a learning policy instead.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from arena import rules
+from bots.api import Robot
+from agents.dqn.frames import FrameStack, render
+from agents.dqn.knowledge import Knowledge
+
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "dqn.pt"
+PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
+# the extended set adds gun turns; with it the gun and radar turn independently of the body
+GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
+# the aim set adds one macro action: turn the body (and so gun and radar) to face the last
+# scanned rival; the turn re-scans it on the way, so "face_enemy" then "fire_1" is head-on aim
+AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
+ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS}
+
+
+def energy_reward(agent_prev: float, agent_now: float, rivals_prev: float, rivals_now: float) -> float:
+    """Eq. (3): r_t = (A_t - A_{t-1}) + (R_{t-1} - R_t)."""
+    return (agent_now - agent_prev) + (rivals_prev - rivals_now)
+
+
+class Policy(Protocol):
+    """What the bot asks each decision."""
+
+    actions: tuple[str, ...]
+
+    def begin_round(self, seed: int) -> None: ...
+
+    def observe(self, frame: np.ndarray, reward: float) -> int: ...
+
+    def finish(self, reward: float, done: bool, won: bool) -> None: ...
+
+
+class GreedyPolicy:
+    """Acts with a trained network; epsilon keeps a greedy policy from freezing in a loop."""
+
+    def __init__(self, net, actions: tuple[str, ...] = PAPER_ACTIONS, epsilon: float = 0.02,
+                 seed: int | None = None) -> None:
+        import torch   # only the bot's policy needs torch; the registry imports this module lazily
+        self._torch = torch
+        self.net = net
+        self.actions = actions
+        self.epsilon = epsilon
+        self.stack = FrameStack()
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+
+    def begin_round(self, seed: int) -> None:
+        self.stack.reset()
+        if self.seed is None:   # reproducible battles: the epsilon draws follow the start position
+            self.rng = np.random.default_rng(seed)
+
+    def observe(self, frame: np.ndarray, reward: float) -> int:
+        s = self.stack.push(frame)
+        if self.rng.random() < self.epsilon:
+            return int(self.rng.integers(len(self.actions)))
+        with self._torch.no_grad():
+            q = self.net(self._torch.from_numpy(s[None]))
+        return int(q.argmax(1).item())
+
+    def finish(self, reward: float, done: bool, won: bool) -> None:
+        self.stack.reset()
+
+
+_POLICY_CACHE: dict[str, tuple] = {}
+
+
+def default_policy(path: str | Path | None = None) -> GreedyPolicy:
+    """A greedy policy on the shipped (or given) checkpoint; raises CheckpointError (one line)."""
+    from agents.dqn.learner import load_policy_net, read_checkpoint
+    import torch
+    path = Path(path or os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+    key = str(path.resolve())
+    if key not in _POLICY_CACHE:
+        torch.set_num_threads(1)
+        net = load_policy_net(path)
+        extra = read_checkpoint(path).get("extra", {})
+        _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)))
+    net, actions = _POLICY_CACHE[key]
+    return GreedyPolicy(net, actions)
+
+
+class DQNRobot(Robot):
+    """The paper's DQN agent (see the module docstring). Registered as ``dqn`` via ``DQNBot``."""
+
+    policy: Policy | None = None          # set on a subclass to plug in a learning policy
+    infer_bullets: bool = True
+
+    def __init__(self) -> None:
+        self.knowledge = Knowledge(type(self).infer_bullets)
+        self.finished = False
+        self._last_energy = rules.START_ENERGY
+        self._last_rivals: float | None = None
+        self._policy = type(self).policy
+
+    # ---------------------------------------------------------------- the main loop
+    def run(self):
+        if self._policy is None:
+            if getattr(self.battle, "dqn_policy", None) is None:
+                self.battle.dqn_policy = default_policy()
+            self._policy = self.battle.dqn_policy
+        policy = self._policy
+        self._actions = policy.actions
+        if "turn_gun_right_10" in self._actions:
+            self.set_adjust_gun_for_robot_turn(True)
+        policy.begin_round(hash((round(self.x, 6), round(self.y, 6), round(self.heading, 6),
+                                 self.round_num)) & 0x7FFFFFFF)
+        self._last_rivals = self._rival_energy()
+        while not self.finished:
+            action = policy.observe(self.frame(), self._reward())
+            yield from self._do(self._actions[action])
+        while True:
+            yield from self.do_nothing()
+
+    def _do(self, name: str):
+        if name == "turn_right_10":
+            yield from self.turn_right(10)
+        elif name == "turn_left_10":
+            yield from self.turn_left(10)
+        elif name == "ahead_5":
+            yield from self.ahead(5)
+        elif name == "back_5":
+            yield from self.back(5)
+        elif name == "fire_1":
+            yield from self.fire(1)
+        elif name == "face_enemy":
+            bearing = self.knowledge.bearing_to_nearest(self._status)
+            if bearing is None:
+                bearing = 45.0                      # nobody seen yet: a search turn
+            elif abs(bearing) < 1e-6:
+                bearing = 1e-3                      # still one tick, like every action
+            yield from self.turn_right(bearing)
+        elif name == "turn_gun_right_10":
+            yield from self.turn_gun_right(10)
+        elif name == "turn_gun_left_10":
+            yield from self.turn_gun_left(10)
+        else:
+            raise ValueError(f"unknown DQN action {name!r}")
+
+    # ---------------------------------------------------------------- knowledge and reward
+    def _rival_energy(self) -> float:
+        return self.knowledge.rival_energy(self.others)
+
+    def _reward(self) -> float:
+        a, r = self.energy, self._rival_energy()
+        prev_r = self._last_rivals if self._last_rivals is not None else r
+        reward = energy_reward(self._last_energy, a, prev_r, r)
+        self._last_energy, self._last_rivals = a, r
+        return reward
+
+    def scene(self):
+        """What the agent knows now, as a drawable scene."""
+        return self.knowledge.scene(self._status)
+
+    def frame(self) -> np.ndarray:
+        return render(self.scene())
+
+    # ---------------------------------------------------------------- events
+    def _know(self, e) -> None:
+        self.knowledge.handle(self._status, e)
+
+    on_scanned_robot = on_bullet_hit = on_hit_robot = on_hit_by_bullet = on_robot_death = _know
+
+    def _finish(self, done: bool, won: bool) -> None:
+        if self.finished or self._policy is None:
+            return
+        self.finished = True
+        self._policy.finish(self._reward(), done, won)
+
+    def on_win(self, e) -> None:
+        self._know(e)
+        self._finish(done=True, won=True)
+
+    def on_death(self, e) -> None:
+        self._finish(done=True, won=False)
+
+    def on_round_ended(self, e) -> None:
+        self._finish(done=self.energy <= 0 or self.others == 0, won=self.energy > 0 and self.others == 0)
+
+
+def __getattr__(name: str):
+    """``DQNBot`` (the registry's ``agents.dqn.bot:DQNBot``) is DQNRobot after checking that the
+    default checkpoint loads, so a missing or corrupt file is one clear BotError line up front."""
+    if name == "DQNBot":
+        from agents.dqn.learner import CheckpointError
+        from bots.registry import BotError
+        try:
+            default_policy()
+        except CheckpointError as exc:
+            raise BotError(str(exc)) from None
+        return DQNRobot
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

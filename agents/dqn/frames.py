@@ -1,0 +1,109 @@
+"""Frames drawn from what the agent knows (section 3.3): never from screenshots.
+
+The 800x600 battlefield is drawn at a scale of 0.1 into an 80x60 grey-scale image with OpenCV,
+robots as filled triangles pointing along their heading and bullets as dots, and padded with
+black rows (10 above, 10 below) to 80x80. ``FrameStack`` keeps the last 4 frames of one round;
+a new round (a new bot instance) starts with its first frame repeated 4 times, so a stack never
+spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterable
+
+import cv2
+import numpy as np
+
+SIZE = 80                 # output is SIZE x SIZE
+SELF_SHADE = 255          # grey levels: the agent, its rivals, bullets
+ENEMY_SHADE = 150
+BULLET_SHADE = 90
+ROBOT_LENGTH = 40.0       # triangle tip-to-base, arena px (a robot is 36 px wide)
+ROBOT_WIDTH = 32.0
+_SHIFT = 4                # fixed-point bits for sub-pixel polygon vertices
+_ONE = 1 << _SHIFT
+
+
+@dataclass
+class RobotView:
+    """A robot as the agent knows it: centre (arena px, y up) and heading (deg, 0 = north, clockwise)."""
+
+    x: float
+    y: float
+    heading: float
+
+
+@dataclass
+class Scene:
+    """Everything one frame shows."""
+
+    me: RobotView
+    enemies: list[RobotView] = field(default_factory=list)
+    bullets: list[tuple[float, float]] = field(default_factory=list)
+    width: float = 800.0
+    height: float = 600.0
+
+
+def geometry(width: float, height: float) -> tuple[float, int, int]:
+    """(scale, drawn height in px, top padding in px) for a battlefield of this size."""
+    scale = SIZE / max(width, height)
+    drawn_h = int(round(height * scale))
+    return scale, drawn_h, (SIZE - drawn_h) // 2
+
+
+def to_pixel(x: float, y: float, width: float = 800.0, height: float = 600.0) -> tuple[float, float]:
+    """Arena point -> (column, row) in the 80x80 frame, as floats."""
+    scale, _, pad = geometry(width, height)
+    return x * scale, pad + (height - y) * scale
+
+
+def _triangle(robot: RobotView, width: float, height: float) -> np.ndarray:
+    h = math.radians(robot.heading)
+    fx, fy = math.sin(h), math.cos(h)          # forward, arena coordinates
+    px, py = fy, -fx                           # to the right of forward
+    half = ROBOT_LENGTH / 2
+    pts = [(robot.x + fx * half, robot.y + fy * half),
+           (robot.x - fx * half + px * ROBOT_WIDTH / 2, robot.y - fy * half + py * ROBOT_WIDTH / 2),
+           (robot.x - fx * half - px * ROBOT_WIDTH / 2, robot.y - fy * half - py * ROBOT_WIDTH / 2)]
+    pix = [to_pixel(x, y, width, height) for x, y in pts]
+    return np.array([[round(c * _ONE), round(r * _ONE)] for c, r in pix], dtype=np.int32)
+
+
+def render(scene: Scene) -> np.ndarray:
+    """Draw one 80x80 uint8 frame of ``scene``."""
+    img = np.zeros((SIZE, SIZE), dtype=np.uint8)
+    w, h = scene.width, scene.height
+    for enemy in scene.enemies:
+        cv2.fillPoly(img, [_triangle(enemy, w, h)], ENEMY_SHADE, cv2.LINE_AA, _SHIFT)
+    cv2.fillPoly(img, [_triangle(scene.me, w, h)], SELF_SHADE, cv2.LINE_AA, _SHIFT)
+    for bx, by in scene.bullets:
+        c, r = to_pixel(bx, by, w, h)
+        cv2.circle(img, (round(c * _ONE), round(r * _ONE)), _ONE, BULLET_SHADE, -1, cv2.LINE_AA, _SHIFT)
+    return img
+
+
+class FrameStack:
+    """The last ``k`` frames of one episode, oldest first; the first frame fills the stack."""
+
+    def __init__(self, k: int = 4) -> None:
+        self.k = k
+        self.frames: list[np.ndarray] = []
+
+    def push(self, frame: np.ndarray) -> np.ndarray:
+        """Add the newest frame and return the stack (k, 80, 80)."""
+        if not self.frames:
+            self.frames = [frame] * self.k
+        else:
+            self.frames = self.frames[1:] + [frame]
+        return np.stack(self.frames)
+
+    def reset(self) -> None:
+        """Forget the episode (the next push starts a new one)."""
+        self.frames = []
+
+
+def stack_frames(frames: Iterable[np.ndarray], k: int = 4) -> list[np.ndarray]:
+    """The stacks FrameStack would produce for one episode's frames (for tests and checks)."""
+    fs = FrameStack(k)
+    return [fs.push(f) for f in frames]

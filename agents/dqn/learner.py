@@ -1,0 +1,199 @@
+"""DQN learning: online and target networks, the TD update, epsilon-greedy acting, checkpoints.
+
+Plain DQN (Mnih et al. 2015) by default, with switches for Double DQN (van Hasselt et al. 2016),
+a dueling head (Wang et al. 2016), prioritized replay and n-step returns (the replay buffer's job).
+"""
+from __future__ import annotations
+
+import io
+import os
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from agents.dqn.network import N_ACTIONS, QNetwork
+from agents.dqn.replay import Batch
+
+CHECKPOINT_FORMAT = "robozoo-dqn-v1"
+
+
+class CheckpointError(Exception):
+    """A checkpoint that is missing, unreadable or not a robozoo DQN checkpoint (one-line message)."""
+
+
+@dataclass
+class LearnerConfig:
+    """Every hyperparameter of the update; defaults are documented in ``train.py``'s flags."""
+
+    n_actions: int = N_ACTIONS
+    gamma: float = 0.99
+    lr: float = 1e-4
+    optimizer: str = "adam"        # adam | rmsprop
+    loss: str = "huber"            # huber | mse
+    double: bool = False
+    dueling: bool = False
+    n_step: int = 1
+    target_update: int = 1000      # updates between target-network copies
+    grad_clip: float = 10.0        # max gradient norm; 0 = off
+    reward_scale: float = 0.1      # rewards are multiplied by this before learning
+
+
+@dataclass
+class Counters:
+    """Progress that a resumed run continues from."""
+
+    env_steps: int = 0
+    updates: int = 0
+    battles: dict[str, int] = field(default_factory=dict)   # stage name -> battles done
+    stage_done: dict[str, bool] = field(default_factory=dict)
+
+
+class Learner:
+    """Online/target Q-networks and their optimizer."""
+
+    def __init__(self, config: LearnerConfig | None = None, seed: int = 0) -> None:
+        self.config = config or LearnerConfig()
+        c = self.config
+        torch.manual_seed(seed)
+        self.q = QNetwork(c.n_actions, dueling=c.dueling)
+        self.target = QNetwork(c.n_actions, dueling=c.dueling)
+        self.target.load_state_dict(self.q.state_dict())
+        self.target.requires_grad_(False)
+        if c.optimizer == "adam":
+            self.opt = torch.optim.Adam(self.q.parameters(), lr=c.lr, eps=1.5e-4)
+        elif c.optimizer == "rmsprop":
+            self.opt = torch.optim.RMSprop(self.q.parameters(), lr=c.lr, alpha=0.95, eps=0.01)
+        else:
+            raise ValueError(f"unknown optimizer {c.optimizer!r} (use adam or rmsprop)")
+        if c.loss not in ("huber", "mse"):
+            raise ValueError(f"unknown loss {c.loss!r} (use huber or mse)")
+        self.counters = Counters()
+        self.rng = np.random.default_rng(seed)
+
+    # -- acting ---------------------------------------------------------------------------
+
+    @torch.inference_mode()
+    def act(self, stacks: np.ndarray, epsilon: float) -> np.ndarray:
+        """Epsilon-greedy actions for a batch of stacks (B, 4, 80, 80) uint8, one forward pass."""
+        n = stacks.shape[0]
+        greedy = self.q(torch.from_numpy(stacks)).argmax(1).numpy()
+        explore = self.rng.random(n) < epsilon
+        return np.where(explore, self.rng.integers(0, self.config.n_actions, n), greedy)
+
+    # -- learning -------------------------------------------------------------------------
+
+    def update(self, batch: Batch) -> np.ndarray:
+        """One gradient step on a minibatch; returns the TD errors (for prioritized replay)."""
+        c = self.config
+        obs = torch.from_numpy(batch.obs)
+        nxt = torch.from_numpy(batch.next_obs)
+        act = torch.from_numpy(batch.actions)
+        ret = torch.from_numpy(batch.returns) * c.reward_scale
+        mask = torch.from_numpy(batch.not_done * batch.discounts)
+        with torch.no_grad():
+            if c.double:
+                a = self.q(nxt).argmax(1, keepdim=True)
+                nq = self.target(nxt).gather(1, a).squeeze(1)
+            else:
+                nq = self.target(nxt).max(1).values
+            y = ret + mask * nq
+        pred = self.q(obs).gather(1, act.unsqueeze(1)).squeeze(1)
+        td = y - pred
+        w = torch.from_numpy(batch.weights)
+        if c.loss == "huber":
+            per = F.smooth_l1_loss(pred, y, reduction="none")
+        else:
+            per = F.mse_loss(pred, y, reduction="none")
+        loss = (per * w).mean()
+        self.opt.zero_grad(set_to_none=True)
+        loss.backward()
+        if c.grad_clip > 0:
+            torch.nn.utils.clip_grad_norm_(self.q.parameters(), c.grad_clip)
+        self.opt.step()
+        self.counters.updates += 1
+        if self.counters.updates % c.target_update == 0:
+            self.target.load_state_dict(self.q.state_dict())
+        self.last_loss = float(loss.detach())
+        return td.detach().numpy()
+
+    # -- checkpoints ----------------------------------------------------------------------
+
+    def state(self, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+        return {
+            "format": CHECKPOINT_FORMAT,
+            "config": asdict(self.config),
+            "q": self.q.state_dict(),
+            "target": self.target.state_dict(),
+            "optimizer": self.opt.state_dict(),
+            "counters": asdict(self.counters),
+            "extra": extra or {},
+        }
+
+    def save(self, path: str | Path, extra: dict[str, Any] | None = None,
+             with_optimizer: bool = True) -> None:
+        """Write a checkpoint atomically (a crash mid-save never leaves a torn file)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        state = self.state(extra)
+        if not with_optimizer:
+            state.pop("optimizer")
+            state.pop("target")
+        tmp = path.with_name(path.name + ".tmp")
+        torch.save(state, tmp)
+        os.replace(tmp, path)
+
+    @classmethod
+    def load(cls, path: str | Path, seed: int = 0, overrides: dict[str, Any] | None = None) -> "Learner":
+        """A learner restored from ``path``; raises CheckpointError with a one-line message."""
+        state = read_checkpoint(path)
+        cfg = dict(state["config"])
+        arch = {k: cfg[k] for k in ("n_actions", "dueling")}
+        cfg.update(overrides or {})
+        cfg.update(arch)       # the architecture always comes from the checkpoint
+        learner = cls(LearnerConfig(**cfg), seed=seed)
+        learner.q.load_state_dict(state["q"])
+        learner.target.load_state_dict(state.get("target", state["q"]))
+        if "optimizer" in state:
+            try:
+                learner.opt.load_state_dict(state["optimizer"])
+            except ValueError:
+                pass   # optimizer changed between runs: start it fresh
+        c = state.get("counters", {})
+        learner.counters = Counters(**c) if c else Counters()
+        learner.extra = state.get("extra", {})
+        return learner
+
+
+def read_checkpoint(path: str | Path) -> dict[str, Any]:
+    """Read and validate a checkpoint file; raises CheckpointError (one line) on any problem."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"DQN checkpoint {path} not found: train one with "
+                              f"`tournament train dqn --checkpoint {path}`")
+    try:
+        data = path.read_bytes()
+        state = torch.load(io.BytesIO(data), map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises many kinds for a bad file
+        raise CheckpointError(f"DQN checkpoint {path} is unreadable or corrupt "
+                              f"({type(exc).__name__}): retrain it or restore the file") from None
+    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT or "q" not in state:
+        raise CheckpointError(f"{path} is not a robozoo DQN checkpoint: retrain it or restore the file")
+    return state
+
+
+def load_policy_net(path: str | Path) -> QNetwork:
+    """Just the online network of a checkpoint, in eval mode (for the ``dqn`` bot)."""
+    state = read_checkpoint(path)
+    cfg = state["config"]
+    net = QNetwork(cfg.get("n_actions", N_ACTIONS), dueling=cfg.get("dueling", False))
+    try:
+        net.load_state_dict(state["q"])
+    except RuntimeError:
+        raise CheckpointError(f"DQN checkpoint {path} does not match the network: "
+                              f"retrain it or restore the file") from None
+    net.eval()
+    return net

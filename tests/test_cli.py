@@ -1,0 +1,111 @@
+"""The `tournament` command line: help for every flag, and one-line errors for bad input."""
+import importlib.util
+import subprocess
+import sys
+
+import pytest
+
+from tournament.cli import main
+
+RUN_FLAGS = ["--bots", "--mode", "--rounds", "--battles", "--seed", "--workers", "--backend", "--db",
+             "--json", "--out", "--field", "--battle-file", "--results", "--turn-budget-ms",
+             "--max-skipped-turns", "--battle-timeout", "--gun-cooling-rate", "--inactivity-time"]
+
+
+def one_line_error(capsys, argv, *needles):
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    assert rc == 2
+    lines = [l for l in err.splitlines() if l.strip()]
+    assert len(lines) == 1, err
+    assert lines[0].startswith("tournament: error:")
+    assert "Traceback" not in err
+    for n in needles:
+        assert n in lines[0], lines[0]
+    return lines[0]
+
+
+def test_run_help_explains_every_flag(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["run", "--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for flag in RUN_FLAGS:
+        assert flag in out, flag
+    assert "round-robin" in out and "RoboRumble" in out
+
+
+@pytest.mark.parametrize("sub", ["bots", "show", "ttest"])
+def test_subcommand_help(capsys, sub):
+    with pytest.raises(SystemExit):
+        main([sub, "--help"])
+    assert "usage: tournament " + sub in capsys.readouterr().out
+
+
+def test_unknown_bot(capsys, tmp_path):
+    one_line_error(capsys, ["run", "--bots", "corners,nosuchbot", "--db", str(tmp_path / "t.sqlite")],
+                   "unknown bot 'nosuchbot'", "corners", "walls")
+
+
+def test_bad_mode(capsys):
+    one_line_error(capsys, ["run", "--bots", "corners,walls", "--mode", "swiss"],
+                   "unknown mode 'swiss'", "round-robin, melee, series")
+
+
+@pytest.mark.parametrize("field", ["800by600", "800x", "100x100"])
+def test_malformed_field(capsys, field):
+    one_line_error(capsys, ["run", "--bots", "corners,walls", "--field", field], f"'{field}'", "800x600")
+
+
+def test_series_needs_two_bots(capsys, tmp_path):
+    one_line_error(capsys, ["run", "--bots", "corners,walls,spinbot", "--mode", "series",
+                            "--db", str(tmp_path / "t.sqlite")], "exactly two")
+
+
+def test_bad_number_and_backend(capsys):
+    one_line_error(capsys, ["run", "--bots", "corners,walls", "--rounds", "many"], "--rounds")
+    one_line_error(capsys, ["run", "--bots", "corners,walls", "--backend", "slurm"], "local, ray")
+    one_line_error(capsys, ["ttest", "--bot", "spinbot", "--battles", "10"], "at least two")
+    one_line_error(capsys, ["ttest", "--bot", "spinbot", "--battles", "10,x"], "--battles")
+
+
+def test_no_bots_given(capsys):
+    one_line_error(capsys, ["run"], "--bots")
+
+
+def test_missing_battle_file(capsys, tmp_path):
+    one_line_error(capsys, ["run", "--battle-file", str(tmp_path / "none.battle")], "cannot read battle file")
+
+
+def test_show_without_database(capsys, tmp_path):
+    one_line_error(capsys, ["show", "--db", str(tmp_path / "none.sqlite")], "no tournament database")
+
+
+def test_show_bad_json(capsys, tmp_path):
+    p = tmp_path / "x.json"
+    p.write_text("{}")
+    one_line_error(capsys, ["show", "--json", str(p)], "not a `tournament run --json` document")
+
+
+def test_train_dispatch_errors(capsys):
+    one_line_error(capsys, ["train", "corners"], "no trainer for 'corners'", "dqn")
+    for bot, module in (("dqn", "agents.dqn.train"), ("qbot", "bots.community.qbot.train")):
+        try:
+            present = importlib.util.find_spec(module) is not None
+        except ModuleNotFoundError:
+            present = False
+        if not present:
+            one_line_error(capsys, ["train", bot], f"trainer for '{bot}'", "not in this install")
+
+
+def test_bots_lists_kinds(capsys):
+    assert main(["bots", "--json"]) == 0
+    import json
+    bots = {b["name"]: b for b in json.loads(capsys.readouterr().out)}
+    assert bots["corners"]["kind"] == "standard"
+    assert {"name", "kind", "origin"} <= bots["walls"].keys()
+
+
+def test_module_entry_point_runs():
+    p = subprocess.run([sys.executable, "-m", "tournament", "--help"], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0 and "run" in p.stdout and "ttest" in p.stdout

@@ -1,0 +1,109 @@
+"""The dqn bot in real battles: the paper's actions, the reward, what its frames show, loading."""
+import numpy as np
+import pytest
+
+from agents.dqn.bot import PAPER_ACTIONS, DQNRobot, energy_reward
+from agents.dqn.frames import ENEMY_SHADE, SELF_SHADE, to_pixel
+from arena.battle import run_battle
+
+
+def test_reward_formula():
+    # we lose 1 (a shot), the rival loses 4 (our hit): r = -1 + 4
+    assert energy_reward(100.0, 99.0, 100.0, 96.0) == 3.0
+    assert energy_reward(50.0, 47.0, 20.0, 20.0) == -3.0
+    assert energy_reward(10.0, 0.0, 30.0, 30.0) == -10.0   # death
+
+
+class Scripted:
+    """Always the same action; records what the bot shows it."""
+
+    actions = PAPER_ACTIONS
+
+    def __init__(self, action):
+        self.action = action
+        self.frames, self.rewards, self.finished = [], [], []
+
+    def begin_round(self, seed):
+        pass
+
+    def observe(self, frame, reward):
+        self.frames.append(frame)
+        self.rewards.append(reward)
+        return self.action
+
+    def finish(self, reward, done, won):
+        self.rewards.append(reward)
+        self.finished.append((done, won))
+
+
+def _battle(policy, opponent="sittingduck", rounds=1, seed=3, on_tick=None):
+    bot = type("dqn", (DQNRobot,), {"policy": policy})
+    return run_battle([bot, opponent], rounds=rounds, seed=seed, on_tick=on_tick)
+
+
+def test_turning_bot_sees_sitting_duck_where_it_is():
+    policy = Scripted(PAPER_ACTIONS.index("turn_right_10"))
+    where = {}
+
+    def on_tick(arena):
+        where.setdefault("duck", (arena.bodies[1].x, arena.bodies[1].y))
+        where["me"] = (arena.bodies[0].x, arena.bodies[0].y)
+        if len(policy.frames) == 40:
+            where["me40"] = where["me"]
+
+    _battle(policy, on_tick=on_tick)
+    # each turn_right(10) at rest is one tick, so 36 decisions sweep the radar all round
+    frame = policy.frames[40]
+    c, r = to_pixel(*where["duck"])
+    assert frame[int(r) - 2:int(r) + 3, int(c) - 2:int(c) + 3].max() == ENEMY_SHADE
+    c, r = to_pixel(*where["me40"])
+    assert frame[int(r) - 2:int(r) + 3, int(c) - 2:int(c) + 3].max() == SELF_SHADE
+
+
+def test_firing_bot_rewards_sum_to_the_energy_changes():
+    policy = Scripted(PAPER_ACTIONS.index("fire_1"))
+    result = _battle(policy, seed=5)
+    # it never turns, so it never scans: the rival is never seen and R stays 100 (or 0 at a kill)
+    assert policy.finished and policy.finished[0][0]
+    total = sum(policy.rewards)
+    me_dead = result.rounds[0].survivors != ["dqn"]
+    if me_dead:
+        assert total == pytest.approx(-100.0)
+    assert all(np.isfinite(policy.rewards))
+
+
+def test_each_action_is_one_completed_command():
+    for name in PAPER_ACTIONS:
+        policy = Scripted(PAPER_ACTIONS.index(name))
+        _battle(policy, opponent="corners", seed=2)
+        assert len(policy.frames) > 10
+
+
+def test_registry_dqn_with_corrupt_checkpoint_is_one_clear_line(tmp_path, monkeypatch):
+    from bots.registry import BotError, resolve
+    bad = tmp_path / "dqn.pt"
+    bad.write_bytes(b"\x00garbage")
+    monkeypatch.setenv("ROBOZOO_DQN_CHECKPOINT", str(bad))
+    with pytest.raises(BotError) as e:
+        resolve("dqn")
+    msg = str(e.value)
+    assert "corrupt" in msg and "\n" not in msg
+    monkeypatch.setenv("ROBOZOO_DQN_CHECKPOINT", str(tmp_path / "missing.pt"))
+    with pytest.raises(BotError, match="not found"):
+        resolve("dqn")
+
+
+def test_aim_option_faces_and_hits_a_sitting_duck():
+    from agents.dqn.bot import AIM_ACTIONS
+
+    class FaceFire(Scripted):
+        actions = AIM_ACTIONS
+
+        def observe(self, frame, reward):
+            super().observe(frame, reward)
+            return AIM_ACTIONS.index("face_enemy") if len(self.frames) % 2 else AIM_ACTIONS.index("fire_1")
+
+    policy = FaceFire(0)
+    result = _battle(policy, seed=1)
+    assert result.rounds[0].survivors == ["dqn"] and policy.finished == [(True, True)]
+    assert sum(policy.rewards) > 50      # the duck's 100 energy gone, minus what the shots cost

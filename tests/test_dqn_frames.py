@@ -1,0 +1,66 @@
+"""The frame renderer draws what the agent knows at the right pixels; stacks restart per round."""
+import numpy as np
+
+from agents.dqn.frames import (BULLET_SHADE, ENEMY_SHADE, SELF_SHADE, FrameStack, RobotView, Scene,
+                               render, stack_frames, to_pixel)
+
+
+def test_robot_at_known_position_lights_expected_pixels():
+    img = render(Scene(RobotView(400.0, 300.0, 0.0)))
+    assert img.shape == (80, 80) and img.dtype == np.uint8
+    # 800x600 -> 80x60, padded with 10 black rows above and below
+    assert img[40, 40] == SELF_SHADE
+    assert img[:10].max() == 0 and img[70:].max() == 0
+    lit = np.argwhere(img > 0)
+    assert lit[:, 0].min() >= 37 and lit[:, 0].max() <= 43
+    assert lit[:, 1].min() >= 37 and lit[:, 1].max() <= 43
+
+
+def test_y_axis_points_up_and_corners_map():
+    assert to_pixel(0, 600) == (0.0, 10.0)
+    assert to_pixel(800, 0) == (80.0, 70.0)
+    img = render(Scene(RobotView(100.0, 500.0, 90.0)))
+    r, c = np.unravel_index(np.argmax(img), img.shape)
+    assert abs(c - 10) <= 2 and abs(r - 20) <= 2
+
+
+def test_triangle_points_along_heading():
+    # heading 90 = east: more lit mass left of the centre (the base) than right (the tip)
+    img = render(Scene(RobotView(400.0, 300.0, 90.0))).astype(int)
+    base, tip = img[:, 37:40].sum(), img[:, 41:44].sum()
+    assert base > tip > 0
+    north = render(Scene(RobotView(400.0, 300.0, 0.0))).astype(int)
+    assert north[41:44].sum() > north[37:40].sum()   # base below (rows grow downwards)
+
+
+def test_enemy_and_bullets_have_their_own_shades():
+    img = render(Scene(RobotView(100.0, 100.0, 0.0), [RobotView(700.0, 500.0, 180.0)], [(400.0, 300.0)]))
+    c, r = (int(v) for v in to_pixel(700.0, 500.0))
+    assert img[r, c] == ENEMY_SHADE
+    c, r = (round(v) for v in to_pixel(400.0, 300.0))
+    assert 0 < img[r - 1:r + 1, c - 1:c + 1].max() <= BULLET_SHADE
+
+
+def test_frame_stack_repeats_first_frame_and_restarts():
+    frames = [np.full((80, 80), i, np.uint8) for i in range(6)]
+    stacks = stack_frames(frames)
+    assert [int(s[:, 0, 0].tolist()[0]) for s in stacks] == [0, 0, 0, 0, 1, 2]
+    assert stacks[5][:, 0, 0].tolist() == [2, 3, 4, 5]
+    fs = FrameStack()
+    fs.push(frames[3])
+    fs.reset()                    # a new round: nothing of the old one leaks in
+    assert fs.push(frames[1])[:, 0, 0].tolist() == [1, 1, 1, 1]
+
+
+def test_pettingzoo_wrapper_gives_knowledge_stacks_and_paper_reward():
+    from agents.dqn.wrappers import KnowledgeFrames
+    from arena import parallel_env
+    env = KnowledgeFrames(parallel_env(num_robots=2))
+    obs, infos = env.reset(seed=1)
+    assert all(o.shape == (4, 80, 80) and o.dtype == np.uint8 for o in obs.values())
+    assert all(np.array_equal(o[0], o[3]) for o in obs.values())     # a round starts with 4 copies
+    spin = np.array([0, 10, 0, 0, 0, 8], np.float32)               # turn: the radar sweeps with the body
+    for _ in range(40):
+        obs, rewards, terms, truncs, infos = env.step({a: spin for a in env.agents})
+    assert all((o[-1] == ENEMY_SHADE).any() for o in obs.values())  # each has scanned the other
+    assert all("energy_reward" in infos[a] for a in infos)

@@ -1,0 +1,74 @@
+"""A real DQN update changes the weights; checkpoints round-trip and bad files fail in one line."""
+import numpy as np
+import pytest
+import torch
+
+from agents.dqn.learner import CheckpointError, Learner, LearnerConfig, load_policy_net, read_checkpoint
+from agents.dqn.replay import PrioritizedReplay, ReplayBuffer
+
+
+def _filled(buf_cls=ReplayBuffer, n=64, **kw):
+    buf = buf_cls(256, seed=0, **kw)
+    rng = np.random.default_rng(0)
+    for i in range(n):
+        buf.add(rng.integers(0, 256, (80, 80), dtype=np.uint8), i % 5, float(rng.normal()),
+                i % 20 == 19, i % 20 == 0)
+    return buf
+
+
+@pytest.mark.parametrize("cfg,buf_cls", [
+    (LearnerConfig(), ReplayBuffer),
+    (LearnerConfig(double=True, dueling=True, n_step=3, loss="mse", optimizer="rmsprop"), PrioritizedReplay),
+])
+def test_one_training_step_changes_the_weights(cfg, buf_cls):
+    torch.set_num_threads(1)
+    learner = Learner(cfg, seed=0)
+    buf = _filled(buf_cls, n_step=cfg.n_step)
+    before = [p.detach().clone() for p in learner.q.parameters()]
+    batch = buf.sample(8)
+    td = learner.update(batch)
+    buf.update_priorities(batch.indices, td)
+    assert td.shape == (8,) and np.isfinite(td).all()
+    assert any(not torch.equal(a, b) for a, b in zip(before, learner.q.parameters()))
+    assert learner.counters.updates == 1
+
+
+def test_target_network_is_copied_every_target_update():
+    learner = Learner(LearnerConfig(target_update=2), seed=0)
+    buf = _filled()
+    learner.update(buf.sample(4))
+    assert not all(torch.equal(a, b) for a, b in zip(learner.q.parameters(), learner.target.parameters()))
+    learner.update(buf.sample(4))
+    assert all(torch.equal(a, b) for a, b in zip(learner.q.parameters(), learner.target.parameters()))
+
+
+def test_save_load_round_trip(tmp_path):
+    learner = Learner(LearnerConfig(dueling=True), seed=3)
+    learner.update(_filled().sample(4))
+    learner.counters.battles["sittingduck"] = 7
+    path = tmp_path / "dqn.pt"
+    learner.save(path, {"actions": ["a"] * 5})
+    back = Learner.load(path)
+    x = torch.randint(0, 256, (2, 4, 80, 80), dtype=torch.uint8)
+    assert torch.equal(learner.q(x), back.q(x))
+    assert back.config.dueling and back.counters.battles == {"sittingduck": 7}
+    assert back.counters.updates == 1
+    slim = tmp_path / "slim.pt"
+    learner.save(slim, with_optimizer=False)
+    assert slim.stat().st_size < path.stat().st_size
+    assert torch.equal(load_policy_net(slim)(x), learner.q(x))
+
+
+def test_missing_and_corrupt_checkpoints_are_one_line_errors(tmp_path):
+    with pytest.raises(CheckpointError) as e:
+        read_checkpoint(tmp_path / "nope.pt")
+    assert "not found" in str(e.value) and "\n" not in str(e.value)
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"this is not a checkpoint")
+    with pytest.raises(CheckpointError) as e:
+        read_checkpoint(bad)
+    assert "corrupt" in str(e.value) and "\n" not in str(e.value)
+    other = tmp_path / "other.pt"
+    torch.save({"weights": 1}, other)
+    with pytest.raises(CheckpointError, match="not a robozoo DQN checkpoint"):
+        load_policy_net(other)

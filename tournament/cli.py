@@ -1,0 +1,368 @@
+"""The ``tournament`` command: run, bots, show, ttest, train.
+
+Bad input never ends in a traceback: it gets one line naming the problem and the valid choices,
+and a non-zero exit status.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import json
+import os
+import shlex
+import sys
+from pathlib import Path
+
+DEFAULT_DB = "leaderboards/tournaments.sqlite"
+DEFAULT_OUT = "leaderboards"
+TRAINERS = {"dqn": "agents.dqn.train", "qbot": "bots.community.qbot.train",
+            "net": "bots.community.net.train", "bl4ck": "bots.community.bl4ck.train"}
+
+
+class UsageError(Exception):
+    """Bad input; the message is the one line the user sees."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump)."""
+
+    def error(self, message: str):
+        raise UsageError(f"{message} (see `{self.prog} --help`)")
+
+
+def parse_field(text: str) -> tuple[int, int]:
+    """``800x600`` -> (800, 600); Robocode allows 400..5000 on each side."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise UsageError(f"malformed field size '{text}': give WIDTHxHEIGHT, e.g. 800x600") from None
+    if not (400 <= w <= 5000 and 400 <= h <= 5000):
+        raise UsageError(f"field size '{text}' is out of range: width and height must be 400..5000, e.g. 800x600")
+    return w, h
+
+
+def _int_list(text: str, flag: str) -> list[int]:
+    try:
+        vals = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise UsageError(f"{flag} takes comma-separated whole numbers, e.g. 10,100,500 (got '{text}')") from None
+    if not vals or min(vals) < 1:
+        raise UsageError(f"{flag} takes positive whole numbers, e.g. 10,100,500 (got '{text}')")
+    return vals
+
+
+def _bot_list(text: str) -> list[str]:
+    return [b.strip() for b in text.split(",") if b.strip()]
+
+
+def build_parser() -> Parser:
+    p = Parser(prog="tournament", description="Robocode-style tournaments of robozoo bots: "
+               "Robocode results tables, RoboRumble rankings, ratings and the paper's t-test.")
+    sub = p.add_subparsers(dest="command", metavar="{run,bots,show,ttest,train}", parser_class=Parser)
+
+    r = sub.add_parser("run", help="play a tournament and show its leaderboard",
+                       description="Play a tournament (resuming one stopped midway) and show its leaderboard.")
+    r.add_argument("--bots", metavar="A,B,C", help="comma-separated bots: registry names (see `tournament bots`), "
+                   "entry-point plugins, or path/to/file.py:ClassName")
+    r.add_argument("--mode", default=None, help="round-robin (every pair of bots, 1v1; the default), "
+                   "melee (all bots in every battle) or series (exactly two bots)")
+    r.add_argument("--rounds", type=int, default=None, metavar="N", help="rounds per battle (default 35, RoboRumble's format)")
+    r.add_argument("--battles", type=int, default=1, metavar="K",
+                   help="battles per pairing (melee/series: battles in all); more battles narrow the "
+                   "confidence intervals (default 1)")
+    r.add_argument("--seed", type=int, default=0, metavar="S", help="tournament seed; every battle seed derives from it (default 0)")
+    r.add_argument("--workers", type=int, default=None, metavar="W",
+                   help=f"parallel battles (default: one per core, here {os.cpu_count()})")
+    r.add_argument("--backend", default="local", help="local (a process pool, the default) or ray "
+                   "(Ray tasks; needs pip install 'robozoo[ray]')")
+    r.add_argument("--db", default=DEFAULT_DB, metavar="PATH", help=f"SQLite file that stores every battle as it finishes; "
+                   f"rerunning the same command resumes from it (default {DEFAULT_DB})")
+    r.add_argument("--json", metavar="PATH", help="also write the leaderboard as one JSON document (schema in the README)")
+    r.add_argument("--out", metavar="DIR", default=DEFAULT_OUT,
+                   help=f"write the tables as Markdown and CSV into DIR (default {DEFAULT_OUT}/; '' to skip)")
+    r.add_argument("--name", help="file stem of the tables in --out (default MODE-TOURNAMENTID)")
+    r.add_argument("--field", default=None, metavar="WxH", help="battlefield WIDTHxHEIGHT (default 800x600)")
+    r.add_argument("--gun-cooling-rate", type=float, default=None, metavar="RATE", help="gun heat lost per tick (default 0.1)")
+    r.add_argument("--inactivity-time", type=int, default=None, metavar="TICKS",
+                   help="ticks without damage before robots are zapped (default 450)")
+    r.add_argument("--turn-budget-ms", type=float, default=None, metavar="MS",
+                   help="time a bot may think per tick, in ms: a slower tick is skipped; --max-skipped-turns "
+                   "in a row, or one tick 100x over budget (at least 0.5 s, which also stops a bot that "
+                   "hangs), disable the bot for the round (default: no budget)")
+    r.add_argument("--max-skipped-turns", type=int, default=30, metavar="N",
+                   help="skipped ticks in a row that disable a bot for the round (default 30, as Robocode)")
+    r.add_argument("--battle-timeout", type=float, default=900.0, metavar="S",
+                   help="seconds a battle may take before its worker is killed and the battle is recorded "
+                   "as failed (default 900; for bots that hang, --turn-budget-ms handles it inside the battle)")
+    r.add_argument("--battle-file", metavar="FILE", help="a Robocode .battle file: its robots (sample.Corners -> "
+                   "corners), field size, rounds, gun cooling rate and inactivity time")
+    r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
+                   "(one block per battle, in schedule order)")
+    r.add_argument("--quiet", action="store_true", help="no live progress view")
+
+    b = sub.add_parser("bots", help="list every registered bot", description="List every bot the registry knows.")
+    b.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+    s = sub.add_parser("show", help="show a stored leaderboard again",
+                       description="Show the leaderboard of a stored tournament (from --db or a --json document).")
+    s.add_argument("--db", default=None, help=f"tournament database (default {DEFAULT_DB})")
+    s.add_argument("--json", metavar="PATH", help="a JSON document written by `tournament run --json`")
+    s.add_argument("--id", help="tournament id (or prefix) in the database (default: the latest)")
+    s.add_argument("--list", action="store_true", help="list the tournaments stored in the database")
+
+    t = sub.add_parser("ttest", help="the paper's t-test protocol (Tables 1 and 2)",
+                       description="For each opponent and each battle count N: N battles of the opponent "
+                       "against itself (its win %%) and N battles of the bot against it (the bot's win %%); "
+                       "then Welch's unequal-variance t-test of the two lists of win percentages.")
+    t.add_argument("--bot", required=True, help="the bot under test, e.g. dqn")
+    t.add_argument("--opponents", default="corners,walls,tracker,spinbot",
+                   help="comma-separated opponents (default corners,walls,tracker,spinbot)")
+    t.add_argument("--battles", default="10,100,500", help="battle counts, at least two (default 10,100,500)")
+    t.add_argument("--rounds", type=int, default=1, help="rounds per battle (default 1); a battle is won by "
+                   "the higher total score")
+    t.add_argument("--alpha", type=float, default=0.05, help="significance level for the critical t (default 0.05)")
+    t.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    t.add_argument("--workers", type=int, default=None, help="parallel battles (default: one per core)")
+    t.add_argument("--backend", default="local", help="local or ray")
+    t.add_argument("--db", default=DEFAULT_DB, help=f"database for the battles (default {DEFAULT_DB}); resumable")
+    t.add_argument("--field", default="800x600", help="battlefield WIDTHxHEIGHT (default 800x600)")
+    t.add_argument("--json", metavar="PATH", help="write the t-test tables as JSON")
+    t.add_argument("--quiet", action="store_true", help="no live progress view")
+
+    tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
+                        description="Pass the remaining arguments to the bot's training script.")
+    tr.add_argument("bot", nargs="?", help=f"one of: {', '.join(TRAINERS)}")
+    tr.add_argument("args", nargs=argparse.REMAINDER)
+    return p
+
+
+# -- run --------------------------------------------------------------------------------------------
+def _resolve_roster(specs: list[str], note) -> list[str]:
+    """Drop (with one line each) the bots that cannot be imported or constructed."""
+    from bots.registry import BotError, available, resolve
+    ok = []
+    for spec in specs:
+        try:
+            cls = resolve(spec)
+        except BotError as exc:
+            if ":" not in spec and spec.lower() not in available():
+                raise UsageError(str(exc)) from None   # a typo is an error, not a skipped plugin
+            note(f"skipping bot '{spec}': {exc}")
+            continue
+        try:
+            cls()
+        except Exception as exc:   # the arena builds one per round; a bot that cannot be built can't play
+            note(f"skipping bot '{spec}': it failed to construct ({type(exc).__name__}: {exc})")
+            continue
+        ok.append(spec)
+    return ok
+
+
+def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
+    from rich.console import Console
+
+    from tournament import battlefile, runner, schedule, session, views
+    from tournament.storage import Store
+
+    err = Console(stderr=True)
+    note = lambda line: err.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)  # noqa: E731
+    values = {"rounds": 35, "width": 800, "height": 600, "gun_cooling_rate": 0.1, "inactivity_time": 450}
+    mode = a.mode
+    bots = _bot_list(a.bots) if a.bots else []
+    if a.battle_file:
+        from bots.registry import available
+        bf = battlefile.load(a.battle_file, lambda: available().keys())
+        values.update(rounds=bf.rounds, width=bf.width, height=bf.height,
+                      gun_cooling_rate=bf.gun_cooling_rate, inactivity_time=bf.inactivity_time)
+        if bf.ignored:
+            note(f"battle file: ignoring {', '.join(bf.ignored)} (not supported by robozoo)")
+        bots = bots or bf.robots
+        mode = mode or ("series" if len(bf.robots) == 2 else "melee")
+    if not bots:
+        raise UsageError("give the bots to play with --bots A,B,C (or a Robocode --battle-file); "
+                         "see `tournament bots`")
+    mode = mode or "round-robin"
+    if mode not in schedule.MODES:
+        raise UsageError(f"unknown mode '{mode}'; choose one of: {', '.join(schedule.MODES)}")
+    if a.backend not in runner.BACKENDS:
+        raise UsageError(f"unknown backend '{a.backend}'; choose one of: {', '.join(runner.BACKENDS)}")
+    if a.field:
+        values["width"], values["height"] = parse_field(a.field)
+    for key in ("rounds", "gun_cooling_rate", "inactivity_time"):
+        if getattr(a, key) is not None:
+            values[key] = getattr(a, key)
+    if a.workers is not None and a.workers < 1:
+        raise UsageError(f"--workers must be at least 1 (got {a.workers})")
+    if a.turn_budget_ms is not None and a.turn_budget_ms <= 0:
+        raise UsageError(f"--turn-budget-ms must be positive (got {a.turn_budget_ms:g})")
+    if a.backend == "ray" and importlib.util.find_spec("ray") is None:
+        raise UsageError("the ray backend needs Ray: pip install 'robozoo[ray]' (or use --backend local)")
+
+    roster = _resolve_roster(bots, note)
+    settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
+                                 **values)
+    try:
+        t = schedule.schedule(mode, schedule.make_entrants(roster), settings, seed=a.seed, battles=a.battles)
+    except schedule.ScheduleError as exc:
+        if len(roster) < len(bots):
+            raise UsageError(f"{exc} after skipping the bots above") from None
+        raise UsageError(str(exc)) from None
+    command = "tournament " + " ".join(shlex.quote(x) for x in argv)
+    run = runner.make_runner(a.backend, a.workers, battle_timeout=a.battle_timeout)
+    with Store(a.db) as store:
+        lb = session.play(t, store, run, command=command, live=not a.quiet, console=err)
+        battles = store.results(t.id)[0] if a.results else None
+    views.show(lb)
+    written = session.write_outputs(lb, json_path=a.json, out_dir=a.out or None, stem=a.name,
+                                    results_path=a.results, battles=battles)
+    for p in written:
+        err.print(f"wrote {p}", markup=False, highlight=False, soft_wrap=True)
+    return 0
+
+
+# -- bots, show -------------------------------------------------------------------------------------
+def cmd_bots(a: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    from bots.registry import available
+    bots = available()
+    if a.json:
+        print(json.dumps([{"name": b.name, "kind": b.kind, "origin": b.origin} for b in bots.values()], indent=2))
+        return 0
+    t = Table(title="robozoo bots")
+    for h in ("name", "kind", "origin"):
+        t.add_column(h)
+    for b in bots.values():
+        t.add_row(b.name, b.kind, b.origin)
+    Console().print(t)
+    return 0
+
+
+def cmd_show(a: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from tournament import session, tables, views
+    from tournament.storage import Store
+    if a.json and a.db is None:
+        try:
+            doc = json.loads(Path(a.json).read_text())
+            lb = tables.from_json(doc)
+        except OSError as exc:
+            raise UsageError(f"cannot read {a.json}: {exc.strerror}") from None
+        except (ValueError, KeyError, TypeError) as exc:
+            raise UsageError(f"{a.json} is not a `tournament run --json` document ({type(exc).__name__}: {exc})") from None
+        views.show(lb)
+        return 0
+    db = a.db or DEFAULT_DB
+    if not Path(db).is_file():
+        raise UsageError(f"no tournament database at {db}: run `tournament run ... --db {db}` first")
+    with Store(db) as store:
+        if a.list:
+            for tid, mode, done, total in store.list_tournaments():
+                print(f"{tid}  {mode:12s}  {done}/{total} battles")
+            return 0
+        lb = session.leaderboard(store, a.id)
+    views.show(lb)
+    if a.json:
+        session.write_outputs(lb, json_path=a.json)
+        Console(stderr=True).print(f"wrote {a.json}", markup=False, highlight=False)
+    return 0
+
+
+# -- ttest ------------------------------------------------------------------------------------------
+def cmd_ttest(a: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from tournament import protocol, runner
+    counts = _int_list(a.battles, "--battles")
+    if len(counts) < 2:
+        raise UsageError("--battles needs at least two counts for a t-test, e.g. 10,100,500")
+    opponents = _bot_list(a.opponents)
+    if not opponents:
+        raise UsageError("--opponents needs at least one bot, e.g. corners,walls")
+    if a.rounds < 1:
+        raise UsageError(f"--rounds must be at least 1 (got {a.rounds})")
+    if a.backend not in runner.BACKENDS:
+        raise UsageError(f"unknown backend '{a.backend}'; choose one of: {', '.join(runner.BACKENDS)}")
+    w, h = parse_field(a.field)
+    err = Console(stderr=True)
+    note = lambda line: err.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)  # noqa: E731
+    roster = _resolve_roster([a.bot] + [o for o in opponents if o != a.bot], note)
+    if a.bot not in roster:
+        raise UsageError(f"the bot under test '{a.bot}' cannot play (see above)")
+    opponents = [o for o in opponents if o in roster]
+    if not opponents:
+        raise UsageError("none of the opponents can play (see above)")
+    report = protocol.run_ttest(a.bot, opponents, counts, rounds=a.rounds, seed=a.seed, width=w, height=h,
+                                alpha=a.alpha, db=a.db,
+                                runner=runner.make_runner(a.backend, a.workers), live=not a.quiet,
+                                console=err)
+    protocol.show(report)
+    if a.json:
+        from tournament.session import clean_nan
+        Path(a.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.json).write_text(json.dumps(clean_nan(report), indent=2) + "\n")
+        err.print(f"wrote {a.json}", markup=False, highlight=False)
+    return 0
+
+
+# -- train ------------------------------------------------------------------------------------------
+def cmd_train(a: argparse.Namespace) -> int:
+    if a.bot in (None, "-h", "--help"):
+        print(f"usage: tournament train BOT [ARGS...]   (BOT: {', '.join(TRAINERS)}; "
+              f"ARGS go to the bot's training script, try `tournament train dqn --help`)")
+        return 0
+    module = TRAINERS.get(a.bot)
+    if module is None:
+        raise UsageError(f"no trainer for '{a.bot}'; trainable bots: {', '.join(TRAINERS)}")
+    try:
+        found = importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        found = False
+    if not found:
+        raise UsageError(f"the trainer for '{a.bot}' ({module}) is not in this install yet")
+    main = getattr(importlib.import_module(module), "main", None)
+    if main is None:
+        raise UsageError(f"{module} has no main(argv) function")
+    rc = main(list(a.args))
+    return int(rc or 0)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``tournament`` command."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    try:
+        a = parser.parse_args(argv)
+        if a.command is None:
+            parser.print_help()
+            return 2
+        if a.command == "run":
+            return cmd_run(a, argv)
+        if a.command == "bots":
+            return cmd_bots(a)
+        if a.command == "show":
+            return cmd_show(a)
+        if a.command == "ttest":
+            return cmd_ttest(a)
+        return cmd_train(a)
+    except UsageError as exc:
+        print(f"tournament: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("tournament: interrupted; run the same command again to resume", file=sys.stderr)
+        return 130
+    except Exception as exc:   # one line for the known failure kinds
+        from bots.registry import BotError
+        from tournament.battlefile import BattleFileError
+        from tournament.storage import StorageError
+        if isinstance(exc, (BotError, BattleFileError, StorageError)):
+            print(f"tournament: error: {exc}", file=sys.stderr)
+            return 2
+        raise
+
+
+if __name__ == "__main__":
+    sys.exit(main())

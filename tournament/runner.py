@@ -1,0 +1,293 @@
+"""Runner backends: play battle specs in worker processes (local) or as Ray tasks (scale-out).
+
+Both call the same ``play`` function, so the same seed gives the same tables on either. The local
+backend keeps its own small pool of worker processes so that it knows which battle each worker
+holds: a worker that dies (a crash of the interpreter, ``os._exit``, the OOM killer) or overruns
+``battle_timeout`` is replaced; a battle whose worker died is re-run, up to ``max_attempts`` tries
+in all, while one that overran the timeout is recorded as failed at once (a hang repeats).
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import signal
+import sys
+import time
+from collections import deque
+from dataclasses import dataclass
+from multiprocessing.connection import wait
+from typing import Callable, Iterable, Protocol
+
+from arena.results import BattleResult
+from tournament.schedule import BattleSpec, Settings
+
+BACKENDS = ("local", "ray")
+# Workers run with a fixed string-hash seed, so a bot that iterates a set of strings behaves the
+# same in every worker and every run (the tables must not depend on which process ran a battle).
+WORKER_HASH_SEED = "0"
+
+
+@dataclass
+class Outcome:
+    """What became of one battle: its result, or why it was given up on."""
+
+    spec: BattleSpec
+    result: BattleResult | None
+    attempts: int
+    wall_s: float
+    error: str | None = None
+
+
+OnOutcome = Callable[[Outcome], None]
+
+
+class Runner(Protocol):
+    def run(self, specs: Iterable[BattleSpec], settings: Settings, on_outcome: OnOutcome) -> None: ...
+
+
+def relabel(result: BattleResult, labels: Iterable[str]) -> BattleResult:
+    """Rename the arena's robot names to tournament labels, by start position."""
+    labels = list(labels)
+    if len(labels) != len(result.names):
+        raise RuntimeError(f"battle returned {len(result.names)} robots for {len(labels)} bots")
+    m = dict(zip(result.names, labels))
+    d = result.as_dict()
+    d["names"] = labels
+    d["crashes"] = {m[k]: v for k, v in d["crashes"].items() if k in m}
+    d["skipped_turns"] = {m[k]: v for k, v in d["skipped_turns"].items() if k in m}
+    for r in d["rounds"]:
+        r["survivors"] = [m[n] for n in r["survivors"]]
+        r["scores"] = {m[n]: s for n, s in r["scores"].items()}
+    return BattleResult.from_dict(d)
+
+
+def play(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
+    """Play one battle (in whatever process runs it); returns the relabelled result as a dict."""
+    from arena.battle import run_battle
+
+    spec = BattleSpec.from_dict(spec_d)
+    t0 = time.perf_counter()
+    res = run_battle(list(spec.bots), seed=spec.seed, **settings_d)
+    wall = time.perf_counter() - t0
+    return relabel(res, spec.labels).as_dict(), wall
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0] if text else ''}".rstrip(": ")
+
+
+# -- local process pool -----------------------------------------------------------------------
+def _die_with_parent() -> None:
+    """Ask Linux to SIGTERM this worker when the tournament process dies (even by kill -9)."""
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+
+
+def _worker_main(conn) -> None:
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C is the parent's to handle
+    while True:
+        try:
+            msg = conn.recv()
+        except (EOFError, OSError):
+            return
+        if msg is None:
+            return
+        spec_d, settings_d = msg
+        try:
+            out = ("ok", play(spec_d, settings_d))
+        except BaseException as exc:   # a battle that cannot be played is reported, never fatal
+            out = ("error", _one_line(exc))
+        try:
+            conn.send(out)
+        except (BrokenPipeError, OSError):
+            return
+
+
+class _Worker:
+    def __init__(self, ctx):
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=_worker_main, args=(child,), daemon=True)
+        saved = os.environ.get("PYTHONHASHSEED")
+        os.environ["PYTHONHASHSEED"] = WORKER_HASH_SEED
+        try:
+            self.proc.start()
+        finally:
+            if saved is None:
+                os.environ.pop("PYTHONHASHSEED", None)
+            else:
+                os.environ["PYTHONHASHSEED"] = saved
+        child.close()
+        self.spec: BattleSpec | None = None
+        self.started = 0.0
+
+    def give(self, spec: BattleSpec, settings: Settings) -> None:
+        self.spec, self.started = spec, time.perf_counter()
+        self.conn.send((spec.as_dict(), settings.battle_kwargs()))
+
+    def stop(self) -> None:
+        try:
+            self.conn.send(None)
+        except (BrokenPipeError, OSError):
+            pass
+        self.proc.join(timeout=2)
+        if self.proc.is_alive():
+            self.proc.kill()
+            self.proc.join()
+        self.conn.close()
+
+    def kill(self) -> None:
+        self.proc.kill()
+        self.proc.join()
+        self.conn.close()
+
+
+class LocalRunner:
+    """A pool of ``workers`` processes (spawned), one battle each at a time."""
+
+    def __init__(self, workers: int | None = None, max_attempts: int = 3,
+                 battle_timeout: float | None = None):
+        self.workers = max(1, workers or os.cpu_count() or 1)
+        self.max_attempts = max_attempts
+        self.battle_timeout = battle_timeout
+        self.worker_deaths = 0
+
+    def run(self, specs: Iterable[BattleSpec], settings: Settings, on_outcome: OnOutcome) -> None:
+        queue = deque(specs)
+        if not queue:
+            return
+        ctx = mp.get_context("spawn")
+        attempts: dict[int, int] = {}
+        pool = [_Worker(ctx) for _ in range(min(self.workers, len(queue)))]
+        try:
+            while queue or any(w.spec is not None for w in pool):
+                for w in pool:
+                    if w.spec is None and queue:
+                        spec = queue.popleft()
+                        attempts[spec.index] = attempts.get(spec.index, 0) + 1
+                        w.give(spec, settings)
+                busy = [w for w in pool if w.spec is not None]
+                timeout = None
+                if self.battle_timeout:
+                    now = time.perf_counter()
+                    timeout = max(0.0, min(w.started + self.battle_timeout - now for w in busy))
+                wait([w.conn for w in busy] + [w.proc.sentinel for w in busy], timeout=timeout)
+                for i, w in enumerate(pool):
+                    if w.spec is None:
+                        continue
+                    spec, msg, why = w.spec, None, None
+                    if w.conn.poll():
+                        try:
+                            msg = w.conn.recv()
+                        except (EOFError, OSError):
+                            why = "its worker process died"
+                    elif not w.proc.is_alive():
+                        why = f"its worker process died (exit code {w.proc.exitcode})"
+                    elif self.battle_timeout and time.perf_counter() - w.started > self.battle_timeout:
+                        why = f"it ran past the battle timeout of {self.battle_timeout:g} s"
+                    else:
+                        continue
+                    wall = time.perf_counter() - w.started
+                    if msg is not None:
+                        w.spec = None
+                        kind, payload = msg
+                        if kind == "ok":
+                            result, wall = payload
+                            on_outcome(Outcome(spec, BattleResult.from_dict(result), attempts[spec.index], wall))
+                        else:
+                            on_outcome(Outcome(spec, None, attempts[spec.index], wall, payload))
+                        continue
+                    # the worker is gone or stuck: replace it and re-run (or give up on) its battle
+                    self.worker_deaths += 1
+                    w.kill()
+                    pool[i] = _Worker(ctx)
+                    timed_out = why.startswith("it ran past")
+                    if not timed_out and attempts[spec.index] < self.max_attempts:
+                        queue.appendleft(spec)
+                    else:
+                        on_outcome(Outcome(spec, None, attempts[spec.index], wall,
+                                           f"gave up after {attempts[spec.index]} tries: {why}"))
+        finally:
+            for w in pool:
+                if w.spec is not None:
+                    w.kill()
+                else:
+                    w.stop()
+
+
+# -- Ray ------------------------------------------------------------------------------------------
+class RayRunner:
+    """The same battles as Ray tasks; Ray re-runs a task whose worker dies (``max_retries``)."""
+
+    def __init__(self, workers: int | None = None, max_attempts: int = 3,
+                 battle_timeout: float | None = None, address: str | None = None):
+        self.workers = max(1, workers or os.cpu_count() or 1)
+        self.max_attempts = max_attempts
+        self.battle_timeout = battle_timeout
+        self.address = address
+        self.worker_deaths = 0
+
+    def run(self, specs: Iterable[BattleSpec], settings: Settings, on_outcome: OnOutcome) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise RuntimeError("the ray backend needs Ray: pip install 'robozoo[ray]'") from None
+        specs = list(specs)
+        if not specs:
+            return
+        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        started_here = not ray.is_initialized()
+        if started_here:
+            os.environ["PYTHONPATH"] = os.pathsep.join(
+                p for p in (root, os.environ.get("PYTHONPATH", "")) if p)
+            kwargs = dict(include_dashboard=False, log_to_driver=False, configure_logging=False)
+            if self.address:
+                ray.init(address=self.address, **kwargs)
+            else:
+                ray.init(num_cpus=self.workers, **kwargs)
+        try:
+            task = ray.remote(max_retries=self.max_attempts - 1, num_cpus=1,
+                              runtime_env={"env_vars": {"PYTHONHASHSEED": WORKER_HASH_SEED}})(play)
+            settings_d = settings.battle_kwargs()
+            refs = {}
+            t0 = {}
+            for spec in specs:
+                ref = task.remote(spec.as_dict(), settings_d)
+                refs[ref] = spec
+                t0[ref] = time.perf_counter()
+            while refs:
+                ready, _ = ray.wait(list(refs), num_returns=1,
+                                    timeout=5.0 if self.battle_timeout else None)
+                if not ready and self.battle_timeout:
+                    now = time.perf_counter()
+                    for ref in [r for r in refs if now - t0[r] > self.battle_timeout * self.max_attempts]:
+                        ray.cancel(ref, force=True)
+                    continue
+                for ref in ready:
+                    spec = refs.pop(ref)
+                    try:
+                        result, wall = ray.get(ref)
+                        on_outcome(Outcome(spec, BattleResult.from_dict(result), 1, wall))
+                    except ray.exceptions.RayTaskError as exc:
+                        on_outcome(Outcome(spec, None, 1, 0.0, _one_line(exc.cause or exc)))
+                    except (ray.exceptions.WorkerCrashedError, ray.exceptions.TaskCancelledError) as exc:
+                        self.worker_deaths += 1
+                        on_outcome(Outcome(spec, None, self.max_attempts, 0.0,
+                                           f"gave up after {self.max_attempts} tries: {_one_line(exc)}"))
+        finally:
+            if started_here:
+                ray.shutdown()
+
+
+def make_runner(backend: str, workers: int | None, max_attempts: int = 3,
+                battle_timeout: float | None = None) -> Runner:
+    if backend == "local":
+        return LocalRunner(workers, max_attempts, battle_timeout)
+    if backend == "ray":
+        return RayRunner(workers, max_attempts, battle_timeout)
+    raise ValueError(f"unknown backend '{backend}'; choose one of: {', '.join(BACKENDS)}")

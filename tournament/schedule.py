@@ -1,0 +1,206 @@
+"""What a tournament plays: its settings, its entrants and the list of battles with their seeds.
+
+Battle seeds derive from the tournament seed and the battle's pairing and repetition only, so the
+same arguments always give the same battles (and a resumed run finds the ones it already played).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from itertools import combinations
+from pathlib import Path
+
+MODES = ("round-robin", "melee", "series")
+
+
+class ScheduleError(ValueError):
+    """A tournament that cannot be scheduled (too few bots, a bad mode); the message is one line."""
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Settings shared by every battle of a tournament (Robocode's battle-file keys and our budgets)."""
+
+    rounds: int = 35
+    width: int = 800
+    height: int = 600
+    gun_cooling_rate: float = 0.1
+    inactivity_time: int = 450
+    turn_budget_ms: float | None = None
+    max_skipped_turns: int = 30
+
+    def battle_kwargs(self) -> dict:
+        """Keyword arguments for ``arena.battle.run_battle``."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Entrant:
+    """One bot in a tournament: ``label`` names it in every table, ``spec`` is what the registry resolves."""
+
+    label: str
+    spec: str
+
+
+@dataclass(frozen=True)
+class BattleSpec:
+    """One battle to play: which bots (in start order), under which labels, with which seed."""
+
+    index: int                 # position in the schedule; tables always read battles in this order
+    pairing: tuple[str, ...]   # labels of the pairing (in entry order), the key the tables group by
+    group: str                 # the set of battles this one belongs to (pairing + variant)
+    labels: tuple[str, ...]    # labels in start order for this battle
+    bots: tuple[str, ...]      # registry specs in the same order
+    rep: int                   # repetition of this pairing, 0-based
+    seed: int
+
+    def as_dict(self) -> dict:
+        return {"index": self.index, "pairing": list(self.pairing), "group": self.group,
+                "labels": list(self.labels),
+                "bots": list(self.bots), "rep": self.rep, "seed": self.seed}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "BattleSpec":
+        return cls(index=d["index"], pairing=tuple(d["pairing"]), group=d["group"],
+                   labels=tuple(d["labels"]),
+                   bots=tuple(d["bots"]), rep=d["rep"], seed=d["seed"])
+
+
+@dataclass(frozen=True)
+class Tournament:
+    """A whole tournament: mode, entrants, settings, seed, and its battles."""
+
+    mode: str
+    entrants: tuple[Entrant, ...]
+    settings: Settings
+    seed: int
+    battles_per_pairing: int
+    battles: tuple[BattleSpec, ...] = field(default=())
+
+    @property
+    def labels(self) -> list[str]:
+        return [e.label for e in self.entrants]
+
+    def config(self) -> dict:
+        """Everything that determines the results; its hash is the tournament's identity."""
+        return {"mode": self.mode, "seed": self.seed, "battles_per_pairing": self.battles_per_pairing,
+                "entrants": [[e.label, e.spec] for e in self.entrants],
+                "settings": asdict(self.settings),
+                "battles": hashlib.sha256(json.dumps([b.as_dict() for b in self.battles])
+                                          .encode()).hexdigest()}
+
+    @property
+    def id(self) -> str:
+        blob = json.dumps(self.config(), sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+    @property
+    def total_rounds(self) -> int:
+        return len(self.battles) * self.settings.rounds
+
+
+def derive_seed(seed: int, *parts: object) -> int:
+    """A 31-bit battle seed from the tournament seed and a battle's identity (stable across runs)."""
+    text = ":".join(["robozoo", str(seed), *map(str, parts)])
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:4], "big") & 0x7FFFFFFF
+
+
+def label_for(spec: str) -> str:
+    """The name a bot goes by in tables: a registry name as is, ``path/file.py:Class`` as ``Class``."""
+    if ":" in spec:
+        return spec.rsplit(":", 1)[1]
+    return spec
+
+
+def make_entrants(specs: list[str]) -> list[Entrant]:
+    """Entrants for the given bot specs, with unique labels; a bot named twice is an error."""
+    seen: dict[str, str] = {}
+    out = []
+    for spec in specs:
+        if spec in seen.values():
+            raise ScheduleError(f"bot '{spec}' is listed twice; name each bot once")
+        label = label_for(spec)
+        if label in seen:   # two plugins with the same class name: fall back to the full spec
+            label = spec
+        seen[label] = spec
+        out.append(Entrant(label, spec))
+    return out
+
+
+def _spec_path(spec: str) -> str:
+    """File plugins are passed to workers with an absolute path (workers may start elsewhere)."""
+    if ":" in spec:
+        path, cls = spec.rsplit(":", 1)
+        if path.endswith(".py"):
+            return f"{Path(path).resolve()}:{cls}"
+    return spec
+
+
+def schedule(mode: str, entrants: list[Entrant], settings: Settings, seed: int = 0,
+             battles: int = 1) -> Tournament:
+    """Build a tournament's battle list.
+
+    round-robin: every pair of bots, ``battles`` times each (start order alternates by repetition);
+    melee: all bots together, ``battles`` times; series: exactly two bots, ``battles`` times.
+    """
+    if mode not in MODES:
+        raise ScheduleError(f"unknown mode '{mode}'; choose one of: {', '.join(MODES)}")
+    if battles < 1:
+        raise ScheduleError(f"--battles must be at least 1 (got {battles})")
+    if settings.rounds < 1:
+        raise ScheduleError(f"--rounds must be at least 1 (got {settings.rounds})")
+    n = len(entrants)
+    if mode == "series" and n != 2:
+        raise ScheduleError(f"series mode takes exactly two bots (got {n}: "
+                            f"{', '.join(e.label for e in entrants)})")
+    if n < 2:
+        raise ScheduleError(f"a tournament needs at least two bots (got {n})")
+
+    if mode == "melee":
+        groups = [tuple(entrants)]
+    else:
+        groups = list(combinations(entrants, 2))
+
+    specs: list[BattleSpec] = []
+    for rep in range(battles):
+        for group in groups:
+            pairing = tuple(e.label for e in group)
+            order = list(group)
+            if mode != "melee" and rep % 2 == 1:
+                order.reverse()
+            specs.append(BattleSpec(
+                index=len(specs), pairing=pairing, group="|".join(pairing),
+                labels=tuple(e.label for e in order),
+                bots=tuple(_spec_path(e.spec) for e in order), rep=rep,
+                seed=derive_seed(seed, "|".join(pairing), rep)))
+    return Tournament(mode=mode, entrants=tuple(entrants), settings=settings, seed=seed,
+                      battles_per_pairing=battles, battles=tuple(specs))
+
+
+def custom(name: str, groups: list[tuple[Entrant, ...]], counts: list[int], settings: Settings,
+           seed: int = 0) -> Tournament:
+    """A tournament of explicit groups, each played ``counts[i]`` times (used by the t-test protocol).
+
+    A group may hold the same bot twice (self-play); its labels are made unique the way Robocode
+    names duplicates: ``corners``, ``corners (1)``.
+    """
+    specs: list[BattleSpec] = []
+    entrants: dict[str, Entrant] = {}
+    for group, count in zip(groups, counts):
+        labels: list[str] = []
+        for e in group:
+            label, k = e.label, 0
+            while label in labels:
+                k += 1
+                label = f"{e.label} ({k})"
+            labels.append(label)
+            entrants.setdefault(e.label, e)
+        key = "|".join(labels) + f"#{count}"
+        for rep in range(count):
+            specs.append(BattleSpec(
+                index=len(specs), pairing=tuple(labels), group=key, labels=tuple(labels),
+                bots=tuple(_spec_path(e.spec) for e in group), rep=rep,
+                seed=derive_seed(seed, key, rep)))
+    return Tournament(mode=name, entrants=tuple(entrants.values()), settings=settings, seed=seed,
+                      battles_per_pairing=0, battles=tuple(specs))

@@ -1,0 +1,180 @@
+"""SQLite storage: every finished battle (spec, seed, per-round score components) as it finishes.
+
+A battle is written in one transaction, so a run killed at any moment (even ``kill -9``) leaves
+only whole battles behind; running the same tournament again plays just the missing ones.
+"""
+from __future__ import annotations
+
+import json
+import sqlite3
+import time
+from pathlib import Path
+
+from arena.results import BattleResult
+from arena.scoring import PLACE_FIELDS, SCORE_FIELDS
+from tournament.schedule import BattleSpec
+
+SCHEMA = f"""
+CREATE TABLE IF NOT EXISTS tournaments (
+    id TEXT PRIMARY KEY,
+    mode TEXT NOT NULL,
+    config TEXT NOT NULL,        -- JSON: mode, seed, entrants, settings
+    schedule TEXT NOT NULL,      -- JSON: the list of battle specs
+    command TEXT,
+    created REAL NOT NULL,
+    updated REAL NOT NULL
+);
+CREATE TABLE IF NOT EXISTS battles (
+    tournament TEXT NOT NULL REFERENCES tournaments(id),
+    idx INTEGER NOT NULL,
+    spec TEXT NOT NULL,          -- JSON BattleSpec
+    seed INTEGER NOT NULL,
+    status TEXT NOT NULL,        -- 'done' or 'failed' (its worker died every try)
+    result TEXT,                 -- JSON BattleResult (names are tournament labels)
+    attempts INTEGER NOT NULL,
+    wall_s REAL,
+    error TEXT,
+    finished REAL NOT NULL,
+    PRIMARY KEY (tournament, idx)
+);
+CREATE TABLE IF NOT EXISTS round_scores (
+    tournament TEXT NOT NULL,
+    idx INTEGER NOT NULL,
+    round INTEGER NOT NULL,
+    robot TEXT NOT NULL,
+    {", ".join(f"{f} REAL NOT NULL" for f in SCORE_FIELDS)},
+    {", ".join(f"{f} INTEGER NOT NULL" for f in PLACE_FIELDS)},
+    total REAL NOT NULL,
+    ticks INTEGER NOT NULL,
+    survived INTEGER NOT NULL,
+    PRIMARY KEY (tournament, idx, round, robot)
+);
+CREATE TABLE IF NOT EXISTS battle_faults (
+    tournament TEXT NOT NULL,
+    idx INTEGER NOT NULL,
+    robot TEXT NOT NULL,
+    crashes INTEGER NOT NULL,
+    skipped_turns INTEGER NOT NULL,
+    PRIMARY KEY (tournament, idx, robot)
+);
+"""
+
+
+class StorageError(RuntimeError):
+    """A database that cannot be opened or read; the message is one line."""
+
+
+class Store:
+    """One SQLite file holding any number of tournaments."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        try:
+            if self.path.parent and not self.path.parent.exists():
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+            self.db = sqlite3.connect(str(self.path), timeout=30)
+            self.db.execute("PRAGMA journal_mode=WAL")
+            self.db.execute("PRAGMA synchronous=NORMAL")
+            self.db.executescript(SCHEMA)
+        except (sqlite3.Error, OSError) as exc:
+            raise StorageError(f"cannot open tournament database {self.path}: {exc}") from None
+
+    def close(self) -> None:
+        self.db.close()
+
+    def __enter__(self) -> "Store":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- tournaments ------------------------------------------------------------------------
+    def register(self, tid: str, mode: str, config: dict, battles: list[BattleSpec],
+                 command: str | None = None) -> None:
+        """Record a tournament (once; a rerun of the same one keeps its first row)."""
+        now = time.time()
+        with self.db:
+            self.db.execute(
+                "INSERT OR IGNORE INTO tournaments VALUES (?,?,?,?,?,?,?)",
+                (tid, mode, json.dumps(config), json.dumps([b.as_dict() for b in battles]),
+                 command, now, now))
+
+    def tournament(self, tid: str | None = None) -> dict:
+        """A stored tournament's row (the most recently updated one when ``tid`` is None)."""
+        try:
+            if tid is None:
+                row = self.db.execute("SELECT id, mode, config, schedule, command FROM tournaments "
+                                      "ORDER BY updated DESC LIMIT 1").fetchone()
+            else:
+                row = self.db.execute("SELECT id, mode, config, schedule, command FROM tournaments "
+                                      "WHERE id = ? OR id LIKE ?", (tid, tid + "%")).fetchone()
+        except sqlite3.Error as exc:
+            raise StorageError(f"cannot read {self.path}: {exc}") from None
+        if row is None:
+            which = f"tournament '{tid}'" if tid else "any tournament"
+            raise StorageError(f"{self.path} holds no {which}; run `tournament run ... --db {self.path}` first")
+        return {"id": row[0], "mode": row[1], "config": json.loads(row[2]),
+                "schedule": [BattleSpec.from_dict(d) for d in json.loads(row[3])], "command": row[4]}
+
+    def list_tournaments(self) -> list[tuple[str, str, int, int]]:
+        """(id, mode, battles done, battles scheduled) for every stored tournament."""
+        rows = self.db.execute(
+            "SELECT t.id, t.mode, t.schedule, (SELECT COUNT(*) FROM battles b WHERE b.tournament = t.id) "
+            "FROM tournaments t ORDER BY t.updated DESC").fetchall()
+        return [(r[0], r[1], r[3], len(json.loads(r[2]))) for r in rows]
+
+    # -- battles ----------------------------------------------------------------------------
+    def done(self, tid: str) -> set[int]:
+        """Indices of battles finished for a tournament (failed ones are tried again on a rerun)."""
+        return {r[0] for r in self.db.execute(
+            "SELECT idx FROM battles WHERE tournament = ? AND status = 'done'", (tid,))}
+
+    def save(self, tid: str, spec: BattleSpec, result: BattleResult, attempts: int = 1,
+             wall_s: float | None = None) -> None:
+        """Store one finished battle with its per-round components, atomically."""
+        now = time.time()
+        with self.db:
+            self.db.execute("INSERT OR REPLACE INTO battles VALUES (?,?,?,?,?,?,?,?,?,?)",
+                            (tid, spec.index, json.dumps(spec.as_dict()), spec.seed, "done",
+                             json.dumps(result.as_dict()), attempts, wall_s, None, now))
+            rows = []
+            for r_i, rnd in enumerate(result.rounds):
+                for name, s in rnd.scores.items():
+                    rows.append((tid, spec.index, r_i, name,
+                                 *(getattr(s, f) for f in SCORE_FIELDS),
+                                 *(getattr(s, f) for f in PLACE_FIELDS),
+                                 s.total, rnd.ticks, int(name in rnd.survivors)))
+            marks = ",".join("?" * (4 + len(SCORE_FIELDS) + len(PLACE_FIELDS) + 3))
+            self.db.executemany(f"INSERT OR REPLACE INTO round_scores VALUES ({marks})", rows)
+            self.db.executemany(
+                "INSERT OR REPLACE INTO battle_faults VALUES (?,?,?,?,?)",
+                [(tid, spec.index, n, int(result.crashes.get(n, 0)), int(result.skipped_turns.get(n, 0)))
+                 for n in result.names])
+            self.db.execute("UPDATE tournaments SET updated = ? WHERE id = ?", (now, tid))
+
+    def save_failed(self, tid: str, spec: BattleSpec, attempts: int, error: str) -> None:
+        """Record a battle given up on (its worker died on every try), so the tables can say so."""
+        now = time.time()
+        with self.db:
+            self.db.execute("INSERT OR REPLACE INTO battles VALUES (?,?,?,?,?,?,?,?,?,?)",
+                            (tid, spec.index, json.dumps(spec.as_dict()), spec.seed, "failed",
+                             None, attempts, None, error, now))
+            self.db.execute("UPDATE tournaments SET updated = ? WHERE id = ?", (now, tid))
+
+    def results(self, tid: str) -> tuple[list[tuple[BattleSpec, BattleResult]], list[tuple[BattleSpec, str]]]:
+        """Finished battles in schedule order, and the failed ones with their error."""
+        done, failed = [], []
+        for spec, status, result, error in self.db.execute(
+                "SELECT spec, status, result, error FROM battles WHERE tournament = ? ORDER BY idx", (tid,)):
+            s = BattleSpec.from_dict(json.loads(spec))
+            if status == "done":
+                done.append((s, BattleResult.from_dict(json.loads(result))))
+            else:
+                failed.append((s, error or "failed"))
+        return done, failed
+
+    def attempts(self, tid: str) -> int:
+        """Total battle attempts beyond the first (worker deaths that forced a re-run)."""
+        row = self.db.execute("SELECT COALESCE(SUM(attempts - 1), 0) FROM battles WHERE tournament = ?",
+                              (tid,)).fetchone()
+        return int(row[0])
