@@ -581,7 +581,9 @@ class Arena:
                 b.score.firsts += 1
                 b.place = 1
                 b.events.append(WinEvent(time=self.time))
-        if self.end_timer == rules.WIN_HALT_TICKS:
+        # Battle.shutdownTurn halts robots once endTimer > 120; the commands a robot already sent
+        # still run for one more tick, so the last one executes at death + 122, as in Robocode
+        if self.end_timer == rules.WIN_HALT_TICKS + 2:
             for b in self.bodies:
                 b.halted = True
         self.end_timer += 1
