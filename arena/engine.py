@@ -117,7 +117,7 @@ class Body:
         "last_heading", "last_gun_heading", "last_radar_heading", "events", "score",
         "damage_to", "place", "scanned_headings", "halted", "box_x", "box_y",
         # the same angles in radians, as the engine steps them (the degree fields above are views)
-        "hr", "ghr", "rhr", "btr", "gtr", "rtr", "mtr", "last_hr", "last_ghr", "last_rhr",
+        "heading_rad", "gun_heading_rad", "radar_heading_rad", "body_turn_rad", "gun_turn_rad", "radar_turn_rad", "max_turn_rate_rad", "last_heading_rad", "last_gun_heading_rad", "last_radar_heading_rad",
         "turned_radar_with_gun",
     )
 
@@ -133,11 +133,11 @@ class Body:
     def reset(self, x: float, y: float, heading: float) -> None:
         self.x, self.y = x, y
         self.box_x, self.box_y = x, y
-        self.hr = self.ghr = self.rhr = self.last_hr = self.last_ghr = self.last_rhr = math.radians(heading)
-        self.heading = self.gun_heading = self.radar_heading = _deg_abs(self.hr)
+        self.heading_rad = self.gun_heading_rad = self.radar_heading_rad = self.last_heading_rad = self.last_gun_heading_rad = self.last_radar_heading_rad = math.radians(heading)
+        self.heading = self.gun_heading = self.radar_heading = _deg_abs(self.heading_rad)
         self.last_heading = self.last_gun_heading = self.last_radar_heading = self.heading
-        self.btr = self.gtr = self.rtr = 0.0
-        self.mtr = _MAX_TURN_RATE_RAD
+        self.body_turn_rad = self.gun_turn_rad = self.radar_turn_rad = 0.0
+        self.max_turn_rate_rad = _MAX_TURN_RATE_RAD
         self.turned_radar_with_gun = False
         self.velocity = 0.0
         self.energy = rules.START_ENERGY
@@ -161,13 +161,13 @@ class Body:
 
 
 class Bullet:
-    __slots__ = ("owner", "power", "heading", "hr", "x", "y", "last_x", "last_y", "dx", "dy",
+    __slots__ = ("owner", "power", "heading", "heading_rad", "x", "y", "last_x", "last_y", "dx", "dy",
                  "active", "info")
 
     def __init__(self, owner: Body, power: float, heading_rad: float):
         self.owner = owner
         self.power = power
-        self.hr = heading_rad
+        self.heading_rad = heading_rad
         self.heading = _deg(heading_rad)
         self.x = self.last_x = owner.x
         self.y = self.last_y = owner.y
@@ -280,17 +280,17 @@ class Arena:
         # a command equal to the remaining amount the robot was told keeps the exact radians
         turn = _finite_or(c.body_turn, 0.0)
         if turn != b.body_turn:
-            b.body_turn, b.btr = turn, math.radians(turn)
+            b.body_turn, b.body_turn_rad = turn, math.radians(turn)
         turn = _finite_or(c.gun_turn, 0.0)
         if turn != b.gun_turn:
-            b.gun_turn, b.gtr = turn, math.radians(turn)
+            b.gun_turn, b.gun_turn_rad = turn, math.radians(turn)
         turn = _finite_or(c.radar_turn, 0.0)
         if turn != b.radar_turn:
-            b.radar_turn, b.rtr = turn, math.radians(turn)
+            b.radar_turn, b.radar_turn_rad = turn, math.radians(turn)
         b.max_velocity = min(abs(_finite_or(c.max_velocity, rules.MAX_VELOCITY)), rules.MAX_VELOCITY)
         rate = min(abs(_finite_or(c.max_turn_rate, rules.MAX_TURN_RATE)), rules.MAX_TURN_RATE)
         if rate != b.max_turn_rate:
-            b.max_turn_rate, b.mtr = rate, min(math.radians(rate), _MAX_TURN_RATE_RAD)
+            b.max_turn_rate, b.max_turn_rate_rad = rate, min(math.radians(rate), _MAX_TURN_RATE_RAD)
         b.adjust_gun = bool(c.adjust_gun_for_body)
         b.adjust_radar_body = bool(c.adjust_radar_for_body)
         b.adjust_radar_gun = bool(c.adjust_radar_for_gun)
@@ -306,7 +306,7 @@ class Arena:
         if b.gun_heat > 0.0 or b.energy <= 0.0:
             return
         power = min(b.energy, rules.clamp_power(requested))
-        heading = b.ghr
+        heading = b.gun_heading_rad
         assist = b.fire_assist_heading
         # fire assist: a basic Robot's shot from on_scanned_robot flies along the scanned bearing
         # if its radar turned with its gun over the last scan (RobotPeer.turnedRadarWithGun)
@@ -369,7 +369,7 @@ class Arena:
         bl.active = False
         info = bl.sync_info(victim.name)
         victim.events.append(HitByBulletEvent(owner.name, bl.power,
-                                              _deg(_rel_angle(bl.hr + _PI - victim.hr)),
+                                              _deg(_rel_angle(bl.heading_rad + _PI - victim.heading_rad)),
                                               bl.heading, time=self.time))
         owner.events.append(BulletHitEvent(victim.name, victim.energy, info, time=self.time))
 
@@ -378,7 +378,7 @@ class Arena:
         cooled = b.gun_heat - self.config.gun_cooling_rate
         b.gun_heat = cooled if cooled > 0.0 else 0.0
         b.last_heading, b.last_gun_heading, b.last_radar_heading = b.heading, b.gun_heading, b.radar_heading
-        b.last_hr, b.last_ghr, b.last_rhr = b.hr, b.ghr, b.rhr
+        b.last_heading_rad, b.last_gun_heading_rad, b.last_radar_heading_rad = b.heading_rad, b.gun_heading_rad, b.radar_heading_rad
         last_x, last_y = b.x, b.y
         if not b.in_collision:
             self._turn_body(b)
@@ -387,59 +387,48 @@ class Arena:
         self._move(b)
         self._check_walls(b)
         self._check_rams(b)
-        b.heading, b.gun_heading, b.radar_heading = _deg_abs(b.hr), _deg_abs(b.ghr), _deg_abs(b.rhr)
-        b.body_turn, b.gun_turn, b.radar_turn = _deg(b.btr), _deg(b.gtr), _deg(b.rtr)
+        b.heading, b.gun_heading, b.radar_heading = _deg_abs(b.heading_rad), _deg_abs(b.gun_heading_rad), _deg_abs(b.radar_heading_rad)
+        b.body_turn, b.gun_turn, b.radar_turn = _deg(b.body_turn_rad), _deg(b.gun_turn_rad), _deg(b.radar_turn_rad)
         if not b.scan:
-            b.scan = (b.last_hr != b.hr or b.last_ghr != b.ghr
-                      or b.last_rhr != b.rhr or last_x != b.x or last_y != b.y)
+            b.scan = (b.last_heading_rad != b.heading_rad or b.last_gun_heading_rad != b.gun_heading_rad
+                      or b.last_radar_heading_rad != b.radar_heading_rad or last_x != b.x or last_y != b.y)
         if b.alive and zap:
             self._zap(b, zap)
 
     def _turn_body(self, b: Body) -> None:
-        remaining = b.btr
+        remaining = b.body_turn_rad
         if remaining == 0.0:
             return                     # no turn: the heading is not re-normalized either
-        rate = min(b.mtr, (0.4 + 0.6 * (1.0 - abs(b.velocity) / rules.MAX_VELOCITY)) * _MAX_TURN_RATE_RAD)
-        if remaining > 0.0:
-            turn = remaining if remaining < rate else rate
-        else:
-            turn = remaining if remaining > -rate else -rate
-        b.btr = 0.0 if turn == remaining else remaining - turn
-        b.hr += turn
-        b.ghr += turn
-        b.rhr += turn
+        rate = min(b.max_turn_rate_rad, (0.4 + 0.6 * (1.0 - abs(b.velocity) / rules.MAX_VELOCITY)) * _MAX_TURN_RATE_RAD)
+        turn = _limited(remaining, rate)
+        b.body_turn_rad = 0.0 if turn == remaining else remaining - turn
+        b.heading_rad += turn
+        b.gun_heading_rad += turn
+        b.radar_heading_rad += turn
         if b.adjust_gun:
-            b.gtr -= turn
+            b.gun_turn_rad -= turn
         if b.adjust_radar_body:
-            b.rtr -= turn
-        b.hr = _near_abs_angle(b.hr) if b.btr == 0.0 else _abs_angle(b.hr)
+            b.radar_turn_rad -= turn
+        b.heading_rad = _near_abs_angle(b.heading_rad) if b.body_turn_rad == 0.0 else _abs_angle(b.heading_rad)
 
     def _turn_gun(self, b: Body) -> None:
-        remaining = b.gtr
+        remaining = b.gun_turn_rad
         if remaining != 0.0:
-            rate = _GUN_TURN_RATE_RAD
-            if remaining > 0.0:
-                turn = remaining if remaining < rate else rate
-            else:
-                turn = remaining if remaining > -rate else -rate
-            b.gtr = 0.0 if turn == remaining else remaining - turn
-            b.ghr += turn
-            b.rhr += turn
+            turn = _limited(remaining, _GUN_TURN_RATE_RAD)
+            b.gun_turn_rad = 0.0 if turn == remaining else remaining - turn
+            b.gun_heading_rad += turn
+            b.radar_heading_rad += turn
             if b.adjust_radar_gun:
-                b.rtr -= turn
-        b.ghr = _abs_angle(b.ghr)
+                b.radar_turn_rad -= turn
+        b.gun_heading_rad = _abs_angle(b.gun_heading_rad)
 
     def _turn_radar(self, b: Body) -> None:
-        remaining = b.rtr
+        remaining = b.radar_turn_rad
         if remaining != 0.0:
-            rate = _RADAR_TURN_RATE_RAD
-            if remaining > 0.0:
-                turn = remaining if remaining < rate else rate
-            else:
-                turn = remaining if remaining > -rate else -rate
-            b.rtr = 0.0 if turn == remaining else remaining - turn
-            b.rhr += turn
-        b.rhr = _abs_angle(b.rhr)
+            turn = _limited(remaining, _RADAR_TURN_RATE_RAD)
+            b.radar_turn_rad = 0.0 if turn == remaining else remaining - turn
+            b.radar_heading_rad += turn
+        b.radar_heading_rad = _abs_angle(b.radar_heading_rad)
 
     def _move(self, b: Body) -> None:
         distance = b.distance
@@ -452,7 +441,7 @@ class Arena:
             b.overdriving = _stopping_distance(v) > abs(distance)
         b.distance = distance - v
         if v != 0.0:
-            h = b.hr
+            h = b.heading_rad
             b.x += v * _sin(h)
             b.y += v * _cos(h)
             b.box_x, b.box_y = b.x, b.y
@@ -464,19 +453,19 @@ class Arena:
         bearing = 0.0
         hit = False
         if b.x > cfg.width - half:
-            hit, fix_x, bearing = True, cfg.width - half - b.x, _rel_angle(_HALF_PI - b.hr)
+            hit, fix_x, bearing = True, cfg.width - half - b.x, _rel_angle(_HALF_PI - b.heading_rad)
         if b.x < half:
-            hit, fix_x, bearing = True, half - b.x, _rel_angle(3.0 * _HALF_PI - b.hr)
+            hit, fix_x, bearing = True, half - b.x, _rel_angle(3.0 * _HALF_PI - b.heading_rad)
         if b.y > cfg.height - half:
-            hit, fix_y, bearing = True, cfg.height - half - b.y, _rel_angle(-b.hr)
+            hit, fix_y, bearing = True, cfg.height - half - b.y, _rel_angle(-b.heading_rad)
         if b.y < half:
-            hit, fix_y, bearing = True, half - b.y, _rel_angle(_PI - b.hr)
+            hit, fix_y, bearing = True, half - b.y, _rel_angle(_PI - b.heading_rad)
         if not hit:
             return
         b.events.append(HitWallEvent(_deg(bearing), time=self.time))
-        if _fmod(b.hr, _HALF_PI) != 0.0:
+        if _fmod(b.heading_rad, _HALF_PI) != 0.0:
             # push back along the heading line, not just perpendicular to the wall
-            tan_h = math.tan(b.hr)
+            tan_h = math.tan(b.heading_rad)
             if fix_x == 0.0:
                 fix_x = fix_y * tan_h
             elif fix_y == 0.0:
@@ -499,7 +488,7 @@ class Arena:
             if other is b or not other.alive or not boxes_overlap(b.box_x, b.box_y, other.box_x, other.box_y):
                 continue
             angle = _atan2(other.x - b.x, other.y - b.y)
-            bearing = _rel_angle(angle - b.hr)
+            bearing = _rel_angle(angle - b.heading_rad)
             v = b.velocity
             if not ((v > 0.0 and -_HALF_PI < bearing < _HALF_PI)
                     or (v < 0.0 and (bearing < -_HALF_PI or bearing > _HALF_PI))):
@@ -507,7 +496,7 @@ class Arena:
             b.in_collision = True
             # moved back by its step, but (as in RobotPeer) the hit box stays where the ram happened
             # until the robot next moves: bullets, rams and radar use that box
-            h = b.hr
+            h = b.heading_rad
             b.x -= v * _sin(h)
             b.y -= v * _cos(h)
             b.velocity = 0.0
@@ -520,7 +509,7 @@ class Arena:
                 self._kill(other)
                 b.score.ram_kill_bonus += rules.RAM_KILL_BONUS_FRACTION * b.damage_to.get(other.name, 0.0)
             b.events.append(HitRobotEvent(other.name, _deg(bearing), other.energy, True, time=self.time))
-            other.events.append(HitRobotEvent(b.name, _deg(_rel_angle(_PI + angle - other.hr)),
+            other.events.append(HitRobotEvent(b.name, _deg(_rel_angle(_PI + angle - other.heading_rad)),
                                               b.energy, False, time=self.time))
 
     def _zap(self, b: Body, amount: float) -> None:
@@ -547,7 +536,7 @@ class Arena:
     @staticmethod
     def _disable(b: Body) -> None:
         b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
-        b.btr = b.gtr = b.rtr = 0.0
+        b.body_turn_rad = b.gun_turn_rad = b.radar_turn_rad = 0.0
 
     def _kill(self, b: Body) -> None:
         self.inactive_turns = 0
@@ -593,17 +582,17 @@ class Arena:
     # ------------------------------------------------------------------ radar
     def _scan(self, b: Body) -> None:
         b.scan = False
-        b.turned_radar_with_gun = b.last_ghr == b.last_rhr and b.ghr == b.rhr
-        start = _deg(b.last_rhr)
-        extent = _deg(_rel_angle(b.rhr - b.last_rhr))
+        b.turned_radar_with_gun = b.last_gun_heading_rad == b.last_radar_heading_rad and b.gun_heading_rad == b.radar_heading_rad
+        start = _deg(b.last_radar_heading_rad)
+        extent = _deg(_rel_angle(b.radar_heading_rad - b.last_radar_heading_rad))
         for other in self.bodies:
             if other is b or not other.alive:
                 continue
             if not sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.box_x, other.box_y):
                 continue
             dx, dy = other.x - b.x, other.y - b.y
-            b.events.append(ScannedRobotEvent(other.name, _deg(_rel_angle(_atan2(dx, dy) - b.hr)), math.hypot(dx, dy),
-                                              other.energy, _deg(other.hr), other.velocity, time=self.time))
+            b.events.append(ScannedRobotEvent(other.name, _deg(_rel_angle(_atan2(dx, dy) - b.heading_rad)), math.hypot(dx, dy),
+                                              other.energy, _deg(other.heading_rad), other.velocity, time=self.time))
 
     def drain(self, index: int) -> None:
         """Set a robot's energy to 0 (disabled), as Robocode does to a robot whose code failed."""
@@ -624,6 +613,13 @@ class Arena:
 
     def round_scores(self) -> dict[str, Score]:
         return {b.name: b.score for b in self.bodies}
+
+
+def _limited(remaining: float, rate: float) -> float:
+    """This tick's share of a remaining turn: all of it, or ``rate`` toward it."""
+    if remaining > 0.0:
+        return remaining if remaining < rate else rate
+    return remaining if remaining > -rate else -rate
 
 
 def _finite_or(value: float, default: float, allow_inf: bool = False) -> float:
