@@ -24,7 +24,6 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor
@@ -95,12 +94,24 @@ def find_engine(jar: str | None = None, java: str | None = None, install: bool =
     return RealEngine(java=java_bin, jar=jar_path, data=data)
 
 
-def prepare_workdir(engine: RealEngine, wd: Path) -> Path:
-    """A writable Robocode working dir (robots, config, battles copied once)."""
+# Per-turn CPU budget written into the working dir's config. Robocode measures ~4 ms on this machine;
+# under load a robot thread that is merely not scheduled in time then skips turns and acts on stale
+# state, which made same-seed runs differ. 1 s is never reached by the sample robots, so every run is
+# the unloaded-machine battle (the engine does not wait longer than a robot actually takes).
+CPU_CONSTANT_NS = 1_000_000_000
+
+
+def prepare_workdir(engine: RealEngine, wd: Path, cpu_constant_ns: int = CPU_CONSTANT_NS) -> Path:
+    """A writable Robocode working dir (robots, config, battles copied once; CPU budget pinned)."""
     wd.mkdir(parents=True, exist_ok=True)
     for sub in ("robots", "config", "battles"):
         if not (wd / sub).exists():
             shutil.copytree(engine.data / sub, wd / sub)
+    props = wd / "config" / "robocode.properties"
+    lines = [ln for ln in (props.read_text().splitlines() if props.exists() else [])
+             if not ln.startswith(("robocode.cpu.constant=", "robocode.options.battle.desiredTPS="))]
+    lines += [f"robocode.cpu.constant={cpu_constant_ns}", "robocode.options.battle.desiredTPS=10000"]
+    props.write_text("\n".join(lines) + "\n")
     return wd
 
 
@@ -179,6 +190,13 @@ def read_ticks_per_round(xml_path: Path) -> list[int]:
     return ticks
 
 
+def _child_cpu() -> float:
+    """CPU seconds (user + sys) used by finished child processes so far."""
+    import resource
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
 def run_real_battle(engine: RealEngine, wd: Path, bots: Sequence[str], rounds: int, seed: int,
                     record_ticks: bool = True, timeout_s: float = 1800, width: int = 800,
                     height: int = 600) -> dict:
@@ -189,14 +207,14 @@ def run_real_battle(engine: RealEngine, wd: Path, bots: Sequence[str], rounds: i
     xml = wd / f"{tag}.xml" if record_ticks else None
     battle.write_text(battle_file_text(classes, rounds, width, height))
     results.unlink(missing_ok=True)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), _child_cpu()
     with open(log, "w") as lf:
         try:
             subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
                            stderr=subprocess.STDOUT, timeout=timeout_s, check=False)
         except subprocess.TimeoutExpired:
             raise FidelityError(f"real Robocode battle {tag} ran over {timeout_s:.0f} s (log: {log})") from None
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _child_cpu() - c0
     if not results.exists():  # the engine exits 0 even when it could not run the battle
         tail = log.read_text(errors="replace").strip().splitlines()[-3:]
         raise FidelityError(f"real Robocode wrote no results for {tag} (log {log}: {' | '.join(tail)})")
@@ -213,7 +231,7 @@ def run_real_battle(engine: RealEngine, wd: Path, bots: Sequence[str], rounds: i
         p.unlink(missing_ok=True)
     return {"robots": list(bots), "classes": classes, "rounds": rounds, "seed": seed, "width": width,
             "height": height, "scores": scores, "ticks_per_round": ticks, "wall_s": round(wall, 2),
-            "recorded": xml is not None, "results_text": text}
+            "cpu_s": round(cpu, 2), "recorded": xml is not None, "results_text": text}
 
 
 # ------------------------------------------------------------------------------------------------
@@ -226,7 +244,10 @@ def cache_key(bots: Sequence[str], rounds: int, seed: int) -> str:
 
 def load_cache(path: Path) -> dict:
     if not path.exists():
-        return {"engine": "Robocode 1.9.3.9 (Debian package robocode), OpenJDK 17", "battles": {}}
+        return {"engine": "Robocode 1.9.3.9 (Debian package robocode), OpenJDK 17",
+                "settings": f"robocode.cpu.constant={CPU_CONSTANT_NS} (no skipped turns); "
+                            "ticks_per_round = <turns> of the -recordXML header (includes turn 0)",
+                "battles": {}}
     try:
         data = json.loads(path.read_text())
         data["battles"]
@@ -291,10 +312,10 @@ def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
 def robozoo_available() -> str | None:
     """None if ``arena.battle.run_battle`` can be imported, else the reason."""
     try:
-        from arena.battle import run_battle  # noqa: F401
+        from arena.battle import run_battle
     except Exception as e:  # noqa: BLE001 - any import failure means "not available yet"
         return f"arena.battle not importable ({type(e).__name__}: {e})"
-    return None
+    return None if callable(run_battle) else "arena.battle.run_battle is not callable"
 
 
 def run_robozoo_all(battles: list[tuple[tuple[str, ...], int, int]]) -> dict[str, dict]:
@@ -393,7 +414,8 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
 
     out = ["# Fidelity: robozoo vs real Robocode 1.9.3.9", "",
            f"Produced by: `{command}`", "",
-           f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')}, headless, 800x600, gun cooling 0.1, "
+           f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')}, {cache.get('settings', '')}, "
+           "headless, 800x600, gun cooling 0.1, "
            f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `arena.battle.run_battle` "
            f"with seed = {', '.join(map(str, seeds))}. {rounds} rounds per battle. "
            "Share = A total / (A total + B total), averaged over the seeds; "
@@ -561,6 +583,18 @@ def parse_positions(text: str) -> list[tuple[float, float, float]]:
     return out  # type: ignore[return-value]
 
 
+def _state(body) -> str:
+    """Robocode's RobotState for a robozoo body: DEAD, HIT_WALL, HIT_ROBOT (this tick) or ACTIVE."""
+    from arena.events import HitRobotEvent, HitWallEvent
+    if not body.alive:
+        return "DEAD"
+    if any(isinstance(e, HitWallEvent) for e in body.events):
+        return "HIT_WALL"
+    if any(isinstance(e, HitRobotEvent) for e in body.events):
+        return "HIT_ROBOT"
+    return "ACTIVE"
+
+
 def robozoo_trace(bots: Sequence[str], seed: int, max_ticks: int, round_index: int = 0,
                   positions: list[tuple[float, float, float]] | None = None) -> dict:
     """The same per-tick snapshots as ``real_trace``, from robozoo's engine (turns 1..max_ticks)."""
@@ -574,7 +608,7 @@ def robozoo_trace(bots: Sequence[str], seed: int, max_ticks: int, round_index: i
             return
         robots = {b.name: {"x": b.x, "y": b.y, "heading": b.heading, "gun_heading": b.gun_heading,
                            "radar_heading": b.radar_heading, "velocity": b.velocity, "energy": b.energy,
-                           "gun_heat": b.gun_heat, "state": "ACTIVE" if b.alive else "DEAD"}
+                           "gun_heat": b.gun_heat, "state": _state(b)}
                   for b in arena.bodies}
         bullets = [{"owner": bl.owner.name, "power": bl.power, "x": bl.x, "y": bl.y, "active": bl.active}
                    for bl in arena.bullets]
@@ -612,9 +646,10 @@ def first_divergence(real: dict, rz: dict) -> dict | None:
             zr = z["robots"].get(name)
             if zr is None:
                 continue
-            if (r["state"] == "DEAD") != (zr["state"] == "DEAD"):  # real states: ACTIVE, HIT_WALL, HIT_ROBOT, DEAD
-                return {"turn": t["turn"], "robot": name, "field": "alive", "real": r["state"],
-                        "robozoo": zr["state"]}
+            for state in ("DEAD", "HIT_WALL"):  # real states: ACTIVE, HIT_WALL, HIT_ROBOT, DEAD
+                if (r["state"] == state) != (zr["state"] == state):
+                    return {"turn": t["turn"], "robot": name, "field": "state", "real": r["state"],
+                            "robozoo": zr["state"]}
             for field, tol in TRACE_TOLERANCE.items():
                 a, b = r[field], zr[field]
                 d = abs(a - b)
@@ -636,20 +671,23 @@ def speed_figures(engine: RealEngine, workdir: Path, bots: Sequence[str], rounds
     run_real_battle(engine, wd, bots, 1, seed, record_ticks=False)   # warm-up: robot database, CPU constant
     rows = []
     for rounds in rounds_list:
-        walls = [run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)["wall_s"]
-                 for _ in range(repeat)]
+        runs = [run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False) for _ in range(repeat)]
+        walls, cpus = [r["wall_s"] for r in runs], [r["cpu_s"] for r in runs]
         per_round = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=True)["ticks_per_round"]
         ticks = sum(per_round) - len(per_round)   # the record also counts turn 0 of each round
-        rows.append({"rounds": rounds, "wall_s": walls, "median_s": statistics.median(walls), "ticks": ticks})
+        rows.append({"rounds": rounds, "wall_s": walls, "median_s": statistics.median(walls),
+                     "cpu_s": cpus, "median_cpu_s": statistics.median(cpus), "ticks": ticks})
     # wall(rounds) ~ start + per_tick * ticks: least squares over the configurations
-    xs, ys = [r["ticks"] for r in rows], [r["median_s"] for r in rows]
-    if len(rows) >= 2:
-        mx, my = _mean(xs), _mean(ys)
-        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-        start = my - slope * mx
-    else:
-        slope, start = math.nan, math.nan
-    return {"bots": list(bots), "rows": rows, "start_s": start, "s_per_tick": slope}
+    fit = {}
+    for key in ("median_s", "median_cpu_s"):
+        xs, ys = [r["ticks"] for r in rows], [r[key] for r in rows]
+        if len(rows) >= 2:
+            mx, my = _mean(xs), _mean(ys)
+            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+            fit[key] = (my - slope * mx, slope)
+        else:
+            fit[key] = (math.nan, math.nan)
+    return {"bots": list(bots), "rows": rows, "fit": fit, "load": os.getloadavg()}
 
 
 def render_speed(command: str, fig: dict) -> str:
@@ -659,15 +697,20 @@ def render_speed(command: str, fig: dict) -> str:
            "(OpenJDK 17), no recording. Wall = whole process (JVM start, engine start, robot loading, battle, "
            "results file). Ticks counted in a separate run of the same battle with `-recordXML`. "
            "Machine: 2 shared CPU cores.", "",
-           "| rounds | wall s (each run) | median s | ticks | ticks/round | ticks/s incl. start |",
-           "|---|---|---|---|---|---|"]
+           f"Load average at the end: {', '.join(f'{x:.1f}' for x in fig['load'])} (other work shared the cores; "
+           "CPU seconds = user + sys of the Java process, less sensitive to that than wall time).", "",
+           "| rounds | wall s (each run) | median wall s | median CPU s | ticks | ticks/round "
+           "| ticks/s (wall, incl. start) |",
+           "|---|---|---|---|---|---|---|"]
     for r in fig["rows"]:
         out.append(f"| {r['rounds']} | {', '.join(f'{w:.2f}' for w in r['wall_s'])} | {r['median_s']:.2f} "
-                   f"| {r['ticks']} | {r['ticks'] / r['rounds']:.0f} | {r['ticks'] / r['median_s']:.0f} |")
-    if not math.isnan(fig["s_per_tick"]):
-        out += ["", f"Linear fit wall = start + ticks / rate: start (JVM + engine + robot loading) "
-                    f"≈ **{fig['start_s']:.2f} s**, battle rate ≈ **{1 / fig['s_per_tick']:.0f} ticks/s** "
-                    "(both robots' code included)."]
+                   f"| {r['median_cpu_s']:.2f} | {r['ticks']} | {r['ticks'] / r['rounds']:.0f} "
+                   f"| {r['ticks'] / r['median_s']:.0f} |")
+    for key, what in (("median_s", "wall"), ("median_cpu_s", "CPU")):
+        start, slope = fig["fit"][key]
+        if not math.isnan(slope) and slope > 0:
+            out += ["", f"Linear fit of {what} time = start + ticks / rate: start (JVM + engine + robot loading) "
+                        f"≈ **{start:.2f} s**, battle rate ≈ **{1 / slope:.0f} ticks/s** (both robots' code included)."]
     return "\n".join(out) + "\n"
 
 

@@ -116,3 +116,18 @@ def test_corrupt_parameter_files_say_how_to_fix(tmp_path):
         load_net(tmp_path / "missing.npz")
     with pytest.raises(ValueError):
         QTable([[0.0]])
+
+
+def test_report_writes_markdown_csv_and_figure(tmp_path):
+    from bots.community import report
+    out = tmp_path / "community.md"
+    rc = report.main(["--bots", "qbot,bl4ck", "--opponents", "walls", "--battles", "2", "--rounds", "1",
+                      "--check-battles", "0", "--out", str(out), "--data-dir", str(tmp_path / "data"),
+                      "--no-progress"])
+    assert rc == 0
+    text = out.read_text()
+    assert "python -m bots.community.report --bots qbot,bl4ck" in text
+    assert "| qbot | walls |" in text and "| qbot | bl4ck |" in text
+    assert (tmp_path / "data" / "fig11.png").stat().st_size > 0
+    assert (tmp_path / "data" / "fig11.csv").read_text().count("\n") == 3
+    assert report.wilson95(0, 10)[0] == 0.0 and report.wilson95(10, 10)[1] == pytest.approx(1.0)

@@ -107,3 +107,13 @@ def test_aim_option_faces_and_hits_a_sitting_duck():
     result = _battle(policy, seed=1)
     assert result.rounds[0].survivors == ["dqn"] and policy.finished == [(True, True)]
     assert sum(policy.rewards) > 50      # the duck's 100 energy gone, minus what the shots cost
+
+
+def test_shipped_checkpoint_is_the_default_dqn_bot(monkeypatch):
+    from agents.dqn.bot import DEFAULT_CHECKPOINT
+    from bots.registry import resolve
+    monkeypatch.delenv("ROBOZOO_DQN_CHECKPOINT", raising=False)
+    assert DEFAULT_CHECKPOINT.is_file() and DEFAULT_CHECKPOINT.stat().st_size < 8_000_000
+    assert resolve("dqn").__name__ == "DQNRobot"
+    result = run_battle(["dqn", "sittingduck"], rounds=1, seed=1)
+    assert result.crashes["dqn"] == 0 and result.rounds[0].ticks > 0

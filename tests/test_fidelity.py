@@ -7,7 +7,6 @@ are short, so the margins are wide.
 from __future__ import annotations
 
 import json
-import math
 
 import pytest
 
@@ -110,6 +109,8 @@ def test_first_divergence():
                      {"turn": 2, "robots": {"a": dict(snap, energy=99.0)}}]}
     d = fd.first_divergence(real, zoo)  # 359.999 vs 0.0 is within tolerance (wraps)
     assert (d["turn"], d["field"], d["real"], d["robozoo"]) == (2, "energy", 100.0, 99.0)
+    zoo["ticks"][0]["robots"]["a"]["state"] = "HIT_WALL"
+    assert fd.first_divergence(real, zoo)["field"] == "state"
 
 
 def test_positions_parse_and_bad_input():
@@ -213,8 +214,6 @@ def test_real_walls_beats_tracker_by_a_wide_margin():
     assert e["scores"]["walls"]["firsts"] >= 4
 
 
-@pytest.mark.xfail(reason="fidelity gap (see leaderboards/fidelity.md): robozoo's Corners wins about half "
-                          "the rounds against Walls, real Corners won 1 of 70", strict=False)
 def test_real_walls_beats_corners():
     # real: Walls 34 / 35 of 35 rounds, Corners' share 0.230 / 0.212
     e = _battle("corners", "walls", 5)

@@ -30,6 +30,8 @@ from arena import rules
 from bots.api import Robot
 from agents.dqn.frames import FrameStack, render
 from agents.dqn.knowledge import Knowledge
+from agents.dqn import tactics
+from agents.dqn.tactics import TACTICS_ACTIONS
 
 DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "dqn.pt"
 PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
@@ -38,7 +40,8 @@ GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
 # the aim set adds one macro action: turn the body (and so gun and radar) to face the last
 # scanned rival; the turn re-scans it on the way, so "face_enemy" then "fire_1" is head-on aim
 AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
-ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS}
+ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS,
+               "tactics": TACTICS_ACTIONS}   # macro tactics, see agents.dqn.tactics
 
 
 def energy_reward(agent_prev: float, agent_now: float, rivals_prev: float, rivals_now: float) -> float:
@@ -130,6 +133,8 @@ class DQNRobot(Robot):
         self._actions = policy.actions
         if "turn_gun_right_10" in self._actions:
             self.set_adjust_gun_for_robot_turn(True)
+        if self._actions[0] in TACTICS_ACTIONS:
+            tactics.setup(self)
         policy.begin_round(hash((round(self.x, 6), round(self.y, 6), round(self.heading, 6),
                                  self.round_num)) & 0x7FFFFFFF)
         self._last_rivals = self._rival_energy()
@@ -162,7 +167,7 @@ class DQNRobot(Robot):
         elif name == "turn_gun_left_10":
             yield from self.turn_gun_left(10)
         else:
-            raise ValueError(f"unknown DQN action {name!r}")
+            yield from tactics.do(self, name)   # the tactics set, or one clear error
 
     # ---------------------------------------------------------------- knowledge and reward
     def _rival_energy(self) -> float:

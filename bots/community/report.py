@@ -15,12 +15,17 @@ The dqn bot is included when its checkpoint exists; otherwise the report says it
 from __future__ import annotations
 
 import argparse
+import atexit
 import csv
+import hashlib
 import itertools
 import math
 import os
 import shlex
+import shutil
 import sys
+import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -69,12 +74,26 @@ def wilson95(k: int, n: int) -> tuple[float, float]:
     return max(0.0, c - h), min(1.0, c + h)
 
 
-def dqn_available() -> bool:
+def dqn_checkpoint() -> Path | None:
+    """The checkpoint the dqn bot would load, or None when there is none (or no dqn bot)."""
     from bots.registry import BUILTIN, _module_exists
     if not _module_exists(BUILTIN["dqn"][0]):
-        return False
-    ckpt = os.environ.get("ROBOZOO_DQN_CHECKPOINT")
-    return Path(ckpt).is_file() if ckpt else Path("agents/dqn/checkpoints/dqn.pt").is_file()
+        return None
+    path = Path(os.environ.get("ROBOZOO_DQN_CHECKPOINT") or "agents/dqn/checkpoints/dqn.pt")
+    return path if path.is_file() else None
+
+
+def pin_checkpoint(path: Path) -> str:
+    """Copy the checkpoint aside and point the dqn bot at the copy, so that one version plays
+    every battle even if training rewrites the file meanwhile; returns a line describing it."""
+    data = path.read_bytes()
+    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(path.stat().st_mtime))
+    pinned = Path(tempfile.mkdtemp(prefix="robozoo-report-")) / "dqn.pt"
+    pinned.write_bytes(data)
+    atexit.register(shutil.rmtree, pinned.parent, True)
+    os.environ["ROBOZOO_DQN_CHECKPOINT"] = str(pinned)
+    return (f"`dqn` played with the checkpoint `{path}` as it was at the start of the run "
+            f"(sha256 {hashlib.sha256(data).hexdigest()[:12]}, modified {stamp}).")
 
 
 def play(bot: str, opponent: str, a: argparse.Namespace, battles: int, bar, task) -> Pairing:
@@ -165,10 +184,14 @@ def main(argv: list[str] | None = None) -> int:
         print("error: --battles and --rounds must be at least 1", file=sys.stderr)
         return 2
     notes = []
-    if "dqn" in bots and not dqn_available():
-        bots.remove("dqn")
-        notes.append("`dqn` was left out: its checkpoint `agents/dqn/checkpoints/dqn.pt` did not exist "
-                     "when this report was made; rerun the command once it does.")
+    if "dqn" in bots:
+        ckpt = dqn_checkpoint()
+        if ckpt is None:
+            bots.remove("dqn")
+            notes.append("`dqn` was left out: its checkpoint `agents/dqn/checkpoints/dqn.pt` did not exist "
+                         "when this report was made; rerun the command once it does.")
+        else:
+            notes.append(pin_checkpoint(ckpt))
     pairs = list(itertools.combinations(bots, 2))
     check = [o for o in STANDARD_BOTS] if a.check_battles > 0 else []
     total = a.battles * (len(bots) * len(opponents) + len(pairs)) + a.check_battles * len(bots) * len(check)
@@ -192,7 +215,7 @@ def main(argv: list[str] | None = None) -> int:
              f"round win rate is the share of rounds the bot survived alone, with a Wilson 95% interval; a battle "
              f"is won by the higher total score.", ""]
     lines += [f"Note: {n}" for n in notes] + ([""] if notes else [])
-    lines += ["## Against Walls, Corners, Tracker, SpinBot, RamFire", "",
+    lines += [f"## Against {', '.join(opponents)}", "",
               f"![Fig. 11]({a.data_dir.name}/fig11.png)", "", HEADER] + [row(p) for p in fig11]
     lines += ["", "## Round robin among the learned bots", "", HEADER] + [row(p) for p in robin]
     if check:

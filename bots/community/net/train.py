@@ -16,11 +16,10 @@ import sys
 
 import numpy as np
 
-from bots.community.macro import ACTIONS
+from arena.battle import run_battle
 from bots.community.net.bot import N_STATE, PARAMS_FILE, Net, QNet, load_net
 from bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
                                      progress, score_share)
-from arena.battle import run_battle
 
 FIELDS = ("battle", "opponent", "rounds", "round_wins", "score", "score_share", "epsilon", "updates", "loss")
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from arena.battle import run_battle
 from bots.community.qbot.bot import PARAMS_FILE, QBot, QTable, load_table
