@@ -103,8 +103,9 @@ def default_policy(path: str | Path | None = None) -> GreedyPolicy:
     key = str(path.resolve())
     if key not in _POLICY_CACHE:
         torch.set_num_threads(1)
-        net = load_policy_net(path)
-        extra = read_checkpoint(path).get("extra", {})
+        state = read_checkpoint(path)
+        net = load_policy_net(path, state)
+        extra = state.get("extra", {})
         _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)))
     net, actions = _POLICY_CACHE[key]
     return GreedyPolicy(net, actions)

@@ -180,14 +180,15 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
     except Exception as exc:  # torch raises many kinds for a bad file
         raise CheckpointError(f"DQN checkpoint {path} is unreadable or corrupt "
                               f"({type(exc).__name__}): retrain it or restore the file") from None
-    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT or "q" not in state:
+    if (not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT or "q" not in state
+            or not isinstance(state.get("config"), dict)):
         raise CheckpointError(f"{path} is not a robozoo DQN checkpoint: retrain it or restore the file")
     return state
 
 
-def load_policy_net(path: str | Path) -> QNetwork:
+def load_policy_net(path: str | Path, state: dict[str, Any] | None = None) -> QNetwork:
     """Just the online network of a checkpoint, in eval mode (for the ``dqn`` bot)."""
-    state = read_checkpoint(path)
+    state = state if state is not None else read_checkpoint(path)
     cfg = state["config"]
     net = QNetwork(cfg.get("n_actions", N_ACTIONS), dueling=cfg.get("dueling", False))
     try:

@@ -139,3 +139,62 @@ def do(robot, name: str):
         yield from robot.execute()
         if getattr(robot, "finished", False):
             return
+
+
+class FixedTactics:
+    """Reference policy without a network: a random tactic each decision, or always one tactic."""
+
+    actions = TACTICS_ACTIONS
+
+    def __init__(self, choice: str = "random", seed: int = 0) -> None:
+        import numpy as np
+        self.choice = None if choice == "random" else TACTICS_ACTIONS.index(choice)
+        self.rng = np.random.default_rng(seed)
+        self.epsilon = 0.0
+
+    def begin_round(self, seed: int) -> None:
+        pass
+
+    def observe(self, frame, reward: float) -> int:
+        return int(self.rng.integers(len(TACTICS_ACTIONS))) if self.choice is None else self.choice
+
+    def finish(self, reward: float, done: bool, won: bool) -> None:
+        pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Evaluate a reference policy on the tactics set exactly like ``agents.dqn.evaluate``."""
+    import argparse
+    import json
+    from pathlib import Path
+
+    from agents.dqn import bot, evaluate
+
+    p = argparse.ArgumentParser(description="Evaluate a no-network reference policy on the tactics set.")
+    p.add_argument("--policy", default="random", choices=("random",) + TACTICS_ACTIONS)
+    p.add_argument("--opponents", default="sittingduck,corners,walls,tracker,spinbot,ramfire")
+    p.add_argument("--seeds", default="1,2,3")
+    p.add_argument("--rounds", type=int, default=35)
+    p.add_argument("--out", default=None, help="write results here (.md and .json)")
+    a = p.parse_args(argv)
+    seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
+    opps = [o.strip() for o in a.opponents.split(",") if o.strip()]
+    policy = FixedTactics(a.policy)
+    saved = bot.default_policy
+    bot.default_policy = lambda path=None: policy     # evaluate() asks the bot module for its policy
+    try:
+        res = evaluate.evaluate(f"tactics:{a.policy}", opps, seeds, a.rounds, 0.0)
+    finally:
+        bot.default_policy = saved
+    md = evaluate.markdown(res, f"tactics:{a.policy}", a.rounds, seeds)
+    print(md)
+    if a.out:
+        out = Path(a.out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.with_suffix(".md").write_text(md)
+        out.with_suffix(".json").write_text(json.dumps(res, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -75,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--actions", choices=("paper", "aim", "gun", "tactics"), default="paper",
                    help="paper: the 5 actions; aim: adds face_enemy (turn to the last scanned rival); "
                    "gun: adds turn-gun 10 deg right/left (gun free of the body); "
-                   "tactics: 7 macro actions (strafe/advance/retreat, fire 1-3 with lead; agents.dqn.tactics)")
+                   "tactics: 8 macro actions, move (strafe/advance/retreat) x lead-aimed fire power 1/3; agents.dqn.tactics")
     g.add_argument("--gamma", type=float, default=0.99, help="discount (paper: 0.99)")
     g.add_argument("--lr", type=float, default=2.5e-4, help="learning rate")
     g.add_argument("--optimizer", choices=("adam", "rmsprop"), default="adam")
