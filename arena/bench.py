@@ -31,13 +31,21 @@ def robozoo_whole_process(bots: list[str], rounds: int, seed: int) -> float:
     return time.perf_counter() - start
 
 
-def real_whole_process(bots: list[str], rounds: int, seed: int) -> float | None:
-    """Wall time of Debian's robocode running the same battle headless (None if not installed)."""
+def real_whole_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int] | str:
+    """Wall time and ticks of Debian's robocode running the same battle headless, or why not."""
+    import tempfile
+    from pathlib import Path
+
+    from arena.fidelity import FidelityError, find_engine, prepare_workdir, run_real_battle
     try:
-        from arena.fidelity import time_real_battle
-    except ImportError:
-        return None
-    return time_real_battle(bots, rounds=rounds, seed=seed)
+        engine = find_engine()
+        wd = prepare_workdir(engine, Path(tempfile.gettempdir()) / "robozoo-bench-robocode")
+        entry = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=True)
+        # the tick count needs -recordXML, which slows the engine: time a second, unrecorded run
+        timed = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)
+    except FidelityError as exc:
+        return str(exc)
+    return timed["wall_s"], sum(entry["ticks_per_round"])
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -62,12 +70,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"robozoo whole proc : {whole:7.2f} s/battle  {ticks / whole:9.0f} ticks/s (python start + imports included)")
     if args.real:
         real = real_whole_process(bots, args.rounds, args.seed)
-        if real is None:
-            print("real Robocode      : not available (arena.fidelity could not run it)")
+        if isinstance(real, str):
+            print(f"real Robocode      : not available ({real})")
         else:
-            print(f"real Robocode      : {real:7.2f} s/battle (JVM start included; ticks per round differ "
-                  f"from robozoo's, see leaderboards/fidelity.md)")
-            print(f"speed-up, whole process: {real / whole:.2f}x")
+            wall, real_ticks = real
+            print(f"real Robocode      : {wall:7.2f} s/battle  {real_ticks / wall:9.0f} ticks/s (JVM start "
+                  f"included; {real_ticks} ticks, {real_ticks / args.rounds:.0f} per round)")
+            print(f"speed-up, whole process: {wall / whole:.2f}x per battle")
     if args.profile:
         prof = cProfile.Profile()
         prof.enable()
