@@ -34,6 +34,7 @@ BUILTIN: dict[str, tuple[str, str]] = {
     "net": ("bots.community.net:Net", "community"),
     "bl4ck": ("bots.community.bl4ck:Bl4ck", "community"),
     "dqn": ("agents.dqn.bot:DQNBot", "learned"),
+    "dqn-aim": ("agents.dqn.bot:DQNAimBot", "learned"),
 }
 
 

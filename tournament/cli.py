@@ -113,7 +113,7 @@ def build_parser() -> Parser:
 
     t = sub.add_parser("ttest", help="the paper's t-test protocol (Tables 1 and 2)",
                        description="For each opponent and each battle count N: N battles of the opponent "
-                       "against itself (its win %%) and N battles of the bot against it (the bot's win %%); "
+                       "against itself (its win %) and N battles of the bot against it (the bot's win %); "
                        "then Welch's unequal-variance t-test of the two lists of win percentages.")
     t.add_argument("--bot", required=True, help="the bot under test, e.g. dqn")
     t.add_argument("--opponents", default="corners,walls,tracker,spinbot",

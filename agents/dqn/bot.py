@@ -33,7 +33,9 @@ from agents.dqn.knowledge import Knowledge
 from agents.dqn import tactics
 from agents.dqn.tactics import TACTICS_ACTIONS
 
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "dqn.pt"
+CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
+DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # the `tactics` agent (see leaderboards/dqn/tactics.md)
+AIM_CHECKPOINT = CHECKPOINTS / "dqn-aim.pt"          # the paper's 5 actions + face_enemy, after stage 1
 PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
 # the extended set adds gun turns; with it the gun and radar turn independently of the body
 GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
@@ -115,6 +117,7 @@ class DQNRobot(Robot):
     """The paper's DQN agent (see the module docstring). Registered as ``dqn`` via ``DQNBot``."""
 
     policy: Policy | None = None          # set on a subclass to plug in a learning policy
+    checkpoint: Path | None = None        # None: $ROBOZOO_DQN_CHECKPOINT or the shipped dqn.pt
     infer_bullets: bool = True
 
     def __init__(self) -> None:
@@ -128,7 +131,7 @@ class DQNRobot(Robot):
     def run(self):
         if self._policy is None:
             if getattr(self.battle, "dqn_policy", None) is None:
-                self.battle.dqn_policy = default_policy()
+                self.battle.dqn_policy = default_policy(type(self).checkpoint)
             self._policy = self.battle.dqn_policy
         policy = self._policy
         self._actions = policy.actions
@@ -211,15 +214,25 @@ class DQNRobot(Robot):
         self._finish(done=self.energy <= 0 or self.others == 0, won=self.energy > 0 and self.others == 0)
 
 
+class DQNAimRobot(DQNRobot):
+    """The ``aim`` agent (the paper's 5 actions + face_enemy), registered as ``dqn-aim``."""
+
+    checkpoint = AIM_CHECKPOINT
+
+
+_CHECKED = {"DQNBot": (DQNRobot, None), "DQNAimBot": (DQNAimRobot, AIM_CHECKPOINT)}
+
+
 def __getattr__(name: str):
-    """``DQNBot`` (the registry's ``agents.dqn.bot:DQNBot``) is DQNRobot after checking that the
-    default checkpoint loads, so a missing or corrupt file is one clear BotError line up front."""
-    if name == "DQNBot":
+    """``DQNBot`` / ``DQNAimBot`` (the registry's entries) are the robots after checking that their
+    checkpoint loads, so a missing or corrupt file is one clear BotError line up front."""
+    if name in _CHECKED:
         from agents.dqn.learner import CheckpointError
         from bots.registry import BotError
+        cls, path = _CHECKED[name]
         try:
-            default_policy()
+            default_policy(path)
         except CheckpointError as exc:
             raise BotError(str(exc)) from None
-        return DQNRobot
+        return cls
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
