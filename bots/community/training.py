@@ -107,3 +107,16 @@ class Curve:
         fig.savefig(self.png_path, dpi=100)
         plt.close(fig)
         return self.png_path
+
+
+def run_trainer(bot: str, build_parser, train, argv: list[str] | None) -> int:
+    """The shared ``main`` of the trainers: parse, train, report one line; exit code 2 on bad input."""
+    import sys
+    a = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        train(a)
+    except (TrainError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {a.out} and {a.curve_dir / f'{bot}-curve.csv'}, {a.curve_dir / f'{bot}-curve.png'}")
+    return 0

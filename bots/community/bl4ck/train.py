@@ -15,12 +15,11 @@ from __future__ import annotations
 import argparse
 import json
 import random
-import sys
 
 from arena.battle import run_battle
 from bots.community.bl4ck.bot import GENES, PARAMS_FILE, Bl4ck, load_genome
 from bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
-                                     progress, score_share)
+                                     progress, run_trainer, score_share)
 
 FIELDS = ("generation", "best_fitness", "mean_fitness", "worst_fitness", *GENES)
 
@@ -120,14 +119,7 @@ def train(a: argparse.Namespace) -> dict[str, float]:
 
 def main(argv: list[str] | None = None) -> int:
     """``tournament train bl4ck [flags]``; returns the exit code."""
-    a = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        train(a)
-    except (TrainError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print(f"wrote {a.out} and {a.curve_dir / 'bl4ck-curve.csv'}, {a.curve_dir / 'bl4ck-curve.png'}")
-    return 0
+    return run_trainer("bl4ck", build_parser, train, argv)
 
 
 if __name__ == "__main__":

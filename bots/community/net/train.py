@@ -12,14 +12,13 @@ Writes the weights to --out (npz) and the learning curve to <curve-dir>/net-curv
 from __future__ import annotations
 
 import argparse
-import sys
 
 import numpy as np
 
 from arena.battle import run_battle
 from bots.community.net.bot import N_STATE, PARAMS_FILE, Net, QNet, load_net
-from bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
-                                     progress, score_share)
+from bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
+                                     progress, run_trainer, score_share)
 
 FIELDS = ("battle", "opponent", "rounds", "round_wins", "score", "score_share", "epsilon", "updates", "loss")
 
@@ -108,14 +107,7 @@ def train(a: argparse.Namespace) -> QNet:
 
 def main(argv: list[str] | None = None) -> int:
     """``tournament train net [flags]``; returns the exit code."""
-    a = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        train(a)
-    except (TrainError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print(f"wrote {a.out} and {a.curve_dir / 'net-curve.csv'}, {a.curve_dir / 'net-curve.png'}")
-    return 0
+    return run_trainer("net", build_parser, train, argv)
 
 
 if __name__ == "__main__":

@@ -11,12 +11,11 @@ and round wins per battle) to <curve-dir>/qbot-curve.{csv,png}.
 from __future__ import annotations
 
 import argparse
-import sys
 
 from arena.battle import run_battle
 from bots.community.qbot.bot import PARAMS_FILE, QBot, QTable, load_table
-from bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
-                                     progress, score_share)
+from bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
+                                     progress, run_trainer, score_share)
 
 FIELDS = ("battle", "opponent", "rounds", "round_wins", "score", "score_share", "epsilon", "cells_visited")
 
@@ -66,14 +65,7 @@ def train(a: argparse.Namespace) -> QTable:
 
 def main(argv: list[str] | None = None) -> int:
     """``tournament train qbot [flags]``; returns the exit code."""
-    a = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        train(a)
-    except (TrainError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    print(f"wrote {a.out} and {a.curve_dir / 'qbot-curve.csv'}, {a.curve_dir / 'qbot-curve.png'}")
-    return 0
+    return run_trainer("qbot", build_parser, train, argv)
 
 
 if __name__ == "__main__":
