@@ -39,10 +39,11 @@ class FaceFirePolicy:
 
 
 def evaluate(checkpoint: str, opponents: list[str], seeds: list[int], rounds: int,
-             epsilon: float = 0.02, log=print) -> dict:
+             epsilon: float = 0.02, log=print, policy=None) -> dict:
     """Run the battles; returns {opponent: {per_battle: [...], summary...}}.
 
-    ``checkpoint`` may be ``scripted:face-fire`` for the scripted reference policy."""
+    ``checkpoint`` may be ``scripted:face-fire`` for the scripted reference policy; a ``policy``
+    object, when given, plays instead of any checkpoint."""
     import torch
     from scipy import stats
 
@@ -50,9 +51,9 @@ def evaluate(checkpoint: str, opponents: list[str], seeds: list[int], rounds: in
     from arena.battle import run_battle
 
     torch.set_num_threads(1)
-    if checkpoint == "scripted:face-fire":
+    if policy is None and checkpoint == "scripted:face-fire":
         policy = FaceFirePolicy()
-    else:
+    elif policy is None:
         policy = default_policy(checkpoint)
         policy.epsilon = epsilon
     bot = type("dqn", (DQNRobot,), {"policy": policy})
@@ -124,14 +125,19 @@ def main(argv: list[str] | None = None) -> int:
     except CheckpointError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    md = markdown(res, ckpt, a.rounds, seeds)
-    print(md)
-    if a.out:
-        out = Path(a.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.with_suffix(".md").write_text(md)
-        out.with_suffix(".json").write_text(json.dumps(res, indent=1))
+    write_report(res, ckpt, a.rounds, seeds, a.out)
     return 0
+
+
+def write_report(results: dict, label: str, rounds: int, seeds: list[int], out: str | None) -> None:
+    """Print the Markdown table; with ``out``, also write OUT.md and OUT.json."""
+    md = markdown(results, label, rounds, seeds)
+    print(md)
+    if out:
+        path = Path(out)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.with_suffix(".md").write_text(md)
+        path.with_suffix(".json").write_text(json.dumps(results, indent=1))
 
 
 if __name__ == "__main__":

@@ -165,10 +165,8 @@ class FixedTactics:
 def main(argv: list[str] | None = None) -> int:
     """Evaluate a reference policy on the tactics set exactly like ``agents.dqn.evaluate``."""
     import argparse
-    import json
-    from pathlib import Path
 
-    from agents.dqn import bot, evaluate
+    from agents.dqn import evaluate
 
     p = argparse.ArgumentParser(description="Evaluate a no-network reference policy on the tactics set.")
     p.add_argument("--policy", default="random", choices=("random",) + TACTICS_ACTIONS)
@@ -179,20 +177,9 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
     opps = [o.strip() for o in a.opponents.split(",") if o.strip()]
-    policy = FixedTactics(a.policy)
-    saved = bot.default_policy
-    bot.default_policy = lambda path=None: policy     # evaluate() asks the bot module for its policy
-    try:
-        res = evaluate.evaluate(f"tactics:{a.policy}", opps, seeds, a.rounds, 0.0)
-    finally:
-        bot.default_policy = saved
-    md = evaluate.markdown(res, f"tactics:{a.policy}", a.rounds, seeds)
-    print(md)
-    if a.out:
-        out = Path(a.out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.with_suffix(".md").write_text(md)
-        out.with_suffix(".json").write_text(json.dumps(res, indent=1))
+    label = f"tactics:{a.policy}"
+    res = evaluate.evaluate(label, opps, seeds, a.rounds, 0.0, policy=FixedTactics(a.policy))
+    evaluate.write_report(res, label, a.rounds, seeds, a.out)
     return 0
 
 
