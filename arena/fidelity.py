@@ -422,6 +422,13 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
            "real noise = |share(seed 1) − share(seed 2)| in the real engine (its own run-to-run spread); "
            "diff = robozoo share − real share. Damage and firsts are per battle (mean over seeds), A / B. "
            "Ticks = mean ticks per round (real: turns in the `-recordXML` record minus its turn 0).", "",
+           "Real-engine caveats (measured while building this tool): Robocode's per-turn CPU budget "
+           "(`robocode.cpu.constant`, ~4 ms as measured at first start) lets a robot whose thread is merely not "
+           "scheduled in time skip turns on a loaded machine, so the working dirs pin it to 1 s. Even then the "
+           "same seed does not always repeat: a first run of all 110 pair battles (measured budget, loaded "
+           "machine) and this one differ in 16 (mean |Δshare| 0.003, max 0.079, velocirobot vs myfirstrobot; "
+           "the melee repeated exactly), and repeating 3 of those with the 1 s budget again changed 2 "
+           "(Δshare 0.008, 0.013). Treat differences within the real noise column as agreement.", "",
            "## Summary", "",
            f"* pairs with real results: {len(rows)}; compared with robozoo: {len(compared)}",
            f"* mean |share diff| over compared pairs: **{_f(mad)}**",
