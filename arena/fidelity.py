@@ -414,7 +414,7 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
 
     out = ["# Fidelity: robozoo vs real Robocode 1.9.3.9", "",
            f"Produced by: `{command}`", "",
-           f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')}, {cache.get('settings', '')}, "
+           f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')} ({cache.get('settings', '')}), "
            "headless, 800x600, gun cooling 0.1, "
            f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `arena.battle.run_battle` "
            f"with seed = {', '.join(map(str, seeds))}. {rounds} rounds per battle. "
@@ -428,7 +428,12 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
            "same seed does not always repeat: a first run of all 110 pair battles (measured budget, loaded "
            "machine) and this one differ in 16 (mean |Δshare| 0.003, max 0.079, velocirobot vs myfirstrobot; "
            "the melee repeated exactly), and repeating 3 of those with the 1 s budget again changed 2 "
-           "(Δshare 0.008, 0.013). Treat differences within the real noise column as agreement.", "",
+           "(Δshare 0.008, 0.013). Two seeds also understate the spread: robozoo's crazy vs myfirstrobot share "
+           "ranges 0.26–0.33 over seeds 1–8. Treat differences within a few times the noise columns as agreement.",
+           "",
+           "To dig into a pair: `python -m arena.fidelity --replay A,B --seed 1 --rounds 35` replays every real "
+           "round in robozoo from the same start and prints the first tick where they part; `--trace A,B "
+           "--trace-engine both` dumps both engines' ticks as JSON.", "",
            "## Summary", "",
            f"* pairs with real results: {len(rows)}; compared with robozoo: {len(compared)}",
            f"* mean |share diff| over compared pairs: **{_f(mad)}**",
@@ -500,6 +505,46 @@ def render_melee(melee: tuple[str, ...], rounds: int, seeds: Sequence[int], cach
 # Per-tick traces from the real engine (-recordXML)
 # ------------------------------------------------------------------------------------------------
 
+def _turn_snapshot(el) -> dict:
+    """One ``<turn>`` element as robots (by robozoo name) and bullets; headings in degrees."""
+    robots, names = {}, {}
+    for r in el.iter("robot"):
+        names[r.get("id")] = name = class_to_name(r.get("name"))
+        robots[name] = {
+            "x": float(r.get("x")), "y": float(r.get("y")),
+            "heading": math.degrees(float(r.get("bodyHeading"))),
+            "gun_heading": math.degrees(float(r.get("gunHeading"))),
+            "radar_heading": math.degrees(float(r.get("radarHeading"))),
+            "velocity": float(r.get("velocity")), "energy": float(r.get("energy")),
+            "gun_heat": float(r.get("gunHeat")), "state": r.get("state"),
+        }
+    bullets = [{"id": b.get("id"), "owner": names.get(b.get("id", "").split("-")[0]),
+                "state": b.get("state"), "power": float(b.get("power")),
+                "x": float(b.get("x")), "y": float(b.get("y"))} for b in el.iter("bullet")]
+    return {"round": int(el.get("round")), "turn": int(el.get("turn")), "robots": robots, "bullets": bullets}
+
+
+def iter_record_rounds(xml_path: Path, max_ticks: int | None = None):
+    """Yield ``(round_index, ticks)`` for every round of a ``-recordXML`` record, streaming.
+
+    ``ticks`` holds at most ``max_ticks`` snapshots (turn 0 = the start of the round).
+    """
+    current, ticks = None, []
+    for _, el in ET.iterparse(xml_path, events=("end",)):
+        if el.tag != "turn":
+            continue
+        rnd = int(el.get("round"))
+        if rnd != current:
+            if current is not None:
+                yield current, ticks
+            current, ticks = rnd, []
+        if max_ticks is None or len(ticks) < max_ticks:
+            ticks.append(_turn_snapshot(el))
+        el.clear()
+    if current is not None:
+        yield current, ticks
+
+
 def parse_record_xml(xml_path: Path, round_index: int = 0, max_ticks: int = 100) -> list[dict]:
     """Per-tick snapshots (robots and bullets) of one round of a ``-recordXML`` record.
 
@@ -509,23 +554,9 @@ def parse_record_xml(xml_path: Path, round_index: int = 0, max_ticks: int = 100)
     for _, el in ET.iterparse(xml_path, events=("end",)):
         if el.tag != "turn":
             continue
-        rnd, turn = int(el.get("round")), int(el.get("turn"))
+        rnd = int(el.get("round"))
         if rnd == round_index:
-            robots, names = {}, {}
-            for r in el.iter("robot"):
-                names[r.get("id")] = name = class_to_name(r.get("name"))
-                robots[name] = {
-                    "x": float(r.get("x")), "y": float(r.get("y")),
-                    "heading": math.degrees(float(r.get("bodyHeading"))),
-                    "gun_heading": math.degrees(float(r.get("gunHeading"))),
-                    "radar_heading": math.degrees(float(r.get("radarHeading"))),
-                    "velocity": float(r.get("velocity")), "energy": float(r.get("energy")),
-                    "gun_heat": float(r.get("gunHeat")), "state": r.get("state"),
-                }
-            bullets = [{"id": b.get("id"), "owner": names.get(b.get("id", "").split("-")[0]),
-                        "state": b.get("state"), "power": float(b.get("power")),
-                        "x": float(b.get("x")), "y": float(b.get("y"))} for b in el.iter("bullet")]
-            ticks.append({"round": rnd, "turn": turn, "robots": robots, "bullets": bullets})
+            ticks.append(_turn_snapshot(el))
         el.clear()
         if rnd > round_index or len(ticks) >= max_ticks:
             break
@@ -657,6 +688,8 @@ def first_divergence(real: dict, rz: dict) -> dict | None:
                 if (r["state"] == state) != (zr["state"] == state):
                     return {"turn": t["turn"], "robot": name, "field": "state", "real": r["state"],
                             "robozoo": zr["state"]}
+            if r["state"] == "DEAD":  # a dead robot's snapshot keeps stale numbers (real: its last velocity)
+                continue
             for field, tol in TRACE_TOLERANCE.items():
                 a, b = r[field], zr[field]
                 d = abs(a - b)
@@ -665,6 +698,64 @@ def first_divergence(real: dict, rz: dict) -> dict | None:
                 if d > tol:
                     return {"turn": t["turn"], "robot": name, "field": field, "real": a, "robozoo": b}
     return None
+
+
+def replay_rounds(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: int, rounds: int) -> list[dict]:
+    """Replay every real round in robozoo from the same start; per round: ticks, survivors, divergence.
+
+    Each real round is replayed as a one-round robozoo battle starting where the real round
+    started, so per-battle state (Corners' corner) is not carried over from earlier rounds.
+    """
+    wd = prepare_workdir(engine, workdir / "replay")
+    battle, results, xml = wd / "replay.battle", wd / "replay.results", wd / "replay.xml"
+    battle.write_text(battle_file_text([BOTS[b] for b in bots], rounds))
+    with open(wd / "replay.log", "w") as lf:
+        subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
+                       stderr=subprocess.STDOUT, timeout=1800, check=False)
+    if not xml.exists():
+        raise FidelityError(f"real Robocode wrote no record (see {wd / 'replay.log'})")
+    out = []
+    from rich.progress import Progress
+    with Progress(transient=True) as progress:
+        task = progress.add_task("replaying rounds in robozoo", total=rounds)
+        for rnd, ticks in iter_record_rounds(xml):
+            first = ticks[0]["robots"]
+            start = [(first[b]["x"], first[b]["y"], first[b]["heading"]) for b in bots]
+            zoo = robozoo_trace(bots, seed, 100_000, 0, start)
+            real = {"ticks": ticks}
+            out.append({
+                "round": rnd, "start": start,
+                "real_ticks": ticks[-1]["turn"], "robozoo_ticks": zoo["ticks"][-1]["turn"] if zoo["ticks"] else 0,
+                "real_survivors": [n for n, r in ticks[-1]["robots"].items() if r["state"] != "DEAD"],
+                "robozoo_survivors": [n for n, r in zoo["ticks"][-1]["robots"].items() if r["state"] != "DEAD"]
+                if zoo["ticks"] else [],
+                "real_energy": {n: r["energy"] for n, r in ticks[-1]["robots"].items()},
+                "robozoo_energy": {n: r["energy"] for n, r in zoo["ticks"][-1]["robots"].items()}
+                if zoo["ticks"] else {},
+                "first_divergence": (d := first_divergence(real, zoo)),
+                # both engines' snapshots around the divergence, for reading
+                "window": None if d is None else {
+                    "real": [t for t in ticks if d["turn"] - 6 <= t["turn"] <= d["turn"] + 2],
+                    "robozoo": [t for t in zoo["ticks"] if d["turn"] - 6 <= t["turn"] <= d["turn"] + 2]},
+            })
+            progress.advance(task)
+    xml.unlink()
+    return out
+
+
+def render_replay(rows: list[dict]) -> str:
+    """A plain-text table of ``replay_rounds`` output."""
+    lines = ["round  real-ticks  robozoo-ticks  real-survivors      robozoo-survivors   first divergence"]
+    for r in rows:
+        d = r["first_divergence"]
+        dv = "none" if d is None else (f"turn {d['turn']} {d['robot']}.{d['field']}: real {d['real']!r:.12} "
+                                      f"robozoo {d['robozoo']!r:.12}")
+        lines.append(f"{r['round']:>5}  {r['real_ticks']:>10}  {r['robozoo_ticks']:>13}  "
+                     f"{','.join(r['real_survivors']) or '-':<18}  {','.join(r['robozoo_survivors']) or '-':<18}  {dv}")
+    same = sum(r["first_divergence"] is None for r in rows)
+    won = sum(r["real_survivors"] == r["robozoo_survivors"] for r in rows)
+    lines.append(f"{same} of {len(rows)} rounds identical tick for tick; same survivors in {won}")
+    return "\n".join(lines)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -772,6 +863,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--trace-round", type=int, default=0, help="0-based round to trace")
     g.add_argument("--positions", default=None,
                    help="fixed start '(x,y,heading),(x,y,heading)' (degrees; same every round)")
+    g.add_argument("--replay", metavar="A,B", help="replay each real round of A vs B (--seed, --rounds) in "
+                   "robozoo from the same start and list the rounds that differ")
     g.add_argument("--trace-engine", choices=("real", "robozoo", "both"), default="real",
                    help="both: robozoo starts where the real engine started; reports the first divergence")
     g.add_argument("--out", type=Path, default=None, help="trace JSON file (default stdout)")
@@ -812,6 +905,14 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"wrote {args.out}", file=sys.stderr)
             else:
                 print(text)
+            return 0
+        if args.replay:
+            bots = _bot_list(args.replay)
+            engine = find_engine(args.robocode_jar, args.java, args.install)
+            rows = replay_rounds(engine, args.workdir, bots, args.seed, args.rounds)
+            print(render_replay(rows))
+            if args.out:
+                args.out.write_text(json.dumps(rows, indent=1) + "\n")
             return 0
         if args.speed:
             engine = find_engine(args.robocode_jar, args.java, args.install)
