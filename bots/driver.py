@@ -11,10 +11,6 @@ from bots.api import Robot
 _IDLE = Intent()
 
 
-class BotCrashed(Exception):
-    """A bot's own code raised; the robot is disabled for the rest of the round."""
-
-
 class BotDriver:
     """Runs a bot's generator program one tick at a time.
 
