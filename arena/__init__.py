@@ -1,7 +1,7 @@
 """The robozoo arena: Robocode 1.9 rules as a PettingZoo environment.
 
-``arena.parallel_env(...)`` gives the ParallelEnv, ``arena.env(...)`` its AEC form, and
-``arena.run_battle(...)`` runs a whole battle of plugin bots.
+``arena.parallel_env(...)`` gives the ParallelEnv and ``arena.env(...)`` its AEC form. A whole
+battle of named bots is ``bots.battle.run_battle`` (the bots layer sits above the arena).
 """
 from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
@@ -19,10 +19,4 @@ def env(**kwargs):
     return parallel_to_aec(parallel_env(**kwargs))
 
 
-def run_battle(*args, **kwargs):
-    """Run a whole battle of plugin bots; see ``arena.battle.run_battle``."""
-    from arena.battle import run_battle as _run
-    return _run(*args, **kwargs)
-
-
-__all__ = ["Arena", "ArenaConfig", "Intent", "parallel_env", "env", "run_battle"]
+__all__ = ["Arena", "ArenaConfig", "Intent", "parallel_env", "env"]

@@ -1,7 +1,8 @@
-"""Run a whole battle of plugin bots: the one path tournaments use.
+"""Play a whole battle between controllers: rounds of ticks, with the per-tick guard.
 
-``run_battle(["corners", "walls"], rounds=35, seed=1)`` returns a ``BattleResult`` with every
-round's score components. The same bots and seed always give the same battle.
+The arena knows robots only as controllers (``arena.controller.Controller``): status and events
+in, one ``Intent`` per tick out. ``bots.battle.run_battle`` builds them from bot names; the
+PettingZoo env and future bridges are other controllers of the same loop.
 """
 from __future__ import annotations
 
@@ -15,9 +16,8 @@ from arena.engine import Arena, ArenaConfig
 from arena.events import RoundEndedEvent, SkippedTurnEvent
 from arena.results import BattleResult, RoundResult
 from arena.rules import MAX_SKIPPED_TURNS
+from arena.controller import Controller
 from arena.scoring import Score
-from bots.driver import BotDriver
-from bots.registry import bot_name, resolve
 
 
 class BotTimeout(Exception):
@@ -38,42 +38,39 @@ def robot_names(names: Sequence[str]) -> list[str]:
     return out
 
 
-def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, width: int = 800,
-               height: int = 600, gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
-               turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
-               hang_timeout_s: float = 10.0,
-               on_tick: Callable[[Arena], None] | None = None) -> BattleResult:
-    """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
+def play_battle(controllers: Sequence[Controller], names: Sequence[str], advanced: Sequence[bool],
+                config: ArenaConfig, seed: int = 0, turn_budget_ms: float | None = None,
+                max_skipped_turns: int = MAX_SKIPPED_TURNS, hang_timeout_s: float = 10.0,
+                on_tick: Callable[[Arena], None] | None = None, labels: Sequence[str] | None = None,
+                start_positions=None) -> BattleResult:
+    """Fight ``config.num_rounds`` rounds between ``controllers`` (robot ``names``, unique).
 
-    ``turn_budget_ms`` is the time a bot may use per tick (None: unlimited). A slower tick is
-    skipped (its commands are dropped and the bot gets a SkippedTurnEvent); after
-    ``max_skipped_turns`` in a row, or one tick 100x over budget, the robot is disabled for
-    the round, as is a robot whose code raises, or runs ``hang_timeout_s`` in one tick (this
-    guard is on even without a budget). ``on_tick(arena)`` is called after every tick
-    (for recording or rendering).
+    ``turn_budget_ms`` is the time a controller may use per tick (None: unlimited). A slower tick
+    is skipped (its commands are dropped and the robot gets a SkippedTurnEvent); after
+    ``max_skipped_turns`` in a row, or one tick 100x over budget, the robot is disabled for the
+    round, as is a robot whose code raises, or runs ``hang_timeout_s`` in one tick (this guard is
+    on even without a budget). ``on_tick(arena)`` is called after every tick (for recording or
+    rendering). ``start_positions`` (one ``(x, y, heading_deg)`` per robot) starts every round
+    there instead of at the seeded random placement, as a ``.battle`` file's initialPositions.
     """
-    if rounds < 1:
+    if config.num_rounds < 1:
         raise ValueError("rounds must be at least 1")
-    if len(bots) < 2:
+    if len(controllers) < 2:
         raise ValueError("a battle needs at least two bots")
-    classes = [resolve(b) for b in bots]
-    names = robot_names([bot_name(b) for b in bots])
-    config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, rounds)
-    arena = Arena(names, [bool(getattr(c, "advanced", False)) for c in classes], config, seed)
-    drivers = [BotDriver(c, n) for c, n in zip(classes, names)]
-    result = BattleResult(names=names, bots=[b if isinstance(b, str) else b.__name__ for b in bots],
-                          seed=seed, crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0))
+    arena = Arena(list(names), list(advanced), config, seed)
+    result = BattleResult(names=list(names), bots=list(labels or names), seed=seed,
+                          crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0))
     with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s) as guard:
-        _play_rounds(arena, drivers, guard, result, rounds, on_tick)
+        _play_rounds(arena, list(controllers), guard, result, config.num_rounds, on_tick, start_positions)
     return result
 
 
-def _play_rounds(arena: Arena, drivers: list[BotDriver], guard: "_TickGuard", result: BattleResult,
-                 rounds: int, on_tick: Callable[[Arena], None] | None) -> None:
+def _play_rounds(arena: Arena, drivers: list[Controller], guard: "_TickGuard", result: BattleResult,
+                 rounds: int, on_tick: Callable[[Arena], None] | None, start_positions=None) -> None:
     names = result.names
     total_turns = 0
     for _ in range(rounds):
-        arena.start_round()
+        arena.start_round(start_positions)
         bodies = arena.bodies
         guard.start_round(len(bodies))
         guard.arm(len(bodies))

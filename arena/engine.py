@@ -2,7 +2,7 @@
 
 The engine knows nothing of bots or learning: each tick it takes one ``Intent`` per robot and
 returns each robot's events. Plain Python floats on purpose: for a handful of robots they beat a
-numpy call per robot per tick (see ``python -m arena.bench``).
+numpy call per robot per tick (see ``python -m tools.bench``).
 """
 from __future__ import annotations
 

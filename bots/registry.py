@@ -13,29 +13,12 @@ from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
+from bots.table import BY_NAME, ROBOCODE_NAMES
+
 ENTRY_POINT_GROUP = "robozoo.bots"
 
-# name -> (module:Class, kind). Imported only when resolved, so listing bots stays cheap and
-# torch stays out of battles that have no learning bot.
-BUILTIN: dict[str, tuple[str, str]] = {
-    "sittingduck": ("bots.standard.sittingduck:SittingDuck", "standard"),
-    "corners": ("bots.standard.corners:Corners", "standard"),
-    "walls": ("bots.standard.walls:Walls", "standard"),
-    "tracker": ("bots.standard.tracker:Tracker", "standard"),
-    "spinbot": ("bots.standard.spinbot:SpinBot", "standard"),
-    "ramfire": ("bots.standard.ramfire:RamFire", "standard"),
-    "crazy": ("bots.standard.crazy:Crazy", "standard"),
-    "fire": ("bots.standard.fire:Fire", "standard"),
-    "trackfire": ("bots.standard.trackfire:TrackFire", "standard"),
-    "velocirobot": ("bots.standard.velocirobot:VelociRobot", "standard"),
-    "myfirstrobot": ("bots.standard.myfirstrobot:MyFirstRobot", "standard"),
-    "target": ("bots.standard.target:Target", "standard"),
-    "qbot": ("bots.community.qbot:QBot", "community"),
-    "net": ("bots.community.net:Net", "community"),
-    "bl4ck": ("bots.community.bl4ck:Bl4ck", "community"),
-    "dqn": ("agents.dqn.bot:DQNBot", "learned"),
-    "dqn-aim": ("agents.dqn.bot:DQNAimBot", "learned"),
-}
+TRAINER_GROUP = "robozoo.trainers"
+OWN_DISTRIBUTION = "robozoo"   # entry points of robozoo itself are its learned bots, not plugins
 
 
 class BotError(Exception):
@@ -57,24 +40,46 @@ def _module_exists(target: str) -> bool:
         return False
 
 
-def _entry_points() -> dict[str, metadata.EntryPoint]:
+def _entry_points(group: str = ENTRY_POINT_GROUP) -> dict[str, metadata.EntryPoint]:
     try:
-        eps = metadata.entry_points(group=ENTRY_POINT_GROUP)
+        eps = metadata.entry_points(group=group)
     except Exception:
         return {}
     return {ep.name.lower(): ep for ep in eps}
 
 
+def _is_own(ep: metadata.EntryPoint) -> bool:
+    dist = getattr(ep, "dist", None)
+    return dist is not None and dist.name == OWN_DISTRIBUTION
+
+
 def available() -> dict[str, BotInfo]:
-    """Every bot that can be named in a battle, built-ins first, then entry-point plugins."""
-    out = {name: BotInfo(name, kind, target) for name, (target, kind) in BUILTIN.items()
-           if _module_exists(target)}
-    for name, ep in sorted(_entry_points().items()):
+    """Every bot that can be named in a battle: the table, robozoo's learned bots, then plugins."""
+    out = {row.name: BotInfo(row.name, row.kind, row.target) for row in BY_NAME.values()
+           if _module_exists(row.target)}
+    eps = sorted(_entry_points().items(), key=lambda kv: (not _is_own(kv[1]), kv[0]))
+    for name, ep in eps:
         if name not in out:
+            if _is_own(ep):
+                out[name] = BotInfo(name, "learned", ep.value)
+                continue
             dist = getattr(ep, "dist", None)
             where = f"{ep.value} (entry point of {dist.name})" if dist is not None else ep.value
             out[name] = BotInfo(name, "plugin", where)
     return out
+
+
+def trainers() -> dict[str, str]:
+    """Bot name -> the module whose ``main(argv)`` retrains it."""
+    out = {row.name: row.trainer for row in BY_NAME.values() if row.trainer}
+    for name, ep in _entry_points(TRAINER_GROUP).items():
+        out.setdefault(name, ep.value.split(":", 1)[0])
+    return out
+
+
+def canonical(spec: str) -> str:
+    """Robocode's class names (``sample.Walls``) as aliases of the built-in bots."""
+    return ROBOCODE_NAMES.get(spec.strip(), spec)
 
 
 def is_file_spec(spec: str) -> bool:
@@ -87,7 +92,7 @@ def bot_name(spec: str | type) -> str:
         return spec.__name__.lower()
     if is_file_spec(spec):
         return spec.rsplit(":", 1)[1].lower()
-    return spec.strip().lower()
+    return canonical(spec).strip().lower()
 
 
 def resolve(spec: str | type) -> type:
@@ -97,9 +102,9 @@ def resolve(spec: str | type) -> type:
     spec = spec.strip()
     if is_file_spec(spec):
         return _check(_load_file(spec), spec)
-    name = spec.lower()
-    if name in BUILTIN:
-        target = BUILTIN[name][0]
+    name = canonical(spec).lower()
+    if name in BY_NAME:
+        target = BY_NAME[name].target
         if not _module_exists(target):
             raise BotError(f"bot '{name}' is not built yet in this install ({target} is missing); "
                            f"choose one of: {', '.join(available())}")

@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from arena.battle import run_battle
+from bots.battle import run_battle
 from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
 from bots import AdvancedRobot, Robot
@@ -255,7 +255,7 @@ def test_melee_of_ten_robots():
 
 
 def test_battles_without_a_learning_bot_never_import_torch():
-    code = ("import sys; from arena.battle import run_battle; import arena, bots.registry; "
+    code = ("import sys; from bots.battle import run_battle; import arena, bots.registry; "
             "bots.registry.available(); run_battle(['corners', 'walls'], rounds=1); "
             "assert 'torch' not in sys.modules, 'torch was imported'")
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -8,7 +8,7 @@ import random
 import numpy as np
 import pytest
 
-from arena.battle import run_battle
+from bots.battle import run_battle
 from bots.community import train as community_train
 from bots.community.bl4ck import GENES, load_genome
 from bots.community.bl4ck import train as bl4ck_train
@@ -119,14 +119,14 @@ def test_corrupt_parameter_files_say_how_to_fix(tmp_path):
 
 
 def test_report_writes_markdown_csv_and_figure(tmp_path):
-    from bots.community import report
+    from tools import community_report as report
     out = tmp_path / "community.md"
     rc = report.main(["--bots", "qbot,bl4ck", "--opponents", "walls", "--battles", "2", "--rounds", "1",
                       "--check-battles", "0", "--out", str(out), "--data-dir", str(tmp_path / "data"),
                       "--no-progress"])
     assert rc == 0
     text = out.read_text()
-    assert "python -m bots.community.report --bots qbot,bl4ck" in text
+    assert "python -m tools.community_report --bots qbot,bl4ck" in text
     assert "| qbot | walls |" in text and "| qbot | bl4ck |" in text
     assert (tmp_path / "data" / "fig11.png").stat().st_size > 0
     assert (tmp_path / "data" / "fig11.csv").read_text().count("\n") == 3

@@ -4,7 +4,7 @@ import pytest
 
 from agents.dqn.bot import PAPER_ACTIONS, DQNRobot, energy_reward
 from agents.dqn.frames import ENEMY_SHADE, SELF_SHADE, to_pixel
-from arena.battle import run_battle
+from bots.battle import run_battle
 
 
 def test_reward_formula():

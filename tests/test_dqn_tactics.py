@@ -7,7 +7,7 @@ from agents.dqn import train
 from agents.dqn.bot import ACTION_SETS, DQNRobot
 from agents.dqn.learner import Learner
 from agents.dqn.tactics import MACRO_TICKS, TACTICS_ACTIONS
-from arena.battle import run_battle
+from bots.battle import run_battle
 
 
 class Fixed:

@@ -1,4 +1,4 @@
-"""Fidelity tooling (arena/fidelity.py) and robozoo behaviour the real Robocode engine established.
+"""Fidelity tooling (tools/fidelity.py) and robozoo behaviour the real Robocode engine established.
 
 The expectations in the ``test_real_*`` cases come from real Robocode 1.9.3.9 battles cached in
 ``leaderboards/fidelity-real.json`` (35 rounds, -DRANDOMSEED 1 and 2); the robozoo battles here
@@ -10,7 +10,7 @@ import json
 
 import pytest
 
-from arena import fidelity as fd
+from tools import fidelity as fd
 
 RESULTS_1V1 = (
     "Results for 35 rounds\n"
@@ -139,9 +139,9 @@ def test_report_shares_noise_and_flags():
     rz = {fd.cache_key(("walls", "tracker"), 35, 1): _entry("walls", "tracker", 500, 500, 1),
           fd.cache_key(("walls", "tracker"), 35, 2): _entry("walls", "tracker", 500, 500, 2),
           fd.cache_key(("corners", "walls"), 35, 1): {"error": "BotError: nope"}}
-    md = fd.render_report("python -m arena.fidelity --x", [("walls", "tracker"), ("corners", "walls")],
+    md = fd.render_report("python -m tools.fidelity --x", [("walls", "tracker"), ("corners", "walls")],
                           None, 35, [1, 2], cache, rz, 0.10)
-    assert "Produced by: `python -m arena.fidelity --x`" in md
+    assert "Produced by: `python -m tools.fidelity --x`" in md
     row = next(line for line in md.splitlines() if line.startswith("| walls vs tracker | 0.800"))
     assert "| 0.100 |" in row and "-0.250" in row and "**OFF**" in row   # noise 0.8-0.7, diff 0.5-0.75
     assert "mean |share diff| over compared pairs: **0.250**" in md

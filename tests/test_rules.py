@@ -4,7 +4,7 @@ import math
 import pytest
 
 from arena import rules
-from arena.battle import run_battle
+from bots.battle import run_battle
 from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
 from arena.events import BulletHitEvent, HitByBulletEvent, HitRobotEvent, HitWallEvent, ScannedRobotEvent

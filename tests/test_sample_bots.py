@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import pytest
 
-from arena.battle import run_battle
-from bots.registry import BUILTIN, resolve
+from bots.battle import run_battle
+from bots.registry import resolve
+from bots.table import BY_NAME, SAMPLE_BOTS
 from bots.standard.corners import Corners
 
-SAMPLE_BOTS = [name for name, (_, kind) in BUILTIN.items() if kind == "standard"]
 
 
 def test_all_twelve_samples_are_registered():
@@ -18,7 +18,7 @@ def test_all_twelve_samples_are_registered():
 def test_sample_bot_plays_without_crashing(name):
     opponent = "spinbot" if name != "spinbot" else "walls"
     result = run_battle([name, opponent], rounds=1, seed=3)
-    assert resolve(name).__name__ == BUILTIN[name][0].split(":")[1]
+    assert resolve(name).__name__ == BY_NAME[name].target.split(":")[1]
     assert result.crashes == {name: 0, opponent: 0}
     assert result.rounds[0].ticks > 0
 

@@ -16,8 +16,6 @@ from pathlib import Path
 
 DEFAULT_DB = "leaderboards/tournaments.sqlite"
 DEFAULT_OUT = "leaderboards"
-TRAINERS = {"dqn": "agents.dqn.train", "qbot": "bots.community.qbot.train",
-            "net": "bots.community.net.train", "bl4ck": "bots.community.bl4ck.train"}
 
 
 class UsageError(Exception):
@@ -132,7 +130,7 @@ def build_parser() -> Parser:
 
     tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
                         description="Pass the remaining arguments to the bot's training script.")
-    tr.add_argument("bot", nargs="?", help=f"one of: {', '.join(TRAINERS)}")
+    tr.add_argument("bot", nargs="?", help="a trainable bot: dqn, qbot, net or bl4ck")
     tr.add_argument("args", nargs=argparse.REMAINDER)
     return p
 
@@ -310,6 +308,8 @@ def cmd_ttest(a: argparse.Namespace) -> int:
 
 # -- train ------------------------------------------------------------------------------------------
 def cmd_train(a: argparse.Namespace) -> int:
+    from bots.registry import trainers
+    TRAINERS = trainers()
     if a.bot in (None, "-h", "--help"):
         print(f"usage: tournament train BOT [ARGS...]   (BOT: {', '.join(TRAINERS)}; "
               f"ARGS go to the bot's training script, try `tournament train dqn --help`)")

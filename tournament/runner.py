@@ -63,7 +63,7 @@ def relabel(result: BattleResult, labels: Iterable[str]) -> BattleResult:
 
 def play(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
     """Play one battle (in whatever process runs it); returns the relabelled result as a dict."""
-    from arena.battle import run_battle
+    from bots.battle import run_battle
 
     spec = BattleSpec.from_dict(spec_d)
     t0 = time.perf_counter()

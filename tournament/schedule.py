@@ -31,7 +31,7 @@ class Settings:
     max_skipped_turns: int = 30
 
     def battle_kwargs(self) -> dict:
-        """Keyword arguments for ``arena.battle.run_battle``."""
+        """Keyword arguments for ``bots.battle.run_battle``."""
         return asdict(self)
 
 

@@ -48,11 +48,14 @@ def evaluate(checkpoint: str, opponents: list[str], seeds: list[int], rounds: in
     from scipy import stats
 
     from agents.dqn.bot import DQNRobot, default_policy
-    from arena.battle import run_battle
+    from bots.battle import run_battle
 
     torch.set_num_threads(1)
     if policy is None and checkpoint == "scripted:face-fire":
         policy = FaceFirePolicy()
+    elif policy is None and checkpoint.startswith("tactics:"):
+        from agents.dqn.tactics import FixedTactics
+        policy = FixedTactics(checkpoint.split(":", 1)[1])
     elif policy is None:
         policy = default_policy(checkpoint)
         policy.epsilon = epsilon
@@ -108,7 +111,8 @@ def markdown(results: dict, checkpoint: str, rounds: int, seeds: list[int]) -> s
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description="Evaluate a DQN checkpoint in 1v1 battles.")
     p.add_argument("--checkpoint", default=None, help="default: the shipped agents/dqn/checkpoints/dqn.pt; "
-                   "'scripted:face-fire' evaluates the scripted reference policy of the aim action set")
+                   "'scripted:face-fire' evaluates the scripted reference policy of the aim action set; "
+                   "'tactics:random' or 'tactics:ACTION' a no-network reference on the tactics set")
     p.add_argument("--opponents", default="sittingduck,corners,walls,tracker,spinbot,ramfire")
     p.add_argument("--seeds", default="1,2,3")
     p.add_argument("--rounds", type=int, default=35)

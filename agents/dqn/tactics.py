@@ -160,28 +160,3 @@ class FixedTactics:
 
     def finish(self, reward: float, done: bool, won: bool) -> None:
         pass
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Evaluate a reference policy on the tactics set exactly like ``agents.dqn.evaluate``."""
-    import argparse
-
-    from agents.dqn import evaluate
-
-    p = argparse.ArgumentParser(description="Evaluate a no-network reference policy on the tactics set.")
-    p.add_argument("--policy", default="random", choices=("random",) + TACTICS_ACTIONS)
-    p.add_argument("--opponents", default="sittingduck,corners,walls,tracker,spinbot,ramfire")
-    p.add_argument("--seeds", default="1,2,3")
-    p.add_argument("--rounds", type=int, default=35)
-    p.add_argument("--out", default=None, help="write results here (.md and .json)")
-    a = p.parse_args(argv)
-    seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
-    opps = [o.strip() for o in a.opponents.split(",") if o.strip()]
-    label = f"tactics:{a.policy}"
-    res = evaluate.evaluate(label, opps, seeds, a.rounds, 0.0, policy=FixedTactics(a.policy))
-    evaluate.write_report(res, label, a.rounds, seeds, a.out)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

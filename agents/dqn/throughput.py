@@ -29,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     from agents.dqn.learner import Learner
     from agents.dqn.policy import LearningPolicy
     from agents.dqn.replay import ReplayBuffer
-    from arena.battle import run_battle
+    from bots.battle import run_battle
 
     torch.set_num_threads(a.threads)
     learner = Learner(seed=0)

@@ -30,9 +30,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from bots.table import SAMPLE_BOTS
+
 STAGES = ("sittingduck", "corners", "standard")
-STANDARD_OPPONENTS = ("sittingduck", "corners", "walls", "tracker", "spinbot", "ramfire", "crazy",
-                      "fire", "trackfire", "velocirobot", "myfirstrobot", "target")
+STANDARD_OPPONENTS = SAMPLE_BOTS
 # win: the agent won most of the battle's rounds (a 1-round battle: it survived)
 CSV_FIELDS = ("battle", "stage", "opponent", "stage_battle", "rounds", "round_wins", "win", "score",
               "opponent_score", "score_share", "epsilon", "decisions", "updates", "loss",
@@ -166,7 +167,7 @@ def _train(args) -> int:
     from agents.dqn.learner import CheckpointError, Learner, LearnerConfig
     from agents.dqn.policy import LearningPolicy
     from agents.dqn.replay import PrioritizedReplay, ReplayBuffer
-    from arena.battle import run_battle
+    from bots.battle import run_battle
     from bots.registry import BotError
 
     torch.set_num_threads(max(1, args.threads))

@@ -10,9 +10,9 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from arena.results import BattleResult
 from bots.registry import BotError, resolve
+from bots.table import SAMPLE_BOTS
 
-STANDARD_BOTS = ("sittingduck", "corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "fire",
-                 "trackfire", "velocirobot", "myfirstrobot", "target")
+STANDARD_BOTS = SAMPLE_BOTS
 CURVE_DIR = Path("leaderboards/community")
 
 

@@ -16,7 +16,7 @@ import argparse
 import json
 import random
 
-from arena.battle import run_battle
+from bots.battle import run_battle
 from bots.community.bl4ck.bot import GENES, PARAMS_FILE, Bl4ck, load_genome
 from bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
                                      progress, run_trainer, score_share)

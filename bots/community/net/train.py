@@ -15,7 +15,7 @@ import argparse
 
 import numpy as np
 
-from arena.battle import run_battle
+from bots.battle import run_battle
 from bots.community.net.bot import N_STATE, PARAMS_FILE, Net, QNet, load_net
 from bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
                                      progress, run_trainer, score_share)

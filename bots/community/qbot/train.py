@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from arena.battle import run_battle
+from bots.battle import run_battle
 from bots.community.qbot.bot import PARAMS_FILE, QBot, QTable, load_table
 from bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
                                      progress, run_trainer, score_share)

@@ -1,8 +1,8 @@
 """Benchmark the arena: ticks per second and seconds per battle, optionally beside real Robocode.
 
-    python -m arena.bench                      # corners vs walls, 35 rounds
-    python -m arena.bench --real               # the same battle in Debian's robocode, side by side
-    python -m arena.bench --profile            # where the time of a tick goes
+    python -m tools.bench                      # corners vs walls, 35 rounds
+    python -m tools.bench --real               # the same battle in Debian's robocode, side by side
+    python -m tools.bench --profile            # where the time of a tick goes
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import time
 
 
 def robozoo_in_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int]:
-    from arena.battle import run_battle
+    from bots.battle import run_battle
     start = time.perf_counter()
     result = run_battle(bots, rounds=rounds, seed=seed)
     return time.perf_counter() - start, result.ticks
@@ -24,7 +24,7 @@ def robozoo_in_process(bots: list[str], rounds: int, seed: int) -> tuple[float, 
 
 def robozoo_whole_process(bots: list[str], rounds: int, seed: int) -> float:
     """Wall time of a fresh Python process that imports robozoo and runs the battle."""
-    code = (f"from arena.battle import run_battle; run_battle({bots!r}, rounds={rounds}, seed={seed}); "
+    code = (f"from bots.battle import run_battle; run_battle({bots!r}, rounds={rounds}, seed={seed}); "
             "import sys; assert 'torch' not in sys.modules")
     start = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], check=True)
@@ -36,7 +36,7 @@ def real_whole_process(bots: list[str], rounds: int, seed: int) -> tuple[float, 
     import tempfile
     from pathlib import Path
 
-    from arena.fidelity import FidelityError, find_engine, prepare_workdir, run_real_battle
+    from tools.fidelity import FidelityError, find_engine, prepare_workdir, run_real_battle
     try:
         engine = find_engine()
         wd = prepare_workdir(engine, Path(tempfile.gettempdir()) / "robozoo-bench-robocode")
@@ -49,7 +49,7 @@ def real_whole_process(bots: list[str], rounds: int, seed: int) -> tuple[float, 
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m arena.bench", description=__doc__,
+    p = argparse.ArgumentParser(prog="python -m tools.bench", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--bots", default="corners,walls", help="comma-separated bots of the 1v1 (default corners,walls)")
     p.add_argument("--rounds", type=int, default=35, help="rounds of the battle (default 35)")

@@ -1,15 +1,15 @@
 """Differential testing of robozoo against the real Robocode engine (Debian's ``robocode`` 1.9.3.9).
 
 The same battles run headless in real Robocode (one JVM per battle, ``-DRANDOMSEED`` for
-repeatability) and in robozoo (``arena.battle.run_battle``); ``leaderboards/fidelity.md`` compares
+repeatability) and in robozoo (``bots.battle.run_battle``); ``leaderboards/fidelity.md`` compares
 them. Real-engine results are cached in ``leaderboards/fidelity-real.json`` keyed by
 (robots, rounds, seed), so the report can be regenerated without Java (``--robozoo-only``).
 
-    python -m arena.fidelity                       # all 55 pairs + melee, seeds 1,2, 35 rounds
-    python -m arena.fidelity --real-only --jobs 1  # only fill the real-engine cache
-    python -m arena.fidelity --robozoo-only        # no Java: cached real results vs robozoo
-    python -m arena.fidelity --trace corners,walls --seed 1 --trace-ticks 50   # per-tick JSON
-    python -m arena.fidelity --speed               # real-engine timings (leaderboards/real-engine-speed.md)
+    python -m tools.fidelity                       # all 55 pairs + melee, seeds 1,2, 35 rounds
+    python -m tools.fidelity --real-only --jobs 1  # only fill the real-engine cache
+    python -m tools.fidelity --robozoo-only        # no Java: cached real results vs robozoo
+    python -m tools.fidelity --trace corners,walls --seed 1 --trace-ticks 50   # per-tick JSON
+    python -m tools.fidelity --speed               # real-engine timings (leaderboards/real-engine-speed.md)
 """
 from __future__ import annotations
 
@@ -31,6 +31,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from bots import table
+
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_CACHE = ROOT / "leaderboards" / "fidelity-real.json"
 DEFAULT_REPORT = ROOT / "leaderboards" / "fidelity.md"
@@ -38,15 +40,9 @@ DEFAULT_SPEED_REPORT = ROOT / "leaderboards" / "real-engine-speed.md"
 DEFAULT_WORKDIR = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "robozoo" / "robocode"
 
 # robozoo registry name -> Robocode class of the sample robot it ports
-BOTS = {
-    "sittingduck": "sample.SittingDuck", "corners": "sample.Corners", "walls": "sample.Walls",
-    "tracker": "sample.Tracker", "spinbot": "sample.SpinBot", "ramfire": "sample.RamFire",
-    "crazy": "sample.Crazy", "fire": "sample.Fire", "trackfire": "sample.TrackFire",
-    "velocirobot": "sample.VelociRobot", "myfirstrobot": "sample.MyFirstRobot", "target": "sample.Target",
-}
+BOTS = {r.name: r.robocode for r in table.BOTS if r.robocode}
 CLASS_TO_BOT = {v: k for k, v in BOTS.items()}
-PAIR_BOTS = ["sittingduck", "corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "fire",
-             "trackfire", "velocirobot", "myfirstrobot"]
+PAIR_BOTS = [b for b in table.SAMPLE_BOTS if b != "target"]   # the 11 bots of the measured pairs
 MELEE_BOTS = ["corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "velocirobot", "myfirstrobot"]
 SCORE_KEYS = ("survival", "last_survivor_bonus", "bullet_damage", "bullet_kill_bonus",
               "ram_damage", "ram_kill_bonus", "firsts", "seconds", "thirds")
@@ -119,7 +115,7 @@ def battle_file_text(classes: Sequence[str], rounds: int, width: int = 800, heig
                      gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
                      positions: str | None = None) -> str:
     """Contents of a Robocode ``.battle`` file."""
-    lines = ["#Battle Properties (written by arena.fidelity)",
+    lines = ["#Battle Properties (written by tools.fidelity)",
              f"robocode.battleField.width={width}", f"robocode.battleField.height={height}",
              f"robocode.battle.numRounds={rounds}", f"robocode.battle.gunCoolingRate={gun_cooling_rate}",
              f"robocode.battle.rules.inactivityTime={inactivity_time}",
@@ -295,7 +291,7 @@ def fill_real_cache(engine: RealEngine, workdir: Path, cache: dict, cache_path: 
 
 def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
     """Run one battle in robozoo and return an entry shaped like a real-engine cache entry."""
-    from arena.battle import run_battle
+    from bots.battle import run_battle
     t0 = time.perf_counter()
     result = run_battle(list(bots), rounds=rounds, seed=seed)
     wall = time.perf_counter() - t0
@@ -310,12 +306,12 @@ def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
 
 
 def robozoo_available() -> str | None:
-    """None if ``arena.battle.run_battle`` can be imported, else the reason."""
+    """None if ``bots.battle.run_battle`` can be imported, else the reason."""
     try:
-        from arena.battle import run_battle
+        from bots.battle import run_battle
     except Exception as e:  # noqa: BLE001 - any import failure means "not available yet"
         return f"arena.battle not importable ({type(e).__name__}: {e})"
-    return None if callable(run_battle) else "arena.battle.run_battle is not callable"
+    return None if callable(run_battle) else "bots.battle.run_battle is not callable"
 
 
 def run_robozoo_all(battles: list[tuple[tuple[str, ...], int, int]]) -> dict[str, dict]:
@@ -416,7 +412,7 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
            f"Produced by: `{command}`", "",
            f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')} ({cache.get('settings', '')}), "
            "headless, 800x600, gun cooling 0.1, "
-           f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `arena.battle.run_battle` "
+           f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `bots.battle.run_battle` "
            f"with seed = {', '.join(map(str, seeds))}. {rounds} rounds per battle. "
            "Share = A total / (A total + B total), averaged over the seeds; "
            "real noise = |share(seed 1) − share(seed 2)| in the real engine (its own run-to-run spread); "
@@ -431,7 +427,7 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
            "(Δshare 0.008, 0.013). Two seeds also understate the spread: robozoo's crazy vs myfirstrobot share "
            "ranges 0.26–0.33 over seeds 1–8. Treat differences within a few times the noise columns as agreement.",
            "",
-           "To dig into a pair: `python -m arena.fidelity --replay A,B --seed 1 --rounds 35` replays every real "
+           "To dig into a pair: `python -m tools.fidelity --replay A,B --seed 1 --rounds 35` replays every real "
            "round in robozoo from the same start and prints the first tick where they part; `--trace A,B "
            "--trace-engine both` dumps both engines' ticks as JSON.", "",
            "## Summary", "",
@@ -584,31 +580,6 @@ class _StopTrace(Exception):
     pass
 
 
-def _fixed_start(positions: list[tuple[float, float, float]]):
-    """Context manager: make ``arena.battle.run_battle`` start every round at ``positions``.
-
-    Stopgap while ``run_battle`` has no ``positions`` parameter (``Arena.start_round`` has one).
-    """
-    import contextlib
-
-    import arena.battle as ab
-
-    @contextlib.contextmanager
-    def cm():
-        original = ab.Arena
-
-        class FixedArena(original):
-            def start_round(self, positions_=None):
-                super().start_round(positions)
-
-        ab.Arena = FixedArena
-        try:
-            yield
-        finally:
-            ab.Arena = original
-    return cm()
-
-
 def parse_positions(text: str) -> list[tuple[float, float, float]]:
     """``"(x,y,h),(x,y,h)"`` -> [(x, y, h), ...] (Robocode's initialPositions syntax, no '?')."""
     groups = re.findall(r"\(([^)]*)\)", text)
@@ -636,9 +607,8 @@ def _state(body) -> str:
 def robozoo_trace(bots: Sequence[str], seed: int, max_ticks: int, round_index: int = 0,
                   positions: list[tuple[float, float, float]] | None = None) -> dict:
     """The same per-tick snapshots as ``real_trace``, from robozoo's engine (turns 1..max_ticks)."""
-    import inspect
 
-    from arena.battle import run_battle
+    from bots.battle import run_battle
     ticks: list[dict] = []
 
     def on_tick(arena) -> None:
@@ -654,17 +624,10 @@ def robozoo_trace(bots: Sequence[str], seed: int, max_ticks: int, round_index: i
         if len(ticks) >= max_ticks:
             raise _StopTrace
 
-    kwargs = {}
-    has_param = "positions" in inspect.signature(run_battle).parameters
-    if positions is not None and has_param:
-        kwargs["positions"] = positions
-    import contextlib
-    ctx = _fixed_start(positions) if positions is not None and not has_param else contextlib.nullcontext()
-    with ctx:
-        try:
-            run_battle(list(bots), rounds=round_index + 1, seed=seed, on_tick=on_tick, **kwargs)
-        except _StopTrace:
-            pass
+    try:
+        run_battle(list(bots), rounds=round_index + 1, seed=seed, on_tick=on_tick, start_positions=positions)
+    except _StopTrace:
+        pass
     return {"engine": "robozoo", "robots": list(bots), "seed": seed, "round": round_index,
             "positions": positions, "units": "px, degrees (0 = north, clockwise), px/tick", "ticks": ticks}
 
@@ -837,7 +800,7 @@ def _pairs(text: str | None, bots: list[str]) -> list[tuple[str, str]]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m arena.fidelity", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m tools.fidelity", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--pairs", default="all", help="'all' (every pair of --bots) or a:b,c:d")
     p.add_argument("--bots", default=",".join(PAIR_BOTS), help="bots whose pairs 'all' means")
@@ -880,7 +843,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(argv)
-    command = "python -m arena.fidelity" + ("" if not argv else " " + shlex.join(argv))
+    command = "python -m tools.fidelity" + ("" if not argv else " " + shlex.join(argv))
     try:
         if args.trace:
             bots = _bot_list(args.trace)

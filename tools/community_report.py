@@ -1,7 +1,7 @@
 """The paper's Fig. 11 analysis for robozoo: learned bots against the standard robots.
 
-    python -m bots.community.report                      # writes leaderboards/community.md
-    python -m bots.community.report --battles 3 --rounds 10 --out /tmp/community.md
+    python -m tools.community_report                      # writes leaderboards/community.md
+    python -m tools.community_report --battles 3 --rounds 10 --out /tmp/community.md
 
 Three measurements, all real battles:
   1. Fig. 11: each learned bot (dqn, qbot, net, bl4ck) against Walls, Corners, Tracker, SpinBot
@@ -29,7 +29,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from arena.battle import run_battle
+from bots.battle import run_battle
 from bots.community.training import STANDARD_BOTS, TrainError, parse_opponents, progress
 from tournament.stats import mean_ci95
 
@@ -76,10 +76,8 @@ def wilson95(k: int, n: int) -> tuple[float, float]:
 
 def dqn_checkpoint() -> Path | None:
     """The checkpoint the dqn bot would load, or None when there is none (or no dqn bot)."""
-    from bots.registry import BUILTIN, _module_exists
-    if not _module_exists(BUILTIN["dqn"][0]):
-        return None
-    path = Path(os.environ.get("ROBOZOO_DQN_CHECKPOINT") or "agents/dqn/checkpoints/dqn.pt")
+    from agents.dqn.bot import DEFAULT_CHECKPOINT
+    path = Path(os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
     return path if path.is_file() else None
 
 
@@ -156,7 +154,7 @@ def write_csv(pairings: list[Pairing], path: Path) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m bots.community.report", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m tools.community_report", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--bots", default=",".join(LEARNED), help="learned bots to compare")
     p.add_argument("--opponents", default=",".join(FIG11_OPPONENTS), help="the Fig. 11 standard robots")
@@ -206,7 +204,7 @@ def main(argv: list[str] | None = None) -> int:
     write_csv([p for ps in beats.values() for p in ps], a.data_dir / "standard.csv")
     plot_fig11(fig11, bots, opponents, a.data_dir / "fig11.png")
 
-    cmd = "python -m bots.community.report" + ("" if not argv else " " + " ".join(map(shlex.quote, argv)))
+    cmd = "python -m tools.community_report" + ("" if not argv else " " + " ".join(map(shlex.quote, argv)))
     lines = ["# Community stand-ins against the standard robots (the paper's Fig. 11)", "",
              f"Made by `{cmd}`.", "",
              f"Each pairing: {a.battles} battles of {a.rounds} rounds (800x600, battle seeds "
