@@ -1,7 +1,50 @@
-"""The intent a robot submits for one tick: what Robocode calls a robot's commands."""
+"""The intent a robot submits for one tick: what Robocode calls a robot's commands.
+
+Everything a controller hands the engine passes through ``number``/``flag``/``heading`` (the
+engine's boundary, ``Arena._load``) and everything an RL user hands the env through
+``intent_from_values``: a bad value is never an error and never reaches the physics. The rule is
+the same everywhere:
+
+* a field must be a real number of a built-in or numpy type (``bool``, strings, bytes, complex
+  numbers and arbitrary objects are *ignored*: the field falls back to its default, and no user
+  code such as ``__float__`` or ``__bool__`` is ever called);
+* NaN is ignored (the default); +-inf is allowed for ``distance`` only (Robocode's endless move),
+  anywhere else it is ignored;
+* finite values are clipped to the field's range (``LIMITS``; the velocity and turn-rate caps
+  then take the absolute value, as Robocode's ``setMaxVelocity`` does);
+* a flag must be a ``bool`` (or a numpy bool / an int 0 or 1); anything else is False;
+* the fire-assist heading must be a finite number, else None (no assist).
+"""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+_inf = math.inf
+
+# Exact types whose float() cannot run user code. Subclasses are ignored on purpose.
+_NUMBER_TYPES: set[type] = {float, int}
+_FLAG_TYPES: set[type] = {bool}
+try:  # numpy scalars (actions of the env, bots that compute with numpy)
+    import numpy as _np
+    _NUMBER_TYPES.update({_np.float64, _np.float32, _np.float16, _np.longdouble, _np.int8, _np.int16,
+                          _np.int32, _np.int64, _np.uint8, _np.uint16, _np.uint32, _np.uint64})
+    _FLAG_TYPES.add(_np.bool_)
+except ImportError:  # pragma: no cover
+    pass
+
+MAX_AMOUNT = 1e12   # px / deg: any remaining amount beyond this is clipped (no honest bot gets near)
+
+# field -> (low, high) for finite values; distance also takes +-inf
+LIMITS: dict[str, tuple[float, float]] = {
+    "distance": (-MAX_AMOUNT, MAX_AMOUNT),
+    "body_turn": (-MAX_AMOUNT, MAX_AMOUNT),
+    "gun_turn": (-MAX_AMOUNT, MAX_AMOUNT),
+    "radar_turn": (-MAX_AMOUNT, MAX_AMOUNT),
+    "fire_power": (0.0, 3.0),
+    "max_velocity": (-8.0, 8.0),      # Robocode's setMaxVelocity: |value|, at most 8
+    "max_turn_rate": (-10.0, 10.0),   # setMaxTurnRate: |value|, at most 10
+}
 
 
 @dataclass(slots=True)
@@ -31,3 +74,69 @@ class Intent:
                       self.fire_power, self.max_velocity, self.max_turn_rate,
                       self.adjust_gun_for_body, self.adjust_radar_for_body,
                       self.adjust_radar_for_gun, self.scan, self.fire_assist_heading)
+
+
+NUMBER_FIELDS = ("distance", "body_turn", "gun_turn", "radar_turn", "fire_power", "max_velocity",
+                 "max_turn_rate")
+FLAG_FIELDS = ("adjust_gun_for_body", "adjust_radar_for_body", "adjust_radar_for_gun", "scan")
+DEFAULTS = Intent()
+
+
+def number(value: object, default: float, low: float, high: float, allow_inf: bool = False) -> float:
+    """A command number as the engine accepts it (see the module docstring)."""
+    if type(value) is not float:
+        if type(value) not in _NUMBER_TYPES:
+            return default
+        value = float(value)
+    if value != value:
+        return default
+    if value == _inf or value == -_inf:
+        return value if allow_inf else default
+    if value < low:
+        return low
+    if value > high:
+        return high
+    return value
+
+
+def flag(value: object) -> bool:
+    """A command flag: True only for True (a numpy bool, or the ints 0/1 are read as such)."""
+    if value is True:
+        return True
+    if value is False:
+        return False
+    t = type(value)
+    if t in _FLAG_TYPES:
+        return bool(value)
+    if t is int:
+        return value == 1
+    return False
+
+
+def heading(value: object) -> float | None:
+    """The fire-assist heading: a finite number of degrees, or None."""
+    if value is None:
+        return None
+    if type(value) is not float:
+        if type(value) not in _NUMBER_TYPES:
+            return None
+        value = float(value)
+    if value != value or value == _inf or value == -_inf:
+        return None
+    return value
+
+
+def sanitize(intent: object) -> Intent | None:
+    """A clean copy of ``intent`` (None for anything that is not an ``Intent``: no command)."""
+    if type(intent) is not Intent:
+        return None
+    d = DEFAULTS
+    out = Intent()
+    for f in NUMBER_FIELDS:
+        low, high = LIMITS[f]
+        value = number(getattr(intent, f), getattr(d, f), low, high, allow_inf=f == "distance")
+        setattr(out, f, abs(value) if f in ("max_velocity", "max_turn_rate") else value)
+    for f in FLAG_FIELDS:
+        setattr(out, f, flag(getattr(intent, f)))
+    out.fire_assist_heading = heading(intent.fire_assist_heading)
+    return out

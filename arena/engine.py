@@ -11,7 +11,7 @@ import random
 from dataclasses import dataclass
 
 from arena import rules
-from arena.commands import Intent
+from arena.commands import MAX_AMOUNT as _MAX_AMOUNT, Intent, flag as _flag, heading as _heading, number as _number
 from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent,
                           DeathEvent, Event, HitByBulletEvent, HitRobotEvent, HitWallEvent,
                           RobotDeathEvent, ScannedRobotEvent, WinEvent)
@@ -251,7 +251,7 @@ class Arena:
         for b in order:                              # 1. load commands, create shots
             if b.alive and not b.halted:
                 intent = intents[b.index]
-                if intent is not None:
+                if type(intent) is Intent:           # anything else (None included): no new command
                     self._load(b, intent)
                 if b.fire_power > 0.0:
                     self._fire(b)
@@ -276,27 +276,28 @@ class Arena:
         return [b.events for b in bodies]
 
     def _load(self, b: Body, c: Intent) -> None:
-        b.distance = _finite_or(c.distance, 0.0, allow_inf=True)
+        # the engine's input boundary: every field is checked by arena.commands (type, NaN, range)
+        b.distance = _number(c.distance, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT, True)
         # a command equal to the remaining amount the robot was told keeps the exact radians
-        turn = _finite_or(c.body_turn, 0.0)
+        turn = _number(c.body_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
         if turn != b.body_turn:
             b.body_turn, b.body_turn_rad = turn, math.radians(turn)
-        turn = _finite_or(c.gun_turn, 0.0)
+        turn = _number(c.gun_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
         if turn != b.gun_turn:
             b.gun_turn, b.gun_turn_rad = turn, math.radians(turn)
-        turn = _finite_or(c.radar_turn, 0.0)
+        turn = _number(c.radar_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
         if turn != b.radar_turn:
             b.radar_turn, b.radar_turn_rad = turn, math.radians(turn)
-        b.max_velocity = min(abs(_finite_or(c.max_velocity, rules.MAX_VELOCITY)), rules.MAX_VELOCITY)
-        rate = min(abs(_finite_or(c.max_turn_rate, rules.MAX_TURN_RATE)), rules.MAX_TURN_RATE)
+        b.max_velocity = abs(_number(c.max_velocity, rules.MAX_VELOCITY, -rules.MAX_VELOCITY, rules.MAX_VELOCITY))
+        rate = abs(_number(c.max_turn_rate, rules.MAX_TURN_RATE, -rules.MAX_TURN_RATE, rules.MAX_TURN_RATE))
         if rate != b.max_turn_rate:
             b.max_turn_rate, b.max_turn_rate_rad = rate, min(math.radians(rate), _MAX_TURN_RATE_RAD)
-        b.adjust_gun = bool(c.adjust_gun_for_body)
-        b.adjust_radar_body = bool(c.adjust_radar_for_body)
-        b.adjust_radar_gun = bool(c.adjust_radar_for_gun)
-        b.scan = bool(c.scan)
-        b.fire_power = _finite_or(c.fire_power, 0.0)
-        b.fire_assist_heading = c.fire_assist_heading
+        b.adjust_gun = _flag(c.adjust_gun_for_body)
+        b.adjust_radar_body = _flag(c.adjust_radar_for_body)
+        b.adjust_radar_gun = _flag(c.adjust_radar_for_gun)
+        b.scan = _flag(c.scan)
+        b.fire_power = _number(c.fire_power, 0.0, 0.0, rules.MAX_BULLET_POWER)
+        b.fire_assist_heading = _heading(c.fire_assist_heading)
         if b.energy == 0.0:                          # disabled: nothing moves
             self._disable(b)
 
@@ -620,19 +621,6 @@ def _limited(remaining: float, rate: float) -> float:
     if remaining > 0.0:
         return remaining if remaining < rate else rate
     return remaining if remaining > -rate else -rate
-
-
-def _finite_or(value: float, default: float, allow_inf: bool = False) -> float:
-    """A malformed command number (NaN, or inf where not allowed) becomes ``default``."""
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        return default
-    if value != value:
-        return default
-    if not allow_inf and value in (_inf, -_inf):
-        return default
-    return value
 
 
 def _stopping_distance(velocity: float) -> float:

@@ -5,6 +5,8 @@ import math
 
 from arena.rules import HALF_ROBOT, ROBOT_SIZE, normalize
 
+_isfinite = math.isfinite
+
 
 def boxes_overlap(x1: float, y1: float, x2: float, y2: float) -> bool:
     """Two robot boxes centred at (x1, y1) and (x2, y2) overlap (touching is not overlap)."""
@@ -12,7 +14,13 @@ def boxes_overlap(x1: float, y1: float, x2: float, y2: float) -> bool:
 
 
 def box_intersects_segment(cx: float, cy: float, x1: float, y1: float, x2: float, y2: float) -> bool:
-    """The segment (x1, y1)-(x2, y2) touches the robot box centred at (cx, cy) (Liang-Barsky)."""
+    """The segment (x1, y1)-(x2, y2) touches the robot box centred at (cx, cy) (Liang-Barsky).
+
+    NaN-safe: a segment or box with a NaN (or infinite) coordinate touches nothing. (Every
+    comparison with NaN is False, so without this check NaN fell through to "hit".)
+    """
+    if not _isfinite(x1 + y1 + x2 + y2 + cx + cy):
+        return False
     xmin, xmax = cx - HALF_ROBOT, cx + HALF_ROBOT
     ymin, ymax = cy - HALF_ROBOT, cy + HALF_ROBOT
     if max(x1, x2) < xmin or min(x1, x2) > xmax or max(y1, y2) < ymin or min(y1, y2) > ymax:

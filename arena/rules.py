@@ -98,7 +98,10 @@ def gun_heat(power: float) -> float:
 
 def max_stopping_speed(distance: float) -> float:
     """Fastest speed from which a robot can still stop exactly after ``distance`` px."""
-    t = max(1, math.ceil((math.sqrt(4.0 * distance + 1.0) - 1.0) / 2.0))
+    root = math.sqrt(4.0 * distance + 1.0)
+    if root == math.inf:        # RobotPeer.getMaxVelocity: an endless (or overflowing) move
+        return MAX_VELOCITY
+    t = max(1, math.ceil((root - 1.0) / 2.0))
     s = t * (t - 1)
     return 2.0 * (t - 1) + (distance - s) / t
 

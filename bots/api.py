@@ -23,7 +23,9 @@ A new robot object is made for every round; state that must last the whole battl
 from __future__ import annotations
 
 import math
-from types import GeneratorType, SimpleNamespace
+import warnings
+from sys import _getframe
+from types import GeneratorType
 from typing import Callable, Iterator
 
 from arena import rules
@@ -80,29 +82,105 @@ HANDLERS: dict[type, str] = {
 _NO_PRIORITY = -(10 ** 9)
 
 
-class Robot:
-    """A basic Robocode robot: blocking calls, no wall damage, fire assist from ``on_scanned_robot``."""
+class _Blocking:
+    """What a blocking call returns: its generator, wrapped so that a call never driven warns.
 
-    advanced = False
+    ``self.ahead(100)`` without ``yield from`` does nothing (the generator is dropped unstarted);
+    that is a silent bug in a bot, so the first such call at each source line warns once, with
+    the line. ``yield from``, ``next()`` and ``send()`` work as on the generator itself.
+    """
 
-    # ---------------------------------------------------------------- engine plumbing
-    def _attach(self, status: RobotStatus, battle: SimpleNamespace) -> None:
-        self.battle = battle
-        self._status = status
-        self._cmd = Intent()
-        self._queue: list[Event] = []
-        self._top_priority = _NO_PRIORITY
-        self._top_event: Event | None = None
-        self._interruptible: set[int] = set()
-        self._conditions: list[Condition] = []
+    __slots__ = ("_gen", "_where", "_started")
+
+    def __init__(self, gen: Blocking, where: tuple[str, int, str]):
+        self._gen = gen
+        self._where = where
+        self._started = False
+
+    def __iter__(self) -> Blocking:
+        self._started = True
+        return self._gen
+
+    def __next__(self):
+        self._started = True
+        return next(self._gen)
+
+    def send(self, value):
+        self._started = True
+        return self._gen.send(value)
+
+    def throw(self, *exc):
+        return self._gen.throw(*exc)
+
+    def close(self) -> None:
+        self._started = True
+        self._gen.close()
+
+    def __del__(self) -> None:
+        if not self._started:
+            _warn_undriven(*self._where)
+
+
+_WARNED: set[tuple[str, int]] = set()
+
+
+def _warn_undriven(filename: str, lineno: int, call: str) -> None:
+    if (filename, lineno) in _WARNED:
+        return
+    _WARNED.add((filename, lineno))
+    warnings.warn_explicit(f"self.{call}(...) was called without `yield from`, so it did nothing: "
+                           f"write `yield from self.{call}(...)`", RuntimeWarning, filename, lineno)
+
+
+def blocking(fn: Callable[..., Blocking]) -> Callable[..., Blocking]:
+    """Mark a generator method as a blocking call (it warns if it is never driven)."""
+    name = fn.__name__
+
+    def call(self, *args, **kwargs):
+        f = _getframe(1)
+        return _Blocking(fn(self, *args, **kwargs), (f.f_code.co_filename, f.f_lineno, name))
+
+    call.__name__, call.__qualname__, call.__doc__ = fn.__name__, fn.__qualname__, fn.__doc__
+    call.__wrapped__ = fn   # type: ignore[attr-defined]
+    return call
+
+
+def drivable(value: object) -> bool:
+    """A handler's or run()'s return value that is a program to drive (a generator or a blocking call)."""
+    return isinstance(value, (GeneratorType, _Blocking))
+
+
+class _Peer:
+    """The engine's side of one robot object for one round: status, commands, event queue.
+
+    It lives outside the user's class (the robot reaches it as ``self._peer``; the driver keeps
+    its own reference), so a bot that defines ``_update``, ``_cmd`` or ``_queue`` of its own, or
+    overwrites ``self._peer``, can only break itself, never the driver or the engine.
+    """
+
+    __slots__ = ("robot", "status", "cmd", "queue", "top_priority", "top_event", "interruptible",
+                 "conditions", "stopped", "radar_body_set")
+
+    def __init__(self, robot: "Robot", status: RobotStatus):
+        self.robot = robot
+        self.status = status
+        self.cmd = Intent()
+        self.queue: list[Event] = []
+        self.top_priority = _NO_PRIORITY
+        self.top_event: Event | None = None
+        self.interruptible: set[int] = set()
+        self.conditions: list[Condition] = []
         # Robocode starts every round "stopped" with nothing saved (StandardRobotProxy.initializeRound),
         # so the first stop() saves nothing and the first resume() restores zero movement.
-        self._stopped: tuple[float, float, float, float] | None = (0.0, 0.0, 0.0, 0.0)
+        self.stopped: tuple[float, float, float, float] | None = (0.0, 0.0, 0.0, 0.0)
+        self.radar_body_set = False
 
-    def _update(self, status: RobotStatus, events: list[Event]) -> None:
+    def update(self, status: RobotStatus, events: list[Event]) -> None:
         """After a tick: the new status, remaining amounts, and the tick's events."""
-        self._status = status
-        c = self._cmd
+        self.status = status
+        c = self.cmd
+        if type(c) is not Intent:       # the bot replaced its command object: start clean
+            c = self.cmd = Intent()
         c.distance = status.distance_remaining
         c.body_turn = status.turn_remaining
         c.gun_turn = status.gun_turn_remaining
@@ -111,52 +189,71 @@ class Robot:
         c.fire_assist_heading = None
         c.scan = False
         if events:
-            self._queue.extend(events)
+            self.queue.extend(events)
 
-    def _main(self) -> Blocking:
-        body = self.run()
-        if isinstance(body, GeneratorType):
+    def main(self) -> Blocking:
+        body = self.robot.run()
+        if drivable(body):
             yield from body
         while True:                 # run() returned: the robot idles, still handling events
-            yield from self._tick()
+            yield
+            yield from self.process_events()
 
-    def _process_events(self) -> Blocking:
+    def process_events(self) -> Blocking:
         """Robocode's EventManager.processEvents: dispatch by time, then priority."""
-        now = self._status.time
-        queue = self._queue
+        now = self.status.time
+        queue = self.queue
         if queue:
             # EventQueue.clear(now - 2) drops every event of time <= now - 2: only this and the last tick's live
             queue[:] = [e for e in queue if e.critical or e.time > now - rules.EVENT_MAX_AGE]
-        for cond in self._conditions:
+        for cond in self.conditions:
             if cond.test():
                 queue.append(CustomEvent(cond, now))
+        robot = self.robot
         while queue:
             queue.sort(key=_event_order)
             event = queue[0]
             priority = event.priority
-            if priority < self._top_priority:
+            if priority < self.top_priority:
                 return
-            if priority == self._top_priority:
-                if priority in self._interruptible:
-                    self._interruptible.discard(priority)
+            if priority == self.top_priority:
+                if priority in self.interruptible:
+                    self.interruptible.discard(priority)
                     raise EventInterrupted(priority)
                 return
             del queue[0]
-            outer_priority, outer_event = self._top_priority, self._top_event
-            self._top_priority, self._top_event = priority, event
+            outer_priority, outer_event = self.top_priority, self.top_event
+            self.top_priority, self.top_event = priority, event
             try:
-                handler = getattr(self, HANDLERS.get(type(event), "on_event"), None)
+                handler = getattr(robot, HANDLERS.get(type(event), "on_event"), None)
                 if handler is not None:
                     result = handler(event)
-                    if isinstance(result, GeneratorType):
+                    if drivable(result):
                         yield from result
-                self._interruptible.discard(priority)
+                self.interruptible.discard(priority)
             except EventInterrupted as interrupted:
                 if interrupted.priority != priority:
                     raise
-                self._top_event = None
+                self.top_event = None
             finally:
-                self._top_priority, self._top_event = outer_priority, outer_event
+                self.top_priority, self.top_event = outer_priority, outer_event
+
+
+class Robot:
+    """A basic Robocode robot: blocking calls, no wall damage, fire assist from ``on_scanned_robot``."""
+
+    advanced = False
+    _peer: _Peer
+
+    # ---------------------------------------------------------------- engine plumbing
+    # All of it is on ``self._peer`` (see ``_Peer``); these read-only views stay for bots that read them.
+    @property
+    def _status(self) -> RobotStatus:
+        return self._peer.status
+
+    @property
+    def _cmd(self) -> Intent:
+        return self._peer.cmd
 
     # ---------------------------------------------------------------- the robot's program
     def run(self) -> Blocking | None:
@@ -164,6 +261,7 @@ class Robot:
         return None
 
     # ---------------------------------------------------------------- blocking calls
+    @blocking
     def execute(self) -> Blocking:
         """Send this tick's commands and wait one tick (then handle events)."""
         yield from self._tick()
@@ -172,194 +270,207 @@ class Robot:
         # The blocking calls use this, not ``execute``: in Robocode they tick the peer directly,
         # so a subclass's ``execute`` override (RateControlRobot) only runs when the robot calls it.
         yield
-        yield from self._process_events()
+        yield from self._peer.process_events()
 
+    @blocking
     def ahead(self, distance: float) -> Blocking:
         """Move ``distance`` px forward (negative: back); returns when the move is done."""
-        self._cmd.distance = float(distance)
+        self._peer.cmd.distance = float(distance)
         yield from self._tick()
-        while self._cmd.distance != 0.0:
+        while self._peer.cmd.distance != 0.0:
             yield from self._tick()
 
+    @blocking
     def back(self, distance: float) -> Blocking:
         yield from self.ahead(-distance)
 
+    @blocking
     def turn_right(self, degrees: float) -> Blocking:
         """Turn the body clockwise; returns when the turn is done."""
-        self._cmd.body_turn = float(degrees)
+        self._peer.cmd.body_turn = float(degrees)
         yield from self._tick()
-        while self._cmd.body_turn != 0.0:
+        while self._peer.cmd.body_turn != 0.0:
             yield from self._tick()
 
+    @blocking
     def turn_left(self, degrees: float) -> Blocking:
         yield from self.turn_right(-degrees)
 
+    @blocking
     def turn_gun_right(self, degrees: float) -> Blocking:
-        self._cmd.gun_turn = float(degrees)
+        self._peer.cmd.gun_turn = float(degrees)
         yield from self._tick()
-        while self._cmd.gun_turn != 0.0:
+        while self._peer.cmd.gun_turn != 0.0:
             yield from self._tick()
 
+    @blocking
     def turn_gun_left(self, degrees: float) -> Blocking:
         yield from self.turn_gun_right(-degrees)
 
+    @blocking
     def turn_radar_right(self, degrees: float) -> Blocking:
-        self._cmd.radar_turn = float(degrees)
+        self._peer.cmd.radar_turn = float(degrees)
         yield from self._tick()
-        while self._cmd.radar_turn != 0.0:
+        while self._peer.cmd.radar_turn != 0.0:
             yield from self._tick()
 
+    @blocking
     def turn_radar_left(self, degrees: float) -> Blocking:
         yield from self.turn_radar_right(-degrees)
 
+    @blocking
     def fire(self, power: float) -> Blocking:
         """Fire (if the gun is cool) and wait one tick."""
         self.set_fire(power)
         yield from self._tick()
 
+    @blocking
     def scan(self) -> Blocking:
         """Scan this tick even without movement. Inside ``on_scanned_robot`` a new sighting
         restarts the handler from the top."""
-        self._cmd.scan = True
+        self._peer.cmd.scan = True
         priority = ScannedRobotEvent.priority
-        if self._top_priority != priority:       # not inside on_scanned_robot: just a scan
+        if self._peer.top_priority != priority:       # not inside on_scanned_robot: just a scan
             yield from self._tick()
             return
-        was = priority in self._interruptible    # BasicRobotProxy.rescan: interruptible for this tick
-        self._interruptible.add(priority)
+        was = priority in self._peer.interruptible    # BasicRobotProxy.rescan: interruptible for this tick
+        self._peer.interruptible.add(priority)
         yield from self._tick()
         if not was:
-            self._interruptible.discard(priority)
+            self._peer.interruptible.discard(priority)
 
+    @blocking
     def stop(self, overwrite: bool = False) -> Blocking:
         """Save and clear all movement and turning, then wait one tick (see ``resume``)."""
         self.set_stop(overwrite)
         yield from self._tick()
 
+    @blocking
     def resume(self) -> Blocking:
         """Restore the movement saved by ``stop`` and wait one tick."""
         self.set_resume()
         yield from self._tick()
 
+    @blocking
     def do_nothing(self) -> Blocking:
         yield from self._tick()
 
     # ---------------------------------------------------------------- non-blocking settings
     def set_fire(self, power: float) -> None:
         power = float(power)
-        if not math.isfinite(power) or self._status.gun_heat > 0.0 or self._status.energy <= 0.0:
+        if not math.isfinite(power) or self._peer.status.gun_heat > 0.0 or self._peer.status.energy <= 0.0:
             return
-        c = self._cmd
+        c = self._peer.cmd
         c.fire_power = power
-        event, status = self._top_event, self._status
+        event, status = self._peer.top_event, self._peer.status
         if (not self.advanced and isinstance(event, ScannedRobotEvent) and event.time == status.time
                 and status.gun_heading == status.radar_heading):
             c.fire_assist_heading = rules.normalize_absolute(status.heading + event.bearing)
 
     def set_stop(self, overwrite: bool = False) -> None:
-        c = self._cmd
-        if self._stopped is None or overwrite:
-            self._stopped = (c.distance, c.body_turn, c.gun_turn, c.radar_turn)
+        c = self._peer.cmd
+        if self._peer.stopped is None or overwrite:
+            self._peer.stopped = (c.distance, c.body_turn, c.gun_turn, c.radar_turn)
         c.distance = c.body_turn = c.gun_turn = c.radar_turn = 0.0
 
     def set_resume(self) -> None:
-        if self._stopped is not None:
-            c = self._cmd
-            c.distance, c.body_turn, c.gun_turn, c.radar_turn = self._stopped
-            self._stopped = None
+        if self._peer.stopped is not None:
+            c = self._peer.cmd
+            c.distance, c.body_turn, c.gun_turn, c.radar_turn = self._peer.stopped
+            self._peer.stopped = None
 
     def set_adjust_gun_for_robot_turn(self, adjust: bool) -> None:
-        self._cmd.adjust_gun_for_body = bool(adjust)
+        self._peer.cmd.adjust_gun_for_body = bool(adjust)
 
     def set_adjust_radar_for_robot_turn(self, adjust: bool) -> None:
-        self._cmd.adjust_radar_for_body = bool(adjust)
-        self._radar_body_set = True
+        self._peer.cmd.adjust_radar_for_body = bool(adjust)
+        self._peer.radar_body_set = True
 
     def set_adjust_radar_for_gun_turn(self, adjust: bool) -> None:
-        self._cmd.adjust_radar_for_gun = bool(adjust)
-        if not getattr(self, "_radar_body_set", False):
-            self._cmd.adjust_radar_for_body = bool(adjust)
+        self._peer.cmd.adjust_radar_for_gun = bool(adjust)
+        if not self._peer.radar_body_set:
+            self._peer.cmd.adjust_radar_for_body = bool(adjust)
 
     # ---------------------------------------------------------------- status
     @property
     def name(self) -> str:
-        return self._status.name
+        return self._peer.status.name
 
     @property
     def x(self) -> float:
-        return self._status.x
+        return self._peer.status.x
 
     @property
     def y(self) -> float:
-        return self._status.y
+        return self._peer.status.y
 
     @property
     def heading(self) -> float:
-        return self._status.heading
+        return self._peer.status.heading
 
     @property
     def gun_heading(self) -> float:
-        return self._status.gun_heading
+        return self._peer.status.gun_heading
 
     @property
     def radar_heading(self) -> float:
-        return self._status.radar_heading
+        return self._peer.status.radar_heading
 
     @property
     def velocity(self) -> float:
-        return self._status.velocity
+        return self._peer.status.velocity
 
     @property
     def energy(self) -> float:
-        return self._status.energy
+        return self._peer.status.energy
 
     @property
     def gun_heat(self) -> float:
-        return self._status.gun_heat
+        return self._peer.status.gun_heat
 
     @property
     def others(self) -> int:
-        return self._status.others
+        return self._peer.status.others
 
     @property
     def time(self) -> int:
-        return self._status.time
+        return self._peer.status.time
 
     @property
     def round_num(self) -> int:
-        return self._status.round_num
+        return self._peer.status.round_num
 
     @property
     def num_rounds(self) -> int:
-        return self._status.num_rounds
+        return self._peer.status.num_rounds
 
     @property
     def battlefield_width(self) -> float:
-        return self._status.battlefield_width
+        return self._peer.status.battlefield_width
 
     @property
     def battlefield_height(self) -> float:
-        return self._status.battlefield_height
+        return self._peer.status.battlefield_height
 
     @property
     def gun_cooling_rate(self) -> float:
-        return self._status.gun_cooling_rate
+        return self._peer.status.gun_cooling_rate
 
     @property
     def distance_remaining(self) -> float:
-        return self._cmd.distance
+        return self._peer.cmd.distance
 
     @property
     def turn_remaining(self) -> float:
-        return self._cmd.body_turn
+        return self._peer.cmd.body_turn
 
     @property
     def gun_turn_remaining(self) -> float:
-        return self._cmd.gun_turn
+        return self._peer.cmd.gun_turn
 
     @property
     def radar_turn_remaining(self) -> float:
-        return self._cmd.radar_turn
+        return self._peer.cmd.radar_turn
 
 
 class AdvancedRobot(Robot):
@@ -368,44 +479,45 @@ class AdvancedRobot(Robot):
     advanced = True
 
     def set_ahead(self, distance: float) -> None:
-        self._cmd.distance = float(distance)
+        self._peer.cmd.distance = float(distance)
 
     def set_back(self, distance: float) -> None:
-        self._cmd.distance = -float(distance)
+        self._peer.cmd.distance = -float(distance)
 
     def set_turn_right(self, degrees: float) -> None:
-        self._cmd.body_turn = float(degrees)
+        self._peer.cmd.body_turn = float(degrees)
 
     def set_turn_left(self, degrees: float) -> None:
-        self._cmd.body_turn = -float(degrees)
+        self._peer.cmd.body_turn = -float(degrees)
 
     def set_turn_gun_right(self, degrees: float) -> None:
-        self._cmd.gun_turn = float(degrees)
+        self._peer.cmd.gun_turn = float(degrees)
 
     def set_turn_gun_left(self, degrees: float) -> None:
-        self._cmd.gun_turn = -float(degrees)
+        self._peer.cmd.gun_turn = -float(degrees)
 
     def set_turn_radar_right(self, degrees: float) -> None:
-        self._cmd.radar_turn = float(degrees)
+        self._peer.cmd.radar_turn = float(degrees)
 
     def set_turn_radar_left(self, degrees: float) -> None:
-        self._cmd.radar_turn = -float(degrees)
+        self._peer.cmd.radar_turn = -float(degrees)
 
     def set_max_velocity(self, velocity: float) -> None:
-        self._cmd.max_velocity = min(abs(float(velocity)), rules.MAX_VELOCITY)
+        self._peer.cmd.max_velocity = min(abs(float(velocity)), rules.MAX_VELOCITY)
 
     def set_max_turn_rate(self, degrees: float) -> None:
-        self._cmd.max_turn_rate = min(abs(float(degrees)), rules.MAX_TURN_RATE)
+        self._peer.cmd.max_turn_rate = min(abs(float(degrees)), rules.MAX_TURN_RATE)
 
     def set_scan(self) -> None:
-        self._cmd.scan = True
+        self._peer.cmd.scan = True
 
     def add_custom_event(self, condition: Condition) -> None:
-        self._conditions.append(condition)
+        self._peer.conditions.append(condition)
 
     def remove_custom_event(self, condition: Condition) -> None:
-        self._conditions.remove(condition)
+        self._peer.conditions.remove(condition)
 
+    @blocking
     def wait_for(self, condition: Condition | Callable[[], bool]) -> Blocking:
         """Tick (at least once) until the condition holds."""
         test = condition.test if isinstance(condition, Condition) else condition

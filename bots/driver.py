@@ -1,14 +1,31 @@
-"""Drives one plugin bot through a battle: status and events in, one ``Intent`` per tick out."""
+"""Drives one plugin bot through a battle: status and events in, one ``Intent`` per tick out.
+
+Everything the bot's code does runs inside a guard: any exception, ``BaseException`` included
+(``SystemExit``, ``KeyboardInterrupt``, ``GeneratorExit``, the tick guard's timeout), disables
+the bot for the round, as a crash does in Robocode, and never reaches the engine. The driver
+talks to the bot through its own ``_Peer`` object, not through methods the bot could override.
+"""
 from __future__ import annotations
 
-from types import GeneratorType, SimpleNamespace
+from types import SimpleNamespace
 
 from arena.commands import Intent
 from arena.events import DeathEvent, Event, RoundEndedEvent
 from arena.status import RobotStatus
-from bots.api import Robot
+from bots.api import Robot, _Peer, drivable
 
 _IDLE = Intent()
+
+
+def describe(exc: BaseException) -> str:
+    """One line for a bot's fault: ``Type: message`` (the message cut short)."""
+    try:
+        text = str(exc)
+    except BaseException:  # a hostile __str__
+        text = "?"
+    line = text.strip().splitlines()[0] if text.strip() else ""
+    name = getattr(type(exc), "__name__", "Exception")
+    return f"{name}: {line[:200]}".rstrip(": ")
 
 
 class BotDriver:
@@ -24,72 +41,89 @@ class BotDriver:
         self.advanced = bool(getattr(bot_cls, "advanced", False))
         self.battle = SimpleNamespace()
         self.bot: Robot | None = None
+        self.peer: _Peer | None = None
         self.crashed = False
         self.error: str | None = None
         self._program = None
 
     def start_round(self, status: RobotStatus) -> Intent:
         """Build this round's bot and run its code up to its first tick."""
+        self._close()
         self.crashed = False
         self.error = None
+        self.bot = self.peer = None
         try:
-            self.bot = self.bot_cls()
-            self.bot._attach(status, self.battle)
-            self._program = self.bot._main()
-        except Exception as exc:  # a broken constructor disables the robot, like a crash
+            bot = self.bot_cls()
+            peer = _Peer(bot, status)
+            object.__setattr__(bot, "_peer", peer)
+            object.__setattr__(bot, "battle", self.battle)
+            self.bot, self.peer = bot, peer
+            self._program = peer.main()
+        except BaseException as exc:  # a broken constructor disables the robot, like a crash
             return self._crash(exc)
         return self._advance()
 
     def step(self, status: RobotStatus, events: list[Event]) -> Intent:
         """Deliver one tick's status and events; return the next tick's commands."""
-        if self.crashed:
+        if self.crashed or self.peer is None:
             return _IDLE
-        self.bot._update(status, events)
+        try:
+            self.peer.update(status, events)
+        except BaseException as exc:
+            return self._crash(exc)
         return self._advance()
 
     def died(self, status: RobotStatus, events: list[Event]) -> None:
         """The robot died this tick: deliver ``on_death`` and end its program."""
-        if self.crashed or self.bot is None:
+        if self.crashed or self.peer is None:
+            self._close()
             return
-        self.bot._update(status, [])
+        try:
+            self.peer.update(status, [])
+        except BaseException as exc:
+            self._crash(exc)
+            return
         for e in events:
             if isinstance(e, DeathEvent):
                 self._call("on_death", e)
         self._close()
 
     def end_round(self, event: RoundEndedEvent) -> None:
-        if self.bot is not None and not self.crashed:
+        if self.peer is not None and not self.crashed:
             self._call("on_round_ended", event)
         self._close()
 
     def _advance(self) -> Intent:
         try:
             next(self._program)
-        except Exception as exc:
+        except BaseException as exc:
             return self._crash(exc)
-        return self.bot._cmd
+        cmd = self.peer.cmd
+        return cmd if type(cmd) is Intent else _IDLE
 
     def _call(self, handler: str, event: Event) -> None:
-        fn = getattr(self.bot, handler, None)
-        if fn is None:
-            return
         try:
+            fn = getattr(self.bot, handler, None)
+            if fn is None:
+                return
             result = fn(event)
-            if isinstance(result, GeneratorType):   # blocking calls after death/round end: no ticks left
-                result.close()
-        except Exception as exc:
+            if drivable(result):   # blocking calls after death/round end: no ticks left
+                close = getattr(result, "close", None)
+                if close is not None:
+                    close()
+        except BaseException as exc:
             self._crash(exc)
 
     def _crash(self, exc: BaseException) -> Intent:
         self.crashed = True
-        self.error = f"{type(exc).__name__}: {exc}"
+        self.error = describe(exc)
         self._close()
         return _IDLE
 
     def _close(self) -> None:
-        if self._program is not None:
+        program, self._program = self._program, None
+        if program is not None:
             try:
-                self._program.close()
-            except Exception:
+                program.close()    # runs the bot's finally blocks: guarded like any bot code
+            except BaseException:
                 pass
-            self._program = None
