@@ -1,11 +1,7 @@
-"""The ``tactics`` action set: every macro runs in a real battle, it is selectable, it trains."""
-import csv
-
+"""The ``tactics`` action set: every macro runs in a real battle and it is selectable."""
 import pytest
 
-from agents.dqn import train
 from agents.dqn.bot import ACTION_SETS, DQNRobot
-from agents.dqn.learner import Learner
 from agents.dqn.tactics import MACRO_TICKS, TACTICS_ACTIONS
 from bots.battle import run_battle
 
@@ -74,16 +70,3 @@ def test_random_tactics_beat_corners():
 
     res = _battle(Random(), "corners", seed=1, rounds=3)
     assert sum(r.survivors == ["dqn"] for r in res.rounds) >= 2
-
-
-def test_tiny_training_run_with_tactics(tmp_path):
-    ckpt = tmp_path / "dqn.pt"
-    assert train.main(["--stage", "sittingduck", "--actions", "tactics", "--checkpoint", str(ckpt),
-                       "--battles", "1", "--learning-starts", "16", "--train-freq", "8",
-                       "--batch-size", "8", "--buffer-size", "2000", "--threads", "1",
-                       "--no-progress", "--no-plots"]) == 0
-    rows = list(csv.DictReader(open(tmp_path / "battles.csv")))
-    assert len(rows) == 1 and sum(int(rows[0][f"a_{a}"]) for a in TACTICS_ACTIONS) > 0
-    learner = Learner.load(ckpt)
-    assert learner.config.n_actions == len(TACTICS_ACTIONS) and learner.counters.updates > 0
-    assert learner.extra["actions"] == list(TACTICS_ACTIONS)

@@ -1,48 +1,80 @@
-"""A tiny-budget run of the training command (CleanRL style): checkpoint, CSV, plots, resume."""
+"""Tiny real training runs of the CleanRL-style loop: arenas, replay, updates, files, resume."""
 import csv
 
+import pytest
+
 from agents.dqn import train
+from agents.dqn.config import PRESETS, Config, parse
 from agents.dqn.learner import Learner
+from agents.dqn.tactics import TACTICS_ACTIONS
 
-# the aim action set kills SittingDuck even while acting randomly, which keeps the rounds short
-TINY = ["--actions", "aim", "--battles", "1", "--rounds", "1", "--learning-starts", "64", "--train-freq", "16",
-        "--batch-size", "8", "--buffer-size", "5000", "--threads", "1", "--no-progress"]
+TINY = ["--n-envs", "2", "--learning-starts", "64", "--batch-size", "16", "--buffer-size", "4000",
+        "--checkpoint-every", "2", "--no-progress"]
 
 
-def test_tiny_training_run_writes_checkpoint_csv_and_plots(tmp_path, capsys):
-    ckpt = tmp_path / "dqn.pt"
-    assert train.main(["--stage", "sittingduck", "--checkpoint", str(ckpt), *TINY]) == 0
-    rows = list(csv.DictReader(open(tmp_path / "battles.csv")))
-    assert len(rows) == 1 and rows[0]["stage"] == "sittingduck" and rows[0]["opponent"] == "sittingduck"
-    assert int(rows[0]["updates"]) > 0 and float(rows[0]["env_steps_per_s"]) > 0
-    assert sum(int(rows[0][f"a_{a}"]) for a in ("turn_right_10", "fire_1", "face_enemy")) > 0
-    assert (tmp_path / "sittingduck_score.png").stat().st_size > 1000
-    assert (tmp_path / "sittingduck_actions.png").stat().st_size > 1000
-    learner = Learner.load(ckpt)
-    assert learner.counters.battles == {"sittingduck": 1} and learner.counters.updates > 0
+def test_tiny_run_writes_checkpoint_logs_and_plots_then_resumes(tmp_path):
+    out = tmp_path / "run"
+    assert train.main(["--curriculum", "sittingduck:3@1.0-0.5", "--out", str(out), *TINY]) == 0
+    rows = list(csv.DictReader(open(out / "battles.csv")))
+    assert len(rows) >= 3 and {r["opponent"] for r in rows} == {"sittingduck"}
+    assert sum(int(rows[0][f"a_{a}"]) for a in TACTICS_ACTIONS) > 0
+    diag = list(csv.DictReader(open(out / "diagnostics.csv")))
+    assert diag and float(diag[-1]["decisions_per_s"]) > 0 and int(diag[-1]["episodes"]) >= 1
+    for png in ("score.png", "actions.png", "actions_per_opponent.png", "q_vs_returns.png"):
+        assert (out / png).stat().st_size > 1000
+    first = Learner.load(out / "dqn.pt")
+    assert first.counters.updates > 0 and first.extra["actions"] == list(TACTICS_ACTIONS)
+    assert first.config.obs == "vector" and first.extra["progress"]["stage"] == 1
 
-    # resume: the finished stage is skipped, the next one continues from the saved weights
-    assert train.main(["--stage", "corners", "--checkpoint", str(ckpt), "--resume", "--no-plots", *TINY]) == 0
-    rows = list(csv.DictReader(open(tmp_path / "battles.csv")))
-    assert [r["stage"] for r in rows] == ["sittingduck", "corners"]
-    assert rows[1]["epsilon"] == "1.0"
-    assert Learner.load(ckpt).counters.updates > learner.counters.updates
+    # resume with one more stage: counters and the battle log continue
+    assert train.main(["--curriculum", "sittingduck:3@1.0-0.5,walls:2@0.2", "--out", str(out), "--resume",
+                       "--no-plots", *TINY]) == 0
+    rows2 = list(csv.DictReader(open(out / "battles.csv")))
+    assert len(rows2) > len(rows) and "walls" in {r["opponent"] for r in rows2[len(rows):]}
+    assert Learner.load(out / "dqn.pt").counters.updates > first.counters.updates
+    assert (out / "dqn-after-stage2.pt").exists()
+
+
+def test_paper_preset_trains_the_cnn_on_frames(tmp_path):
+    out = tmp_path / "paper"
+    assert train.main(["--preset", "paper", "--curriculum", "sittingduck:1@0.1", "--out", str(out),
+                       "--no-plots", *TINY]) == 0
+    learner = Learner.load(out / "dqn.pt")
+    assert learner.config.obs == "frames" and learner.config.n_actions == 5 and learner.counters.updates > 0
+
+
+def test_presets_and_flags():
+    assert parse([]) == Config()
+    paper = parse(["--preset", "paper"])
+    assert (paper.obs, paper.actions, paper.gamma, paper.n_step, paper.double) == ("frames", "paper", 0.99, 1, False)
+    assert parse(["--preset", "paper", "--gamma", "0.9"]).gamma == 0.9      # a flag beats the preset
+    assert set(PRESETS["paper"]) <= set(Config.__dataclass_fields__)
+
+
+@pytest.mark.parametrize("spec, fragment", [("walls", "bad --curriculum"), ("nobody:3", "unknown opponent"),
+                                            ("walls:0", "at least 1 battle")])
+def test_bad_curriculum_is_one_line(tmp_path, capsys, spec, fragment):
+    assert train.main(["--curriculum", spec, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error:") and fragment in err and "\n" not in err
+
+
+def test_curriculum_groups_and_epsilon_schedule():
+    st = train.parse_curriculum("standard+qbot:100@1.0-0.1/0.5!4")[0]
+    assert len(st.opponents) == 13 and st.opponents[-1] == "qbot" and st.until_wins == 4
+    assert st.epsilon(0) == 1.0 and st.epsilon(25) == pytest.approx(0.55) and st.epsilon(80) == pytest.approx(0.1)
 
 
 def test_bad_resume_checkpoint_is_one_line(tmp_path, capsys):
-    bad = tmp_path / "dqn.pt"
-    bad.write_bytes(b"junk")
-    assert train.main(["--checkpoint", str(bad), "--resume", *TINY]) == 2
+    (tmp_path / "dqn.pt").write_bytes(b"junk")
+    assert train.main(["--out", str(tmp_path), "--resume", *TINY]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("error:") and "corrupt" in err and "\n" not in err
 
 
-def test_help_lists_every_open_choice(capsys):
-    try:
+def test_help_lists_every_hyperparameter(capsys):
+    with pytest.raises(SystemExit):
         train.main(["--help"])
-    except SystemExit:
-        pass
     out = capsys.readouterr().out
-    for flag in ("--lr", "--buffer-size", "--target-update", "--frame-skip", "--loss", "--optimizer",
-                 "--double", "--dueling", "--prioritized", "--n-step", "--resume", "--checkpoint"):
-        assert flag in out
+    for name in Config.__dataclass_fields__:
+        assert "--" + name.replace("_", "-") in out

@@ -30,6 +30,7 @@ from arena import rules
 from bots.api import Robot
 from agents.dqn.frames import FrameStack, render
 from agents.dqn.knowledge import Knowledge
+from agents.dqn.observation import vector_observation
 from agents.dqn import tactics
 from agents.dqn.tactics import TACTICS_ACTIONS
 
@@ -52,9 +53,10 @@ def energy_reward(agent_prev: float, agent_now: float, rivals_prev: float, rival
 
 
 class Policy(Protocol):
-    """What the bot asks each decision."""
+    """What the bot asks each decision (``obs``: "frames" or "vector", what ``observe`` gets)."""
 
     actions: tuple[str, ...]
+    obs: str
 
     def begin_round(self, seed: int) -> None: ...
 
@@ -66,12 +68,13 @@ class Policy(Protocol):
 class GreedyPolicy:
     """Acts with a trained network; epsilon keeps a greedy policy from freezing in a loop."""
 
-    def __init__(self, net, actions: tuple[str, ...] = PAPER_ACTIONS, epsilon: float = 0.02,
-                 seed: int | None = None) -> None:
+    def __init__(self, net, actions: tuple[str, ...] = PAPER_ACTIONS, epsilon: float = 0.0,
+                 seed: int | None = None, obs: str = "frames") -> None:
         import torch   # only the bot's policy needs torch; the registry imports this module lazily
         self._torch = torch
         self.net = net
         self.actions = actions
+        self.obs = obs
         self.epsilon = epsilon
         self.stack = FrameStack()
         self.seed = seed
@@ -83,8 +86,8 @@ class GreedyPolicy:
             self.rng = np.random.default_rng(seed)
 
     def observe(self, frame: np.ndarray, reward: float) -> int:
-        s = self.stack.push(frame)
-        if self.rng.random() < self.epsilon:
+        s = self.stack.push(frame) if self.obs == "frames" else frame
+        if self.epsilon > 0 and self.rng.random() < self.epsilon:
             return int(self.rng.integers(len(self.actions)))
         with self._torch.no_grad():
             q = self.net(self._torch.from_numpy(s[None]))
@@ -108,9 +111,10 @@ def default_policy(path: str | Path | None = None) -> GreedyPolicy:
         state = read_checkpoint(path)
         net = load_policy_net(path, state)
         extra = state.get("extra", {})
-        _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)))
-    net, actions = _POLICY_CACHE[key]
-    return GreedyPolicy(net, actions)
+        _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)),
+                              state["config"].get("obs", "frames"))
+    net, actions, obs = _POLICY_CACHE[key]
+    return GreedyPolicy(net, actions, obs=obs)
 
 
 class DQNRobot(Robot):
@@ -142,8 +146,9 @@ class DQNRobot(Robot):
         policy.begin_round(hash((round(self.x, 6), round(self.y, 6), round(self.heading, 6),
                                  self.round_num)) & 0x7FFFFFFF)
         self._last_rivals = self._rival_energy()
+        kind = getattr(policy, "obs", "frames")
         while not self.finished:
-            action = policy.observe(self.frame(), self._reward())
+            action = policy.observe(self.observation(kind), self._reward())
             yield from self._do(self._actions[action])
         while True:
             yield from self.do_nothing()
@@ -191,6 +196,13 @@ class DQNRobot(Robot):
     def frame(self) -> np.ndarray:
         return render(self.scene())
 
+    def observation(self, kind: str = "frames") -> np.ndarray:
+        """This decision's input: an 80x80 frame (the policy stacks 4) or the knowledge vector."""
+        if kind == "vector":
+            tact = getattr(self, "_tactician", None)
+            return vector_observation(self._status, self.knowledge, tact.move_dir if tact else 0)
+        return self.frame()
+
     # ---------------------------------------------------------------- events
     def _know(self, e) -> None:
         self.knowledge.handle(self._status, e)
@@ -220,7 +232,13 @@ class DQNAimRobot(DQNRobot):
     checkpoint = AIM_CHECKPOINT
 
 
-_CHECKED = {"DQNBot": (DQNRobot, None), "DQNAimBot": (DQNAimRobot, AIM_CHECKPOINT)}
+def _paper_robot():
+    from agents.dqn.reference import PAPER_CHECKPOINT, DQNPaperRobot
+    return DQNPaperRobot, PAPER_CHECKPOINT
+
+
+_CHECKED = {"DQNBot": lambda: (DQNRobot, None), "DQNAimBot": lambda: (DQNAimRobot, AIM_CHECKPOINT),
+            "DQNPaperBot": _paper_robot}
 
 
 def __getattr__(name: str):
@@ -229,7 +247,7 @@ def __getattr__(name: str):
     if name in _CHECKED:
         from agents.dqn.learner import CheckpointError
         from bots.registry import BotError
-        cls, path = _CHECKED[name]
+        cls, path = _CHECKED[name]()
         try:
             default_policy(path)
         except CheckpointError as exc:

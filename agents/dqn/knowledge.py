@@ -32,6 +32,7 @@ class EnemyInfo:
     time: int
     alive: bool = True
     seen: bool = True
+    velocity: float = 0.0
 
 
 @dataclass
@@ -56,6 +57,7 @@ class Knowledge:
         self.infer_bullets = infer_bullets
         self.enemies: dict[str, EnemyInfo] = {}
         self.bullets: list[InferredBullet] = []
+        self.last_shot: tuple[float, int] | None = None   # (power, time) of the latest inferred rival shot
 
     def handle(self, status, event) -> None:
         """Update from one event; ``status`` is the robot's status of the same tick."""
@@ -91,6 +93,8 @@ class Knowledge:
         rad = math.radians(status.heading + e.bearing)
         x, y = status.x + e.distance * math.sin(rad), status.y + e.distance * math.cos(rad)
         old = self.enemies.get(e.name)
+        if old is not None and old.alive and old.seen and 0.09 < old.energy - e.energy <= 3.01:
+            self.last_shot = (old.energy - e.energy, status.time)
         if (self.infer_bullets and old is not None and old.alive and old.seen
                 and 0.09 < old.energy - e.energy <= 3.01):
             dx, dy = status.x - x, status.y - y
@@ -99,7 +103,7 @@ class Knowledge:
             self.bullets.append(InferredBullet(x, y, dx / dist, dy / dist,
                                                rules.bullet_speed(old.energy - e.energy),
                                                status.time, min(dist + 40.0, field)))
-        self.enemies[e.name] = EnemyInfo(x, y, e.heading, e.energy, status.time)
+        self.enemies[e.name] = EnemyInfo(x, y, e.heading, e.energy, status.time, velocity=e.velocity)
 
     def rival_energy(self, others: int) -> float:
         """R: the rivals' last known energies summed; an unseen living rival counts 100."""

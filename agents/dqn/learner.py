@@ -15,7 +15,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from agents.dqn.network import N_ACTIONS, QNetwork
+from agents.dqn.network import N_ACTIONS, QNetwork, make_network
 from agents.dqn.replay import Batch
 
 CHECKPOINT_FORMAT = "robozoo-dqn-v1"
@@ -40,6 +40,8 @@ class LearnerConfig:
     target_update: int = 1000      # updates between target-network copies
     grad_clip: float = 10.0        # max gradient norm; 0 = off
     reward_scale: float = 0.1      # rewards are multiplied by this before learning
+    obs: str = "frames"            # frames (the paper's CNN) | vector (MLP on the knowledge vector)
+    bf16: bool = False             # bf16 autocast for the update's forward passes (CPU AMX)
 
 
 @dataclass
@@ -59,8 +61,8 @@ class Learner:
         self.config = config or LearnerConfig()
         c = self.config
         torch.manual_seed(seed)
-        self.q = QNetwork(c.n_actions, dueling=c.dueling)
-        self.target = QNetwork(c.n_actions, dueling=c.dueling)
+        self.q = make_network(c.obs, c.n_actions, c.dueling)
+        self.target = make_network(c.obs, c.n_actions, c.dueling)
         self.target.load_state_dict(self.q.state_dict())
         self.target.requires_grad_(False)
         if c.optimizer == "adam":
@@ -78,7 +80,7 @@ class Learner:
 
     @torch.inference_mode()
     def act(self, stacks: np.ndarray, epsilon: float) -> np.ndarray:
-        """Epsilon-greedy actions for a batch of stacks (B, 4, 80, 80) uint8, one forward pass."""
+        """Epsilon-greedy actions for a batch of observations, one forward pass."""
         n = stacks.shape[0]
         greedy = self.q(torch.from_numpy(stacks)).argmax(1).numpy()
         explore = self.rng.random(n) < epsilon
@@ -94,14 +96,15 @@ class Learner:
         act = torch.from_numpy(batch.actions)
         ret = torch.from_numpy(batch.returns) * c.reward_scale
         mask = torch.from_numpy(batch.not_done * batch.discounts)
-        with torch.no_grad():
-            if c.double:
-                a = self.q(nxt).argmax(1, keepdim=True)
-                nq = self.target(nxt).gather(1, a).squeeze(1)
-            else:
-                nq = self.target(nxt).max(1).values
-            y = ret + mask * nq
-        pred = self.q(obs).gather(1, act.unsqueeze(1)).squeeze(1)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=c.bf16):
+            with torch.no_grad():
+                if c.double:
+                    a = self.q(nxt).argmax(1, keepdim=True)
+                    nq = self.target(nxt).gather(1, a).squeeze(1)
+                else:
+                    nq = self.target(nxt).max(1).values
+                y = ret + mask * nq.float()
+            pred = self.q(obs).gather(1, act.unsqueeze(1)).squeeze(1).float()
         td = y - pred
         w = torch.from_numpy(batch.weights)
         if c.loss == "huber":
@@ -151,7 +154,8 @@ class Learner:
         """A learner restored from ``path``; raises CheckpointError with a one-line message."""
         state = read_checkpoint(path)
         cfg = dict(state["config"])
-        arch = {k: cfg[k] for k in ("n_actions", "dueling")}
+        cfg.setdefault("obs", "frames")
+        arch = {k: cfg[k] for k in ("n_actions", "dueling", "obs")}
         cfg.update(overrides or {})
         cfg.update(arch)       # the architecture always comes from the checkpoint
         learner = cls(LearnerConfig(**cfg), seed=seed)
@@ -186,11 +190,11 @@ def read_checkpoint(path: str | Path) -> dict[str, Any]:
     return state
 
 
-def load_policy_net(path: str | Path, state: dict[str, Any] | None = None) -> QNetwork:
+def load_policy_net(path: str | Path, state: dict[str, Any] | None = None) -> torch.nn.Module:
     """Just the online network of a checkpoint, in eval mode (for the ``dqn`` bot)."""
     state = state if state is not None else read_checkpoint(path)
     cfg = state["config"]
-    net = QNetwork(cfg.get("n_actions", N_ACTIONS), dueling=cfg.get("dueling", False))
+    net = make_network(cfg.get("obs", "frames"), cfg.get("n_actions", N_ACTIONS), cfg.get("dueling", False))
     try:
         net.load_state_dict(state["q"])
     except RuntimeError:

@@ -1,4 +1,5 @@
-"""The paper's Q-network (section 3.3, Fig. 5), with an optional dueling head.
+"""The paper's Q-network (section 3.3, Fig. 5), with an optional dueling head, and the MLP of
+the vector-observation control (``VectorQNetwork``).
 
 Input: a stack of 4 grey-scale 80x80 frames as uint8 (B, 4, 80, 80). Layers: conv 16@8x8/4, ReLU;
 conv 32@4x4/2, ReLU; fully connected 256, ReLU; linear, one Q-value per action.
@@ -55,3 +56,40 @@ class QNetwork(nn.Module):
 def parameter_count(net: nn.Module) -> int:
     """Number of trainable parameters."""
     return sum(p.numel() for p in net.parameters() if p.requires_grad)
+
+
+class VectorQNetwork(nn.Module):
+    """MLP on the knowledge vector (``agents.dqn.observation``): fc-ReLU-fc-ReLU-linear.
+
+    The same head shapes as ``QNetwork`` (``dueling`` works the same way); only the input differs.
+    """
+
+    def __init__(self, n_actions: int = N_ACTIONS, n_inputs: int = 19, hidden: int = 256,
+                 dueling: bool = False) -> None:
+        super().__init__()
+        self.n_actions = n_actions
+        self.dueling = dueling
+        self.features = nn.Sequential(nn.Linear(n_inputs, hidden), nn.ReLU())
+        if dueling:
+            self.value = nn.Sequential(nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, 1))
+            self.advantage = nn.Sequential(nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, n_actions))
+        else:
+            self.head = nn.Sequential(nn.Linear(hidden, hidden), nn.ReLU(), nn.Linear(hidden, n_actions))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        """Q-values (B, n_actions) for float observations (B, n_inputs)."""
+        h = self.features(x.float())
+        if self.dueling:
+            a = self.advantage(h)
+            return self.value(h) + a - a.mean(dim=1, keepdim=True)
+        return self.head(h)
+
+
+def make_network(obs: str, n_actions: int, dueling: bool = False) -> nn.Module:
+    """The Q-network for an observation kind: ``frames`` (the paper's CNN) or ``vector`` (MLP)."""
+    if obs == "frames":
+        return QNetwork(n_actions, dueling=dueling)
+    if obs == "vector":
+        from agents.dqn.observation import VECTOR_FEATURES
+        return VectorQNetwork(n_actions, VECTOR_FEATURES, dueling=dueling)
+    raise ValueError(f"unknown observation kind {obs!r} (use frames or vector)")

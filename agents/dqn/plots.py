@@ -1,10 +1,11 @@
-"""PNG plots of a training log, like the paper's Figs. 6-9.
+"""PNG plots of a training run, in the style of the paper's Figs. 6-9.
 
-    python -m agents.dqn.plots runs/dqn/battles.csv [--out-dir DIR]
+    python -m agents.dqn.plots runs/dqn            # reads battles.csv and diagnostics.csv there
 
-For each stage: the score per battle (with a moving average), the share of each action over the
-whole stage (Fig. 6) and per quarter of the stage (Figs. 7-8); for the standard stage also the
-score per battle against each opponent (Fig. 9).
+* ``score.png``: score share per battle against each opponent, moving average (Figs. 6 and 9);
+* ``actions.png``: the share of each action per quarter of training (Figs. 7-8);
+* ``actions_per_opponent.png``: action shares against each opponent over the last quarter;
+* ``q_vs_returns.png``: mean Q(s, a) against the Monte-Carlo return of the same steps.
 """
 from __future__ import annotations
 
@@ -20,115 +21,92 @@ def read_log(path: str | Path) -> list[dict]:
         return list(csv.DictReader(fh))
 
 
-def _moving(values: np.ndarray, k: int) -> np.ndarray:
+def moving_average(values: np.ndarray, k: int) -> np.ndarray:
+    """Trailing mean over up to ``k`` values."""
     k = max(1, min(k, len(values)))
-    c = np.cumsum(np.insert(values, 0, 0.0))
-    out = np.empty_like(values)
-    for i in range(len(values)):
-        lo = max(0, i - k + 1)
-        out[i] = (c[i + 1] - c[lo]) / (i + 1 - lo)
-    return out
+    c = np.cumsum(np.insert(np.asarray(values, dtype=float), 0, 0.0))
+    lo = np.maximum(np.arange(len(values)) - k + 1, 0)
+    return (c[1:] - c[lo]) / (np.arange(len(values)) + 1 - lo)
 
 
-def make_plots(csv_path: str | Path, out_dir: str | Path) -> list[Path]:
-    """Draw every plot of the log; returns the files written."""
+def make_plots(run_dir: str | Path, out_dir: str | Path | None = None) -> list[Path]:
+    """Draw every plot of a run; returns the files written."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = read_log(csv_path)
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    run_dir = Path(run_dir)
+    out_dir = Path(out_dir or run_dir)
+    rows = read_log(run_dir / "battles.csv")
     if not rows:
         return []
-    action_cols = [c for c in rows[0] if c.startswith("a_")]
-    names = [c[2:] for c in action_cols]
-    written: list[Path] = []
-    stages = list(dict.fromkeys(r["stage"] for r in rows))
-    for stage in stages:
-        sr = [r for r in rows if r["stage"] == stage]
-        score = np.array([float(r["score"]) for r in sr])
-        opp = np.array([float(r["opponent_score"]) for r in sr])
-        win = np.array([float(r["win"]) for r in sr])
-        x = np.arange(1, len(sr) + 1)
+    written = []
+    actions = [k[2:] for k in rows[0] if k.startswith("a_")]
+    opponents = sorted({r["opponent"] for r in rows})
+
+    fig, ax = plt.subplots(figsize=(10, 5))
+    for opp in opponents:
+        sel = [r for r in rows if r["opponent"] == opp]
+        x = [int(r["battle"]) for r in sel]
+        ax.plot(x, moving_average(np.array([float(r["score_share"]) for r in sel]), 20), label=opp, lw=1.2)
+    ax.set(xlabel="training battle", ylabel="score share (moving average of 20 battles)", ylim=(0, 1.02),
+           title="Score share against each opponent while training")
+    ax.legend(ncol=3, fontsize=7)
+    written.append(out_dir / "score.png")
+    fig.savefig(written[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+    counts = np.array([[float(r[f"a_{a}"]) for a in actions] for r in rows])
+    quarters = np.array_split(np.arange(len(rows)), 4)
+    fig, ax = plt.subplots(figsize=(10, 4))
+    width = 0.8 / 4
+    for qi, idx in enumerate(quarters):
+        share = counts[idx].sum(0) / max(counts[idx].sum(), 1)
+        ax.bar(np.arange(len(actions)) + qi * width, share, width, label=f"quarter {qi + 1}")
+    ax.set_xticks(np.arange(len(actions)) + 1.5 * width, actions, rotation=30, ha="right", fontsize=8)
+    ax.set(ylabel="share of decisions", title="Action shares per quarter of training")
+    ax.legend(fontsize=8)
+    written.append(out_dir / "actions.png")
+    fig.savefig(written[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+    last = rows[3 * len(rows) // 4:]
+    fig, ax = plt.subplots(figsize=(10, 5))
+    bottom = np.zeros(len(opponents))
+    per = np.array([[sum(float(r[f"a_{a}"]) for r in last if r["opponent"] == o) for a in actions] for o in opponents])
+    per = per / np.maximum(per.sum(1, keepdims=True), 1)
+    for ai, a in enumerate(actions):
+        ax.bar(opponents, per[:, ai], bottom=bottom, label=a)
+        bottom += per[:, ai]
+    ax.set(ylabel="share of decisions", title="Action shares against each opponent (last quarter of training)")
+    ax.tick_params(axis="x", rotation=45)
+    ax.legend(fontsize=7, ncol=4, loc="lower center", bbox_to_anchor=(0.5, -0.45))
+    written.append(out_dir / "actions_per_opponent.png")
+    fig.savefig(written[-1], dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+    diag_path = run_dir / "diagnostics.csv"
+    diag = read_log(diag_path) if diag_path.exists() else []
+    if diag:
         fig, ax = plt.subplots(figsize=(8, 4))
-        ax.plot(x, score, ".", ms=3, alpha=0.5, label="dqn score")
-        ax.plot(x, _moving(score, 20), "-", label="dqn score (20-battle mean)")
-        ax.plot(x, _moving(opp, 20), "-", label="rival score (20-battle mean)")
-        ax2 = ax.twinx()
-        ax2.plot(x, _moving(win, 20), "k--", lw=1, label="win rate (20-battle mean)")
-        ax2.set_ylim(0, 1.05)
-        ax2.set_ylabel("win rate")
-        ax.set_xlabel("training battle")
-        ax.set_ylabel("Robocode score")
-        ax.set_title(f"DQN training, stage {stage}: score per battle")
-        h1, l1 = ax.get_legend_handles_labels()
-        h2, l2 = ax2.get_legend_handles_labels()
-        ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="upper left")
-        fig.tight_layout()
-        path = out_dir / f"{stage}_score.png"
-        fig.savefig(path, dpi=110)
+        x = [int(d["battle"]) for d in diag]
+        ax.plot(x, [float(d["q_mean"]) for d in diag], label="mean Q(s, a)")
+        ax.plot(x, [float(d["mc_mean"]) for d in diag], label="mean Monte-Carlo return")
+        ax.set(xlabel="training battle", ylabel="value (scaled reward units)",
+               title="Q-values against the returns they predict (newest 64 rounds in replay)")
+        ax.legend()
+        written.append(out_dir / "q_vs_returns.png")
+        fig.savefig(written[-1], dpi=110, bbox_inches="tight")
         plt.close(fig)
-        written.append(path)
-
-        counts = np.array([[float(r[c]) for c in action_cols] for r in sr])
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4), gridspec_kw={"width_ratios": [1, 2]})
-        overall = counts.sum(0) / max(counts.sum(), 1.0)
-        axes[0].bar(names, 100 * overall, color="tab:blue")
-        axes[0].set_title("share of actions, whole stage (Fig. 6)")
-        axes[0].set_ylabel("% of decisions")
-        axes[0].tick_params(axis="x", rotation=45, labelsize=7)
-        quarters = np.array_split(counts, 4) if len(counts) >= 4 else [counts]
-        w = 0.8 / len(quarters)
-        for q, part in enumerate(quarters):
-            share = part.sum(0) / max(part.sum(), 1.0)
-            axes[1].bar(np.arange(len(names)) + q * w, 100 * share, w, label=f"quarter {q + 1}")
-        axes[1].set_xticks(np.arange(len(names)) + 0.4 - w / 2)
-        axes[1].set_xticklabels(names, rotation=45, fontsize=7)
-        axes[1].set_title("share of actions per quarter of training (Figs. 7-8)")
-        axes[1].legend(fontsize=7)
-        fig.suptitle(f"stage {stage}")
-        fig.tight_layout()
-        path = out_dir / f"{stage}_actions.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
-
-    std = [r for r in rows if r["stage"] == "standard"]
-    if std:
-        opps = list(dict.fromkeys(r["opponent"] for r in std))
-        cols = min(4, len(opps))
-        nrows = (len(opps) + cols - 1) // cols
-        fig, axes = plt.subplots(nrows, cols, figsize=(3.2 * cols, 2.6 * nrows), squeeze=False)
-        for ax, o in zip(axes.flat, opps):
-            orow = [r for r in std if r["opponent"] == o]
-            s = np.array([float(r["score"]) for r in orow])
-            os_ = np.array([float(r["opponent_score"]) for r in orow])
-            ax.plot(s, lw=0.8, label="dqn")
-            ax.plot(os_, lw=0.8, label=o)
-            ax.set_title(o, fontsize=9)
-            ax.tick_params(labelsize=7)
-            ax.legend(fontsize=6)
-        for ax in list(axes.flat)[len(opps):]:
-            ax.axis("off")
-        fig.suptitle("stage standard: score per battle against each bot (Fig. 9)")
-        fig.tight_layout()
-        path = out_dir / "standard_per_opponent.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
     return written
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description="Plot a DQN training log (battles.csv).")
-    p.add_argument("csv")
-    p.add_argument("--out-dir", default=None)
+    p = argparse.ArgumentParser(prog="python -m agents.dqn.plots", description=__doc__.split("\n\n")[0])
+    p.add_argument("run_dir", help="a training run's --out folder (battles.csv, diagnostics.csv)")
+    p.add_argument("--out-dir", default=None, help="where to write the PNGs (default: the run folder)")
     a = p.parse_args(argv)
-    if not Path(a.csv).is_file():
-        print(f"error: {a.csv} not found: give the battles.csv a training run wrote")
-        return 2
-    for path in make_plots(a.csv, a.out_dir or Path(a.csv).parent):
+    for path in make_plots(a.run_dir, a.out_dir):
         print(f"wrote {path}")
     return 0
 

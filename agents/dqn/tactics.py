@@ -142,21 +142,25 @@ def do(robot, name: str):
 
 
 class FixedTactics:
-    """Reference policy without a network: a random tactic each decision, or always one tactic."""
+    """Reference policy without a network: a uniform random action each decision, or always one.
 
-    actions = TACTICS_ACTIONS
+    The random draws are seeded from each round's start, so a battle replays exactly."""
 
-    def __init__(self, choice: str = "random", seed: int = 0) -> None:
+    obs = "vector"   # ignored; the cheapest observation
+
+    def __init__(self, choice: str = "random", actions: tuple[str, ...] = TACTICS_ACTIONS) -> None:
         import numpy as np
-        self.choice = None if choice == "random" else TACTICS_ACTIONS.index(choice)
-        self.rng = np.random.default_rng(seed)
+        self.actions = actions
+        self.choice = None if choice == "random" else actions.index(choice)
+        self._np = np
+        self.rng = np.random.default_rng(0)
         self.epsilon = 0.0
 
     def begin_round(self, seed: int) -> None:
-        pass
+        self.rng = self._np.random.default_rng(seed)
 
     def observe(self, frame, reward: float) -> int:
-        return int(self.rng.integers(len(TACTICS_ACTIONS))) if self.choice is None else self.choice
+        return int(self.rng.integers(len(self.actions))) if self.choice is None else self.choice
 
     def finish(self, reward: float, done: bool, won: bool) -> None:
         pass

@@ -1,0 +1,122 @@
+"""The trained agent against the no-learning reference policies, on the same battles.
+
+    python -m agents.dqn.compare                                   # dqn vs dqn-random and every dqn-fixed-*
+    python -m agents.dqn.compare --agents dqn,dqn-random --opponents walls,spinbot --seeds 101 --rounds 10
+
+Every agent fights every opponent on the same battle seeds (35-round battles by default; the
+default seeds 101-103 are never used in training, whose battle seeds are derived as in
+``agents.dqn.arenas``). For each agent: its mean score share and round-win rate per opponent, and
+a one-sided paired t-test of the first agent's score share against each other agent's, paired
+over (opponent, seed). Writes ``OUT.md`` and ``OUT.json``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from agents.dqn.tactics import TACTICS_ACTIONS
+from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
+
+REFERENCES = ("dqn-random",) + tuple(f"dqn-fixed-{a}" for a in TACTICS_ACTIONS)
+
+
+def _battle(job: tuple[str, str, int, int]) -> dict:
+    from arena.results import BattleResult  # noqa: F401  (the worker's imports, once)
+    from bots.battle import run_battle
+    agent, opponent, seed, rounds = job
+    r = run_battle([agent, opponent], rounds=rounds, seed=seed)
+    me, opp = r.names
+    s, o = r.totals[me].total, r.totals[opp].total
+    return {"agent": agent, "opponent": opponent, "seed": seed,
+            "share": s / (s + o) if s + o > 0 else 0.5,
+            "round_wins": sum(1 for x in r.rounds if x.survivors == [me]) / len(r.rounds),
+            "bullet_damage": r.totals[me].bullet_damage}
+
+
+def compare(agents: list[str], opponents: list[str], seeds: list[int], rounds: int, workers: int = 2,
+            progress: bool = True) -> dict:
+    """Run every (agent, opponent, seed) battle; returns the raw rows and the statistics."""
+    from rich.progress import Progress
+    from scipy import stats
+    jobs = [(a, o, s, rounds) for a in agents for o in opponents for s in seeds]
+    rows = []
+    with ProcessPoolExecutor(max_workers=workers) as pool, Progress(disable=not progress) as bar:
+        task = bar.add_task("battles", total=len(jobs))
+        for row in pool.map(_battle, jobs, chunksize=1):
+            rows.append(row)
+            bar.update(task, advance=1)
+    cell = {(r["agent"], r["opponent"], r["seed"]): r for r in rows}
+    table = {a: {o: {"share": float(np.mean([cell[a, o, s]["share"] for s in seeds])),
+                     "round_wins": float(np.mean([cell[a, o, s]["round_wins"] for s in seeds]))}
+                 for o in opponents} for a in agents}
+    first = agents[0]
+    tests = {}
+    for a in agents[1:]:
+        d = np.array([cell[first, o, s]["share"] - cell[a, o, s]["share"] for o in opponents for s in seeds])
+        if np.allclose(d, d[0]):
+            t, p = float("nan"), (0.0 if d[0] > 0 else 1.0)
+        else:
+            t, p = stats.ttest_1samp(d, 0.0, alternative="greater")
+        tests[a] = {"mean_difference": float(d.mean()), "t": float(t), "p_one_sided": float(p), "pairs": len(d)}
+    means = {a: float(np.mean([table[a][o]["share"] for o in opponents])) for a in agents}
+    return {"agents": agents, "opponents": opponents, "seeds": seeds, "rounds": rounds, "rows": rows,
+            "table": table, "mean_share": means, "paired_tests": tests}
+
+
+def markdown(res: dict, command: str) -> str:
+    agents, opponents = res["agents"], res["opponents"]
+    out = [f"Produced by: `{command}`", "",
+           f"{res['rounds']}-round battles, seeds {', '.join(map(str, res['seeds']))}; each cell is the mean score "
+           f"share / round-win rate over the seeds.", "",
+           "| agent | mean share | " + " | ".join(opponents) + " |",
+           "| --- | --- | " + " | ".join("---" for _ in opponents) + " |"]
+    for a in agents:
+        cells = [f"{res['table'][a][o]['share']:.3f} / {100 * res['table'][a][o]['round_wins']:.0f}%" for o in opponents]
+        out.append(f"| {a} | **{res['mean_share'][a]:.3f}** | " + " | ".join(cells) + " |")
+    out += ["", f"Paired one-sided t-tests, `{agents[0]}` score share minus the other agent's, over (opponent, seed):", "",
+            "| against | mean difference | t | p | pairs |", "| --- | --- | --- | --- | --- |"]
+    for a, t in res["paired_tests"].items():
+        out.append(f"| {a} | {t['mean_difference']:+.4f} | {t['t']:.2f} | {t['p_one_sided']:.2g} | {t['pairs']} |")
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m agents.dqn.compare", description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("--agents", default=",".join(("dqn",) + REFERENCES),
+                   help="bots to compare; the first is tested against each other one")
+    p.add_argument("--opponents", default=",".join(SAMPLE_BOTS + COMMUNITY_BOTS), help="opponents (registry names)")
+    p.add_argument("--seeds", default="101,102,103", help="battle seeds (never used in training)")
+    p.add_argument("--rounds", type=int, default=35, help="rounds per battle")
+    p.add_argument("--workers", type=int, default=2, help="battles in parallel")
+    p.add_argument("--out", default="runs/compare/compare", help="write OUT.md and OUT.json")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    a = p.parse_args(argv)
+    from bots.registry import BotError, resolve
+    agents = [x.strip() for x in a.agents.split(",") if x.strip()]
+    opponents = [x.strip() for x in a.opponents.split(",") if x.strip()]
+    try:
+        seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
+        for b in agents + opponents:
+            resolve(b)
+    except (ValueError, BotError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress)
+    cmd = "python -m agents.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
+    md = markdown(res, cmd.strip())
+    print(md)
+    out = Path(a.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.with_suffix(".md").write_text(md)
+    out.with_suffix(".json").write_text(json.dumps(res, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

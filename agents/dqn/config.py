@@ -1,0 +1,97 @@
+"""One config object for DQN training, its two named presets, and the flags made from it.
+
+``--preset paper`` is the paper's agent (section 3.3-4): its 5 actions, CNN, frames, reward,
+discount, replay and three-stage curriculum. ``--preset best`` is what the evidence in
+``leaderboards/dqn/diagnosis.md`` points to. Every field of ``Config`` is a flag; a flag given on
+the command line overrides the preset. ``PRESET_REASONS`` lists every difference with its reason.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from dataclasses import dataclass, field, fields
+
+
+def _f(default, help: str, **kw):
+    return field(default=default, metadata={"help": help, **kw})
+
+
+@dataclass
+class Config:
+    """Every hyperparameter of a training run (defaults: ``--preset best``)."""
+
+    seed: int = _f(1, "seed of the networks, exploration and the battles")
+    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN) or vector (the same knowledge as 19 numbers, an MLP)", choices=("frames", "vector"))
+    actions: str = _f("tactics", "paper (the 5 actions), aim (+face_enemy), gun (+gun turns) or tactics (8 strafe/advance/retreat macros with lead-aimed fire)", choices=("paper", "aim", "gun", "tactics"))
+    curriculum: str = _f("all:2400@1.0-0.05/0.4", "stages 'OPPONENTS:BATTLES[@EPS[-EPS_END[/FRACTION]]][!WINS]', comma-separated; OPPONENTS is a bot or a group (standard, community, all; '+' joins); EPS decays linearly to EPS_END over FRACTION of the stage; !WINS ends the stage after WINS battles won in a row")
+    rounds: int = _f(1, "rounds per training battle (the paper counts one-round battles)")
+    n_envs: int = _f(4, "arenas (worker processes) stepped together; acting is one batched forward pass")
+    gamma: float = _f(0.95, "discount per decision (one decision = one action, 8 ticks for the tactics macros)")
+    n_step: int = _f(3, "n-step returns")
+    lr: float = _f(5e-4, "Adam learning rate")
+    batch_size: int = _f(64, "minibatch size")
+    buffer_size: int = _f(200_000, "replay holds the last n transitions (all arenas)")
+    learning_starts: int = _f(2_000, "transitions in replay before the first update")
+    replay_ratio: float = _f(0.25, "gradient updates per decision (the paper: one per 4)")
+    target_update: int = _f(500, "updates between target-network copies")
+    reward_scale: float = _f(0.1, "rewards (energy units) times this before learning")
+    double: bool = _f(True, "Double DQN targets")
+    dueling: bool = _f(False, "dueling value/advantage head")
+    loss: str = _f("huber", "huber or mse", choices=("huber", "mse"))
+    grad_clip: float = _f(10.0, "max gradient norm (0: off)")
+    warmup_epsilon: float = _f(1.0, "epsilon while replay fills up to --learning-starts")
+    bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m agents.dqn.bench`)")
+    threads: int = _f(1, "torch threads of the learner (the arenas are separate processes)")
+    out: str = _f("runs/dqn", "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
+    checkpoint_every: int = _f(100, "battles between checkpoints (and Q-vs-return checks)")
+    resume: bool = _f(False, "continue from OUT/dqn.pt (weights, optimizer, counters, stage, and the replay when it was small enough to save)")
+    plots: bool = _f(True, "draw the PNG plots at the end (--no-plots skips them)")
+    progress: bool = _f(True, "a progress bar (--no-progress: one log line per checkpoint)")
+
+
+PRESETS: dict[str, dict] = {
+    "best": {},
+    "paper": dict(obs="frames", actions="paper",
+                  curriculum="sittingduck:2000@0.1!10,corners:200@1.0-0.2,standard:1200@0.1",
+                  gamma=0.99, n_step=1, lr=2.5e-4, batch_size=32, buffer_size=100_000,
+                  learning_starts=2_000, replay_ratio=0.25, target_update=1_000, double=False),
+}
+
+PRESET_REASONS: list[tuple[str, str, str, str]] = [
+    # (setting, paper, best, why) -- the evidence is in leaderboards/dqn/diagnosis.md
+    ("obs", "frames", "vector", "the frame probe: own heading and the rival's bearing are barely legible in 80x80 frames; the MLP control learns the same task far faster"),
+    ("actions", "paper", "tactics", "5 px steps and 10 deg turns cannot dodge or lead a mover: even the best hand-written policy on the paper's actions loses to the movers"),
+    ("curriculum", "sittingduck -> corners -> standard", "all 15 opponents mixed", "staged training forgets the earlier opponents (the forgetting experiment)"),
+    ("gamma", "0.99 per decision", "0.95 per decision", "a decision is an 8-tick macro: 0.99 per macro is a 800-tick horizon, longer than a round"),
+    ("n_step", "1", "3", "a hit pays 2-6 decisions after the shot: n-step returns carry it back faster"),
+    ("double", "off", "on", "plain DQN's Q-values run above the Monte-Carlo returns"),
+    ("lr / batch", "2.5e-4 / 32", "5e-4 / 64", "the MLP is small and the vector input is normalised"),
+    ("target_update", "1000", "500", "fewer updates per battle with the short macros"),
+]
+
+
+def build_parser(prog: str = "tournament train dqn") -> argparse.ArgumentParser:
+    """Flags for every ``Config`` field, plus ``--preset``."""
+    p = argparse.ArgumentParser(prog=prog, formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+                                description="Train the DQN agent in real arena battles (CleanRL-style loop, "
+                                            "agents/dqn/train.py). Flags override the preset.")
+    p.add_argument("--preset", choices=tuple(PRESETS), default="best",
+                   help="paper: the paper's choices; best: the diagnosed fixes (see agents/dqn/config.py)")
+    for f in fields(Config):
+        flag = "--" + f.name.replace("_", "-")
+        kw = {"help": f.metadata["help"], "default": argparse.SUPPRESS}
+        if f.type in ("bool", bool):
+            p.add_argument(flag, action=argparse.BooleanOptionalAction, **kw)
+        else:
+            typ = {"int": int, "float": float, "str": str}[f.type if isinstance(f.type, str) else f.type.__name__]
+            if "choices" in f.metadata:
+                kw["choices"] = f.metadata["choices"]
+            p.add_argument(flag, type=typ, **kw)
+    return p
+
+
+def parse(argv: list[str] | None = None) -> Config:
+    """The config of a command line: the preset's values, then the flags given."""
+    ns = vars(build_parser().parse_args(argv))
+    preset = ns.pop("preset")
+    return dataclasses.replace(Config(), **{**PRESETS[preset], **ns})
