@@ -1,22 +1,30 @@
 """The robozoo arena: Robocode 1.9 rules as a PettingZoo environment.
 
-``arena.parallel_env(...)`` gives the ParallelEnv and ``arena.env(...)`` its AEC form. A whole
-battle of named bots is ``bots.battle.run_battle`` (the bots layer sits above the arena).
+``arena.parallel_env(...)`` gives the ParallelEnv, ``arena.env(...)`` its AEC form and
+``arena.raw_env(...)`` the AEC form without PettingZoo's order-enforcing wrapper (arguments:
+``arena.pettingzoo_env``). A whole battle of named bots is ``bots.battle.run_battle``; the
+Gymnasium env and bots by name are in ``bots.envs`` (the bots layer sits above the arena).
 """
 from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
 
 
 def parallel_env(**kwargs):
-    """The arena as a PettingZoo ParallelEnv (see ``arena.pettingzoo_env.RobocodeParallelEnv``)."""
-    from arena.pettingzoo_env import RobocodeParallelEnv
-    return RobocodeParallelEnv(**kwargs)
+    """The arena as a PettingZoo ParallelEnv (see ``arena.pettingzoo_env``)."""
+    from arena.pettingzoo_env import parallel_env as make
+    return make(**kwargs)
 
 
 def env(**kwargs):
-    """The arena as a PettingZoo AEC env (``parallel_to_aec`` of ``parallel_env``)."""
-    from pettingzoo.utils.conversions import parallel_to_aec
-    return parallel_to_aec(parallel_env(**kwargs))
+    """The arena as a PettingZoo AEC env, wrapped as PettingZoo's own envs are."""
+    from arena.pettingzoo_env import env as make
+    return make(**kwargs)
 
 
-__all__ = ["Arena", "ArenaConfig", "Intent", "parallel_env", "env"]
+def raw_env(**kwargs):
+    """The AEC env without the order-enforcing wrapper."""
+    from arena.pettingzoo_env import raw_env as make
+    return make(**kwargs)
+
+
+__all__ = ["Arena", "ArenaConfig", "Intent", "parallel_env", "env", "raw_env"]

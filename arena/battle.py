@@ -12,6 +12,7 @@ import time
 from collections import Counter
 from typing import Callable, Sequence
 
+from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
 from arena.events import RoundEndedEvent, SkippedTurnEvent
 from arena.results import BattleResult, RoundResult
@@ -67,51 +68,94 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
 
 def _play_rounds(arena: Arena, drivers: list[Controller], guard: "_TickGuard", result: BattleResult,
                  rounds: int, on_tick: Callable[[Arena], None] | None, start_positions=None) -> None:
-    names = result.names
     total_turns = 0
     for _ in range(rounds):
+        rnd = RoundLoop(arena, drivers, guard, result)
+        rnd.start(start_positions)
+        while not arena.round_over:
+            rnd.tick()
+            if on_tick is not None:
+                on_tick(arena)
+        total_turns += arena.time
+        rnd.finish(total_turns)
+
+
+class RoundLoop:
+    """One round of the battle loop, tick by tick: ``play_battle`` runs it to the end, the
+    PettingZoo env steps it.
+
+    ``drivers[i]`` is robot i's controller, or None for a robot played from outside (an env
+    agent): its ``intents[i]`` is set by the caller before each ``tick`` and its events are
+    the caller's to deliver.
+    """
+
+    def __init__(self, arena: Arena, drivers: Sequence[Controller | None], guard: "_TickGuard",
+                 result: BattleResult):
+        self.arena = arena
+        self.drivers = list(drivers)
+        self.guard = guard
+        self.result = result
+        self.intents: list[Intent | None] = []
+
+    def start(self, start_positions=None) -> None:
+        arena, guard = self.arena, self.guard
         arena.start_round(start_positions)
         bodies = arena.bodies
         guard.start_round(len(bodies))
         guard.arm(len(bodies))
-        intents = [guard.call(i, d.start_round, arena.status(b)) for i, (d, b) in enumerate(zip(drivers, bodies))]
+        self.intents = [None if d is None else guard.call(i, d.start_round, arena.status(b))
+                        for i, (d, b) in enumerate(zip(self.drivers, bodies))]
         guard.disarm()
-        dead = [False] * len(bodies)
-        crashed = [False] * len(bodies)
-        while not arena.round_over:
-            events = arena.tick(intents)
-            guard.arm(len(bodies))
-            for i, b in enumerate(bodies):
-                d = drivers[i]
-                if b.alive:
-                    evs = events[i]
-                    if guard.pending_skips[i]:
-                        evs = evs + [SkippedTurnEvent(guard.pending_skips[i], time=arena.time)]
-                        guard.pending_skips[i] = 0
-                    intents[i] = guard.call(i, d.step, arena.status(b), evs)
-                    if guard.disabled[i] and not d.crashed:
-                        d.crashed = True
-                        d.error = "skipped too many turns"
-                    if d.crashed and not crashed[i]:
-                        crashed[i] = True
-                        result.crashes[b.name] += 1
-                        arena.drain(i)
-                elif not dead[i]:
-                    dead[i] = True
-                    intents[i] = None
-                    d.died(arena.status(b), events[i])
-            guard.disarm()
-            if on_tick is not None:
-                on_tick(arena)
-        total_turns += arena.time
-        for d in drivers:
-            d.end_round(RoundEndedEvent(round=arena.round_num, turns=arena.time, total_turns=total_turns,
-                                        time=arena.time))
-        result.rounds.append(RoundResult(
-            scores={b.name: _copy(b.score) for b in bodies}, ticks=arena.time,
-            survivors=[b.name for b in bodies if b.alive]))
-        for i, n in enumerate(names):
+        self.dead = [False] * len(bodies)
+        self.crashed = [False] * len(bodies)
+
+    def tick(self) -> list[list]:
+        """One tick; the controllers get their status and events. Returns every robot's events."""
+        arena, guard, intents, result = self.arena, self.guard, self.intents, self.result
+        dead, crashed, drivers = self.dead, self.crashed, self.drivers
+        events = arena.tick(intents)
+        bodies = arena.bodies
+        guard.arm(len(bodies))
+        for i, b in enumerate(bodies):
+            d = drivers[i]
+            if d is None:
+                continue
+            if b.alive:
+                evs = events[i]
+                if guard.pending_skips[i]:
+                    evs = evs + [SkippedTurnEvent(guard.pending_skips[i], time=arena.time)]
+                    guard.pending_skips[i] = 0
+                intents[i] = guard.call(i, d.step, arena.status(b), evs)
+                if guard.disabled[i] and not d.crashed:
+                    d.crashed = True
+                    d.error = "skipped too many turns"
+                if d.crashed and not crashed[i]:
+                    crashed[i] = True
+                    result.crashes[b.name] += 1
+                    arena.drain(i)
+            elif not dead[i]:
+                dead[i] = True
+                intents[i] = None
+                guard.protect(d, d.died, arena.status(b), events[i])
+        guard.disarm()
+        return events
+
+    def finish(self, total_turns: int) -> RoundResult:
+        """The round is over: tell the controllers and record the round's scores."""
+        arena, result, guard = self.arena, self.result, self.guard
+        guard.arm(len(self.drivers))    # on_round_ended and the bots' finally blocks are bot code too
+        for d in self.drivers:
+            if d is not None:
+                guard.protect(d, d.end_round, RoundEndedEvent(round=arena.round_num, turns=arena.time,
+                                                              total_turns=total_turns, time=arena.time))
+        guard.disarm()
+        bodies = arena.bodies
+        rnd = RoundResult(scores={b.name: _copy(b.score) for b in bodies}, ticks=arena.time,
+                          survivors=[b.name for b in bodies if b.alive])
+        result.rounds.append(rnd)
+        for i, n in enumerate(result.names):
             result.skipped_turns[n] += guard.skipped_total[i]
+        return rnd
 
 
 def _copy(score: Score) -> Score:
@@ -145,8 +189,8 @@ class _TickGuard:
             signal.signal(signal.SIGALRM, self._old_handler)
 
     def arm(self, calls: int) -> None:
-        if self.use_alarm:
-            signal.setitimer(signal.ITIMER_REAL, self.hard * max(1, calls))
+        if self.use_alarm:   # it fires again every ``hard`` s, so a bot that hangs in its cleanup is cut off too
+            signal.setitimer(signal.ITIMER_REAL, self.hard * max(1, calls), self.hard)
 
     def disarm(self) -> None:
         if self.use_alarm:
@@ -158,13 +202,26 @@ class _TickGuard:
         self.skipped_total = [0] * n
         self.disabled = [False] * n
 
+    @staticmethod
+    def protect(controller, fn, *args):
+        """Call into a controller: whatever it raises (BaseException too) disables it, never the battle."""
+        try:
+            return fn(*args)
+        except BaseException as exc:
+            try:
+                controller.crashed = True
+                controller.error = controller.error or f"{type(exc).__name__}: {exc}"[:200]
+            except BaseException:
+                pass
+            return None
+
     def call(self, i: int, fn, *args):
         if self.budget is None:
-            return fn(*args)
+            return self.protect(getattr(fn, "__self__", None), fn, *args)
         if self.disabled[i]:
             return None
         start = time.perf_counter()
-        intent = fn(*args)
+        intent = self.protect(getattr(fn, "__self__", None), fn, *args)
         elapsed = time.perf_counter() - start
         if elapsed <= self.budget:
             self.consecutive[i] = 0

@@ -1,26 +1,86 @@
-"""The arena as a PettingZoo ParallelEnv: every robot is an agent, one step is one tick.
+"""The arena as a PettingZoo environment: learning agents, optionally against bots the arena plays.
 
-Action (per agent): ``Box(6)`` of float32, the tick's commands (Robocode's "remaining" amounts,
-which the robot keeps executing on later ticks until they reach zero or are replaced)::
+    import arena
+    env = arena.parallel_env(num_robots=2, render_mode="rgb_array")     # two learning agents
+    env = arena.parallel_env(opponents=["walls"], action_type="normalized", max_cycles=2000)
+    aec = arena.env(max_cycles=500)                                      # the AEC form
 
-    0 distance      px to move, + ahead / - back           [-1000, 1000]
-    1 body_turn     deg to turn the body, + clockwise       [-360, 360]
-    2 gun_turn      deg to turn the gun                     [-360, 360]
-    3 radar_turn    deg to turn the radar                   [-360, 360]
-    4 fire_power    0 = hold fire, else 0.1..3              [0, 3]
-    5 max_velocity  cap on speed                            [0, 8]
+``opponents`` are played by the arena through the same loop as tournaments (``arena.battle``):
+each is a controller (``arena.controller.Controller``, e.g. ``bots.driver.BotDriver``), a
+zero-argument callable that builds one (rebuilt for every new battle, i.e. every
+``reset(seed=...)``), or a bot name / ``path/file.py:Class``, which the bots layer resolves
+(``bots.envs.opponent``; the same as ``bots.envs.parallel_env``). Only the other robots are
+agents. One episode is one round; ``reset()`` without a seed plays the battle's next round,
+``reset(seed=s)`` starts a new battle. ``env.result`` is the battle so far (``BattleResult``):
+with a bot's driver playing the agent, the scores are exactly ``run_battle``'s for the same seed.
 
-Out-of-range numbers are clipped, NaN becomes "no command" (0, or 8 for max_velocity), and an
-action of the wrong shape raises ``ValueError`` naming the agent. An ``arena.Intent`` is accepted
-too (it also carries the adjust flags, ``scan`` and the fire-assist heading).
+=====================  ===============================================================
+Import                 ``import arena`` (``arena.parallel_env``, ``arena.env``, ``arena.raw_env``);
+                       bots by name: ``from bots.envs import parallel_env``
+Actions                ``Box(6)`` (raw or normalized) or ``Discrete(5)``
+Parallel API           yes (``parallel_env``); AEC through ``env`` / ``raw_env``
+Manual control         no
+Agents                 ``names`` or ``robot_0 .. robot_{n-1}``; opponents are not agents
+Observation shape      ``(33,)``, float32, see ``OBS_FIELDS``
+Observation values     each in ``OBS_LOW .. OBS_HIGH`` (at most [-1, 2]; angles as sin/cos)
+State shape            ``(12 * robots,)``, ``state()``: every robot's ``STATE_FIELDS``
+Average total reward   depends on opponents; ``reward="score"`` pays Robocode's score
+=====================  ===============================================================
 
-Observation (per agent): ``Box(25)`` of float32, the robot's own status and a summary of the
-tick's events (see ``OBS_FIELDS``); ``infos[agent]`` holds the full ``status`` and the list of
-``events`` (ScannedRobotEvent, HitByBulletEvent, ...), which is what plugin bots consume.
+Arguments (all keywords):
 
-Reward: the change of the agent's Robocode score this tick. An episode is one round: a robot
-that dies is terminated; when the round ends (about 150 ticks after the last death) the
-survivors are terminated too; ``max_ticks`` truncates a round early.
+==================  ==========  ====================================================================
+argument            default     meaning
+==================  ==========  ====================================================================
+num_robots          2 (1 with   learning agents (ignored when ``names`` is given)
+                    opponents)
+names               None        agent names (unique); default ``robot_0 ..``
+opponents           ()          bots the arena plays: controllers, factories, or bot names
+opponent_names      None        their robot names; default the bot name (duplicates get `` (2)``)
+width, height       800, 600    battlefield, px
+advanced            True        agents are AdvancedRobots (wall damage) or basic Robots
+action_type         "raw"       ``"raw"``: ``Box(6)`` in Robocode units, ``ACTION_LOW..ACTION_HIGH``;
+                                ``"normalized"``: ``Box(6)`` in [-1, 1], scaled by ``NORMALIZED_SCALE``;
+                                ``"discrete"``: ``Discrete(5)``, the paper's actions ``PAPER_ACTIONS``
+action_repeat       1           ticks per step; the action is re-issued on every one of them
+reward              "score"     ``"score"``: change of the agent's Robocode score; ``"energy"``: the
+                                paper's eq. 3, own energy change minus the rivals' (true energies);
+                                a callable ``f(env, agent, events) -> float``, called after every tick
+max_cycles          None        steps per episode; more truncates the round (None: the round decides)
+finish_rounds       True        when every agent is dead, the opponents play the round out within
+                                that step, so ``scores()`` and later rounds are exactly a battle's
+num_rounds          1           the battle's length as bots see it (``RobotStatus.num_rounds``)
+gun_cooling_rate    0.1         Robocode battle rule
+inactivity_time     450         Robocode battle rule
+turn_budget_ms      None        opponents' time per tick (``arena.battle.play_battle``'s guard)
+hang_timeout_s      10.0        an opponent tick this long is a crash
+render_mode         None        ``"rgb_array"`` (H x W x 3 uint8) or ``"human"`` (a pygame window)
+render_scale        1.0         picture px per arena px (0.5: an 800x600 field drawn 400x300)
+==================  ==========  ====================================================================
+
+Actions. ``"raw"``: one tick's commands, Robocode's *remaining* amounts (``ACTION_FIELDS``):
+distance (px, + ahead), body, gun and radar turn (deg, + clockwise), fire power (0 = hold, else
+0.1..3) and max velocity (0..8). Out-of-range numbers are clipped, NaN means "no command", a
+wrong shape raises ``ValueError`` naming the agent. ``"normalized"``: the same six in [-1, 1]:
+distance x100 px, turns x10/x20/x45 deg (one tick's maximum rates), fire power ``<= 0``: hold,
+else ``0.1 + 2.9 a``, max velocity ``4 (a + 1)``. ``"discrete"``: ``PAPER_ACTIONS`` (Kayakoku et
+al.): turn right 10 deg, turn left 10 deg, ahead 5 px, back 5 px, fire power 1, each a command
+that replaces the last one and runs on as Robocode's remaining amounts. (``bots.envs.ArenaEnv``,
+the Gymnasium env, runs discrete actions as the paper's blocking calls and adds the DQN's macro
+actions.) An ``arena.Intent`` is accepted in every mode (adjust flags, ``scan``, fire assist).
+
+Observation (``OBS_FIELDS``): the robot's own status (position as a fraction of the field,
+headings as sin/cos, velocity / 8, energy / 100 clipped to 2, gun heat / 3, remaining amounts
+squashed by tanh, rivals alive as a fraction, time), what it knows of its rival (the most recently
+scanned robot still alive: whether one was seen, the scan's age, bearing from the gun and from the
+body as sin/cos, distance / field diagonal, energy, heading, velocity; the bearing is recomputed
+every tick from the rival's last scanned position), and the step's events as 0/1 flags.
+``infos[agent]``: ``status`` (``RobotStatus``) and ``events`` (the step's Robocode events),
+what plugin bots consume. ``state()`` is the true state of every robot (``STATE_FIELDS``).
+
+Episodes. A robot that dies is terminated and leaves ``agents``; at the round end (about 150
+ticks after the last death) the survivors are terminated too; ``max_cycles`` steps truncate.
+SuperSuit's ``black_death_v3`` (3.11) never ends such an episode: use ``arena.wrappers.black_death``.
 """
 from __future__ import annotations
 
@@ -29,121 +89,306 @@ import math
 
 import numpy as np
 from gymnasium import spaces
+from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
+from pettingzoo.utils import wrappers
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 
 from arena import rules
+from arena.battle import RoundLoop, _TickGuard, robot_names
 from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
 from arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
-                          HitWallEvent, ScannedRobotEvent)
+                          HitWallEvent, RobotDeathEvent, ScannedRobotEvent)
+from arena.results import BattleResult
+
+metadata = {"name": "robozoo_arena_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
+            "is_parallelizable": True}
 
 ACTION_FIELDS = ("distance", "body_turn", "gun_turn", "radar_turn", "fire_power", "max_velocity")
 ACTION_LOW = np.array([-1000, -360, -360, -360, 0, 0], dtype=np.float32)
 ACTION_HIGH = np.array([1000, 360, 360, 360, rules.MAX_BULLET_POWER, rules.MAX_VELOCITY], dtype=np.float32)
+NORMALIZED_SCALE = (100.0, rules.MAX_TURN_RATE, rules.GUN_TURN_RATE, rules.RADAR_TURN_RATE)
 _NAN_DEFAULTS = (0.0, 0.0, 0.0, 0.0, 0.0, rules.MAX_VELOCITY)
+ACTION_TYPES = ("raw", "normalized", "discrete")
 
-OBS_FIELDS = ("x", "y", "heading", "gun_heading", "radar_heading", "velocity", "energy", "gun_heat",
-              "distance_remaining", "turn_remaining", "gun_turn_remaining", "radar_turn_remaining",
-              "others", "time",
-              "scanned", "scan_bearing", "scan_distance", "scan_energy", "scan_heading", "scan_velocity",
-              "hit_by_bullet", "hit_wall", "hit_robot", "bullet_hit", "bullet_missed")
+# the paper's five actions, as one tick's commands (the Gymnasium env runs them as blocking calls)
+PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
+PAPER_COMMANDS = (Intent(body_turn=10.0), Intent(body_turn=-10.0), Intent(distance=5.0),
+                  Intent(distance=-5.0), Intent(fire_power=1.0))
+
+OBS_FIELDS = (
+    "x", "y", "heading_sin", "heading_cos", "gun_sin", "gun_cos", "radar_sin", "radar_cos",
+    "velocity", "energy", "gun_heat", "distance_remaining", "turn_remaining", "gun_turn_remaining",
+    "radar_turn_remaining", "others", "time",
+    "rival_seen", "rival_age", "rival_gun_bearing_sin", "rival_gun_bearing_cos",
+    "rival_bearing_sin", "rival_bearing_cos", "rival_distance", "rival_energy",
+    "rival_heading_sin", "rival_heading_cos", "rival_velocity",
+    "hit_by_bullet", "hit_wall", "hit_robot", "bullet_hit", "bullet_missed",
+)
+_LOW = {"velocity": -1.0, "rival_velocity": -1.0, "distance_remaining": -1.0, "turn_remaining": -1.0,
+        "gun_turn_remaining": -1.0, "radar_turn_remaining": -1.0}
+_HIGH = {"energy": 2.0, "rival_energy": 2.0}
+OBS_LOW = np.array([-1.0 if f.endswith(("_sin", "_cos")) else _LOW.get(f, 0.0) for f in OBS_FIELDS],
+                   dtype=np.float32)
+OBS_HIGH = np.array([_HIGH.get(f, 1.0) for f in OBS_FIELDS], dtype=np.float32)
+TIME_SCALE = 1000.0        # time is tanh(t / TIME_SCALE)
+AGE_SCALE = 20.0           # rival_age is tanh(ticks since its scan / AGE_SCALE)
+
+STATE_FIELDS = ("x", "y", "heading_sin", "heading_cos", "gun_sin", "gun_cos", "radar_sin", "radar_cos",
+                "velocity", "energy", "gun_heat", "alive")
+_STATE_LOW = np.array([0, 0, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0], dtype=np.float32)
+_STATE_HIGH = np.array([1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1], dtype=np.float32)
+
+_EVENT_FLAGS = {HitByBulletEvent: 28, HitWallEvent: 29, HitRobotEvent: 30, BulletHitEvent: 31,
+                BulletMissedEvent: 32}
+_sin, _cos, _tanh, _hypot, _atan2 = math.sin, math.cos, math.tanh, math.hypot, math.atan2
+_RAD = math.pi / 180.0
 
 
-def _obs_bounds(width: float, height: float) -> tuple[np.ndarray, np.ndarray]:
-    big = 1e6     # remaining amounts may be infinite (ahead(inf)); the observation clips them
-    low = [0, 0, 0, 0, 0, -8, 0, 0, -big, -big, -big, -big, 0, 0,
-           0, -180, 0, 0, 0, -8, 0, 0, 0, 0, 0]
-    high = [width, height, 360, 360, 360, 8, 1e4, 10, big, big, big, big, 1000, 1e7,
-            1, 180, 2000, 1e4, 360, 8, 1000, 1, 1000, 1000, 1000]
-    return np.array(low, dtype=np.float32), np.array(high, dtype=np.float32)
+def parallel_env(**kwargs) -> "RobocodeParallelEnv":
+    """The arena as a PettingZoo ParallelEnv (arguments: the module docstring's table)."""
+    return RobocodeParallelEnv(**kwargs)
+
+
+def raw_env(**kwargs):
+    """The AEC form without PettingZoo's order-enforcing wrapper."""
+    return parallel_to_aec_wrapper(parallel_env(**kwargs))
+
+
+def env(**kwargs):
+    """The AEC form, wrapped as PettingZoo's own envs are."""
+    e = raw_env(**kwargs)
+    if kwargs.get("action_type") == "discrete":
+        e = wrappers.AssertOutOfBoundsWrapper(e)
+    return wrappers.OrderEnforcingWrapper(e)
+
+
+class _Rival:
+    __slots__ = ("x", "y", "heading", "velocity", "energy", "time")
+
+    def __init__(self, x, y, heading, velocity, energy, time):
+        self.x, self.y, self.heading, self.velocity, self.energy, self.time = x, y, heading, velocity, energy, time
 
 
 class RobocodeParallelEnv(ParallelEnv):
-    """Robocode 1.9 rules as a PettingZoo ParallelEnv (one round per episode)."""
+    """Robocode 1.9 rules as a PettingZoo ParallelEnv (one round per episode); see the module docstring."""
 
-    metadata = {"name": "robozoo_arena_v0", "render_modes": ["rgb_array"], "render_fps": 30,
-                "is_parallelizable": True}
+    metadata = metadata
 
-    def __init__(self, num_robots: int = 2, width: int = 800, height: int = 600,
+    def __init__(self, num_robots: int | None = None, width: int = 800, height: int = 600,
                  names: list[str] | None = None, advanced: bool | list[bool] = True,
+                 opponents=(), opponent_names: list[str] | None = None,
+                 action_type: str = "raw", action_repeat: int = 1, reward="score",
+                 max_cycles: int | None = None, finish_rounds: bool = True, num_rounds: int = 1,
                  gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE,
-                 inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME, max_ticks: int | None = None,
-                 render_mode: str | None = None):
+                 inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME,
+                 turn_budget_ms: float | None = None, hang_timeout_s: float = 10.0,
+                 render_mode: str | None = None, render_scale: float = 1.0):
+        opponents = list(opponents or ())
         if names is None:
-            names = [f"robot_{i}" for i in range(num_robots)]
-        if len(names) < 2:
-            raise ValueError("the arena needs at least 2 robots (num_robots >= 2)")
+            n = num_robots if num_robots is not None else (1 if opponents else 2)
+            names = [f"robot_{i}" for i in range(n)]
+        if len(names) + len(opponents) < 2:
+            raise ValueError("the arena needs at least 2 robots (agents plus opponents)")
+        if len(set(names)) != len(names):
+            raise ValueError(f"agent names must be unique, got {names}")
         if render_mode not in (None, "rgb_array", "human"):
-            raise ValueError(f"render_mode {render_mode!r} is not supported: use 'rgb_array' or None")
+            raise ValueError(f"render_mode {render_mode!r} is not supported: use 'rgb_array', 'human' or None")
+        if action_type not in ACTION_TYPES:
+            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
+        if int(action_repeat) < 1:
+            raise ValueError("action_repeat must be at least 1")
+        if not (reward in ("score", "energy") or callable(reward)):
+            raise ValueError("reward must be 'score', 'energy' or a function f(env, agent, events) -> float")
+        if max_cycles is not None and max_cycles < 1:
+            raise ValueError("max_cycles must be at least 1 (or None)")
         self.possible_agents = list(names)
         self.agents: list[str] = []
-        self.advanced = [advanced] * len(names) if isinstance(advanced, bool) else list(advanced)
-        self.config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, num_rounds=1)
-        self.max_ticks = max_ticks
+        self._opp_specs = [_resolve_opponent(o) for o in opponents]
+        if opponent_names is None:
+            opponent_names = [str(getattr(spec, "name", None) or f"opponent_{i}")
+                              for i, (_, spec) in enumerate(self._opp_specs)]
+        all_names = robot_names(list(names) + list(opponent_names))
+        if all_names[:len(names)] != list(names):
+            raise ValueError(f"agent names {names} clash with the opponents' names {opponent_names}")
+        self.robot_names = all_names
+        self.opponent_names = all_names[len(names):]
+        n_agents = len(names)
+        adv = [advanced] * n_agents if isinstance(advanced, bool) else list(advanced)
+        self.advanced = adv + [None] * len(opponents)        # opponents: from their controllers
+        self.config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, num_rounds=num_rounds)
+        self.action_type = action_type
+        self.action_repeat = int(action_repeat)
+        self.reward_mode = reward
+        self.max_cycles = max_cycles
+        self.finish_rounds = finish_rounds
+        self.turn_budget_ms, self.hang_timeout_s = turn_budget_ms, hang_timeout_s
         self.render_mode = render_mode
+        self.render_scale = render_scale
+        self._renderer = None
         self.arena: Arena | None = None
-        self._intents = {a: Intent() for a in self.possible_agents}
+        self.result: BattleResult | None = None
+        self.np_random, self._np_random_seed = seeding.np_random(None)
+        self._seeded = False
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
-        low, high = _obs_bounds(width, height)
-        self._obs_space = spaces.Box(low, high, dtype=np.float32)
-        self._act_space = spaces.Box(ACTION_LOW, ACTION_HIGH, dtype=np.float32)
+        self._intents = {a: Intent() for a in self.possible_agents}
+        self._obs_space = spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
+        if action_type == "raw":
+            self._act_space = spaces.Box(ACTION_LOW, ACTION_HIGH, dtype=np.float32)
+        elif action_type == "normalized":
+            self._act_space = spaces.Box(-1.0, 1.0, (len(ACTION_FIELDS),), dtype=np.float32)
+        else:
+            self._act_space = spaces.Discrete(len(PAPER_ACTIONS))
+        n_all = len(all_names)
+        self.state_space = spaces.Box(np.tile(_STATE_LOW, n_all), np.tile(_STATE_HIGH, n_all), dtype=np.float32)
+        self._diag = math.hypot(width, height)
+        if render_mode == "human":
+            from arena.render import HumanWindow
+            self._renderer = HumanWindow(width, height, render_scale, metadata["render_fps"])
 
+    # ------------------------------------------------------------------ PettingZoo API
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent: str) -> spaces.Box:
         return self._obs_space
 
     @functools.lru_cache(maxsize=None)
-    def action_space(self, agent: str) -> spaces.Box:
+    def action_space(self, agent: str) -> spaces.Space:
         return self._act_space
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         if seed is not None or self.arena is None:
-            if seed is None:
-                seed = int(np.random.SeedSequence().entropy % (2 ** 31))
-            self.arena = Arena(self.possible_agents, self.advanced, self.config, seed)
-        self.arena.start_round()
+            if seed is not None:
+                self.np_random, self._np_random_seed = seeding.np_random(seed)
+            else:
+                seed = int(self.np_random.integers(2 ** 31))
+            self._new_battle(int(seed))
+        elif self._round is not None:
+            self._end_round()
+        self._start_round()
         self.agents = list(self.possible_agents)
-        self._score_total = {a: 0.0 for a in self.agents}
-        observations = {a: self._observe(a, []) for a in self.agents}
+        self._cycles = 0
+        observations = {a: self.observe(a) for a in self.agents}
         infos = {a: {"status": self.arena.status(self.arena.bodies[self._index[a]]), "events": []}
                  for a in self.agents}
+        if self.render_mode == "human":
+            self.render()
         return observations, infos
 
     def step(self, actions: dict):
-        if self.arena is None or not self.agents:
-            raise RuntimeError("call reset() before step()")
-        arena = self.arena
-        intents: list[Intent | None] = [None] * len(self.possible_agents)
-        for agent in self.agents:
-            intents[self._index[agent]] = self._to_intent(agent, actions.get(agent))
-        events = arena.tick(intents)
-        truncate = self.max_ticks is not None and arena.time >= self.max_ticks
-        obs, rewards, terms, truncs, infos = {}, {}, {}, {}, {}
-        for agent in self.agents:
-            i = self._index[agent]
+        if self.arena is None or not self.agents or self._round is None:
+            raise RuntimeError("call reset() before step(): the episode is over")
+        arena, rnd = self.arena, self._round
+        agents = self.agents
+        index = self._index
+        intents = rnd.intents
+        for agent in agents:
+            intents[index[agent]] = self._to_intent(agent, actions.get(agent))
+        rewards = dict.fromkeys(agents, 0.0)
+        events: dict[str, list] = {a: [] for a in agents}
+        mode = self.reward_mode
+        with self._guard:
+            for _ in range(self.action_repeat):
+                tick_events = rnd.tick()
+                for agent in agents:
+                    i = index[agent]
+                    evs = tick_events[i]
+                    if evs:
+                        events[agent].extend(evs)
+                        self._know(agent, evs)
+                    if mode == "score":
+                        total = arena.bodies[i].score.total
+                        rewards[agent] += total - self._last_score[agent]
+                        self._last_score[agent] = total
+                    elif mode == "energy":
+                        rewards[agent] += self._energy_reward(agent)
+                    else:
+                        rewards[agent] += float(mode(self, agent, evs))
+                if arena.round_over or not any(arena.bodies[index[a]].alive for a in agents):
+                    break
+        self._cycles += 1
+        truncate = self.max_cycles is not None and self._cycles >= self.max_cycles
+        obs, terms, truncs, infos = {}, {}, {}, {}
+        for agent in agents:
+            i = index[agent]
             body = arena.bodies[i]
-            total = body.score.total
-            rewards[agent] = float(total - self._score_total[agent])
-            self._score_total[agent] = total
-            obs[agent] = self._observe(agent, events[i])
+            obs[agent] = self.observe(agent, events[agent])
             terms[agent] = (not body.alive) or arena.round_over
             truncs[agent] = truncate and not terms[agent]
-            infos[agent] = {"status": arena.status(body), "events": events[i]}
-        self.agents = [a for a in self.agents if not (terms[a] or truncs[a])]
+            infos[agent] = {"status": arena.status(body), "events": events[agent]}
+            if not body.alive:
+                intents[i] = None
+        self.agents = [a for a in agents if not (terms[a] or truncs[a])]
+        if not self.agents:
+            if not arena.round_over and self.finish_rounds and not truncate:
+                with self._guard:                  # the opponents play the round out
+                    while not arena.round_over:
+                        rnd.tick()
+            self._end_round()
+        if self.render_mode == "human":
+            self.render()
         return obs, rewards, terms, truncs, infos
 
     def render(self):
-        if self.render_mode != "rgb_array" or self.arena is None:
+        if self.render_mode is None or self.arena is None:
             return None
         from arena.render import render_rgb
-        return render_rgb(self.arena)
+        frame = render_rgb(self.arena, self.render_scale)
+        if self.render_mode == "human":
+            self._renderer.show(frame)
+            return None
+        return frame
+
+    def state(self) -> np.ndarray:
+        """Every robot's true state (``STATE_FIELDS``, agents first), as ``state_space``."""
+        out = np.zeros(self.state_space.shape, dtype=np.float32)
+        if self.arena is None:
+            return out
+        w, h = self.config.width, self.config.height
+        k = len(STATE_FIELDS)
+        for i, b in enumerate(self.arena.bodies):
+            hr, gr, rr = b.heading * _RAD, b.gun_heading * _RAD, b.radar_heading * _RAD
+            out[i * k:(i + 1) * k] = (b.x / w, b.y / h, _sin(hr), _cos(hr), _sin(gr), _cos(gr), _sin(rr), _cos(rr),
+                                      b.velocity / rules.MAX_VELOCITY, min(b.energy / 100.0, 2.0),
+                                      min(b.gun_heat / rules.START_GUN_HEAT, 1.0), float(b.alive))
+        return np.clip(out, self.state_space.low, self.state_space.high)
 
     def close(self) -> None:
-        pass
+        if self._renderer is not None:
+            self._renderer.close()
 
     def scores(self) -> dict:
-        """The current round's Robocode score components per agent."""
+        """The current round's Robocode score components per robot."""
         return {} if self.arena is None else {k: v.as_dict() for k, v in self.arena.round_scores().items()}
+
+    # ------------------------------------------------------------------ battle and rounds
+    def _new_battle(self, seed: int) -> None:
+        self._opponents = [spec() if kind == "factory" else spec for kind, spec in self._opp_specs]
+        advanced = [a if a is not None else bool(getattr(c, "advanced", False))
+                    for a, c in zip(self.advanced, [None] * len(self.possible_agents) + self._opponents)]
+        self.arena = Arena(self.robot_names, advanced, self.config, seed)
+        self.result = BattleResult(names=list(self.robot_names), bots=list(self.robot_names), seed=seed,
+                                   crashes=dict.fromkeys(self.robot_names, 0),
+                                   skipped_turns=dict.fromkeys(self.robot_names, 0))
+        self._guard = _TickGuard(self.turn_budget_ms, 30, self.hang_timeout_s)
+        self._total_turns = 0
+        self._round: RoundLoop | None = None
+
+    def _start_round(self) -> None:
+        drivers = [None] * len(self.possible_agents) + list(self._opponents)
+        self._round = RoundLoop(self.arena, drivers, self._guard, self.result)
+        with self._guard:
+            self._round.start()
+        self._rivals = {a: {} for a in self.possible_agents}
+        self._seen = {a: None for a in self.possible_agents}
+        self._last_score = dict.fromkeys(self.possible_agents, 0.0)
+        self._last_energy = {a: self._energies(a) for a in self.possible_agents}
+
+    def _end_round(self) -> None:
+        self._total_turns += self.arena.time
+        with self._guard:
+            self._round.finish(self._total_turns)
+        self._round = None
 
     # ------------------------------------------------------------------ helpers
     def _to_intent(self, agent: str, action) -> Intent | None:
@@ -151,6 +396,12 @@ class RobocodeParallelEnv(ParallelEnv):
             return None
         if isinstance(action, Intent):
             return action
+        if self.action_type == "discrete":
+            try:
+                return PAPER_COMMANDS[int(action)]
+            except (TypeError, ValueError, IndexError):
+                raise ValueError(f"action for {agent} must be an integer 0..{len(PAPER_ACTIONS) - 1} "
+                                 f"({', '.join(PAPER_ACTIONS)}), got {action!r}") from None
         try:
             values = np.asarray(action, dtype=np.float64).reshape(-1)
         except (TypeError, ValueError):
@@ -159,25 +410,101 @@ class RobocodeParallelEnv(ParallelEnv):
         if values.shape != (len(ACTION_FIELDS),):
             raise ValueError(f"action for {agent} has {values.size} numbers, expected {len(ACTION_FIELDS)} "
                              f"({', '.join(ACTION_FIELDS)})")
-        clean = [d if math.isnan(v) else v for v, d in zip(values.tolist(), _NAN_DEFAULTS)]
+        v = values.tolist()
+        if self.action_type == "normalized":
+            v = [max(-1.0, min(1.0, x)) if x == x else x for x in v]
+            d, b, g, r = (x * s for x, s in zip(v[:4], NORMALIZED_SCALE))
+            f = v[4] if v[4] != v[4] else (0.0 if v[4] <= 0 else 0.1 + 2.9 * v[4])
+            m = v[5] if v[5] != v[5] else 4.0 * (v[5] + 1.0)
+            v = [d, b, g, r, f, m]
+        clean = [d if math.isnan(x) else x for x, d in zip(v, _NAN_DEFAULTS)]
         clipped = np.clip(clean, ACTION_LOW, ACTION_HIGH).tolist()
         intent = self._intents[agent]
         (intent.distance, intent.body_turn, intent.gun_turn, intent.radar_turn,
          intent.fire_power, intent.max_velocity) = clipped
         return intent
 
-    def _observe(self, agent: str, events: list) -> np.ndarray:
-        b = self.arena.bodies[self._index[agent]]
-        others = sum(1 for o in self.arena.bodies if o.alive and o is not b)
-        scanned = next((e for e in events if isinstance(e, ScannedRobotEvent)), None)
-        counts = {HitByBulletEvent: 0, HitWallEvent: 0, HitRobotEvent: 0, BulletHitEvent: 0, BulletMissedEvent: 0}
+    def _know(self, agent: str, events: list) -> None:
+        """What the agent learns of its rivals from one tick's events."""
+        rivals = self._rivals[agent]
+        b = None
         for e in events:
-            if type(e) in counts:
-                counts[type(e)] += 1
-        scan = ((1.0, scanned.bearing, scanned.distance, scanned.energy, scanned.heading, scanned.velocity)
-                if scanned else (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
-        obs = np.array((b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.velocity, b.energy, b.gun_heat,
-                        b.distance, b.body_turn, b.gun_turn, b.radar_turn, others, self.arena.time) + scan
-                       + (counts[HitByBulletEvent], min(counts[HitWallEvent], 1), counts[HitRobotEvent],
-                          counts[BulletHitEvent], counts[BulletMissedEvent]), dtype=np.float32)
-        return np.clip(obs, self._obs_space.low, self._obs_space.high)
+            if isinstance(e, ScannedRobotEvent):
+                if b is None:
+                    b = self.arena.bodies[self._index[agent]]
+                a = (b.heading + e.bearing) * _RAD
+                rivals[e.name] = _Rival(b.x + e.distance * _sin(a), b.y + e.distance * _cos(a), e.heading,
+                                        e.velocity, e.energy, e.time)
+                self._seen[agent] = e.name
+            elif isinstance(e, RobotDeathEvent):
+                rivals.pop(e.name, None)
+                if self._seen[agent] == e.name:
+                    self._seen[agent] = max(rivals, key=lambda n: rivals[n].time) if rivals else None
+
+    def observe(self, agent: str, events: list = ()) -> np.ndarray:
+        """``agent``'s observation now, with ``events`` as the step's event flags."""
+        arena = self.arena
+        b = arena.bodies[self._index[agent]]
+        cfg = self.config
+        hr, gr, rr = b.heading * _RAD, b.gun_heading * _RAD, b.radar_heading * _RAD
+        n_others = len(arena.bodies) - 1
+        others = sum(1 for o in arena.bodies if o.alive and o is not b)
+        seen = self._seen[agent]
+        if seen is not None:
+            r = self._rivals[agent][seen]
+            dx, dy = r.x - b.x, r.y - b.y
+            ab = _atan2(dx, dy)
+            rh = r.heading * _RAD
+            rival = (1.0, _tanh((arena.time - r.time) / AGE_SCALE), _sin(ab - gr), _cos(ab - gr),
+                     _sin(ab - hr), _cos(ab - hr), _hypot(dx, dy) / self._diag, r.energy / 100.0,
+                     _sin(rh), _cos(rh), r.velocity / rules.MAX_VELOCITY)
+        else:
+            rival = (0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+        flags = [0.0] * 5
+        for e in events:
+            k = _EVENT_FLAGS.get(type(e))
+            if k is not None:
+                flags[k - 28] = 1.0
+        obs = np.array((b.x / cfg.width, b.y / cfg.height, _sin(hr), _cos(hr), _sin(gr), _cos(gr), _sin(rr), _cos(rr),
+                        b.velocity / rules.MAX_VELOCITY, b.energy / 100.0, b.gun_heat / rules.START_GUN_HEAT,
+                        _tanh(b.distance / 100.0), _tanh(b.body_turn / 45.0), _tanh(b.gun_turn / 45.0),
+                        _tanh(b.radar_turn / 45.0), others / n_others, _tanh(arena.time / TIME_SCALE))
+                       + rival + tuple(flags), dtype=np.float32)
+        return np.clip(obs, OBS_LOW, OBS_HIGH, out=obs)
+
+    def _energies(self, agent: str) -> tuple[float, float]:
+        me = self.arena.bodies[self._index[agent]]
+        return me.energy, sum(o.energy for o in self.arena.bodies if o is not me and o.alive)
+
+    def _energy_reward(self, agent: str) -> float:
+        a, r = self._energies(agent)
+        a0, r0 = self._last_energy[agent]
+        self._last_energy[agent] = (a, r)
+        return (a - a0) + (r0 - r)
+
+
+def _resolve_opponent(spec):
+    """('instance', controller) or ('factory', callable) for one ``opponents`` entry."""
+    if isinstance(spec, str):
+        return "factory", _named_opponent(spec)
+    if hasattr(spec, "step") and hasattr(spec, "start_round"):
+        return "instance", spec
+    if callable(spec):
+        return "factory", spec
+    raise ValueError(f"opponent {spec!r} is not a controller (start_round/step/died/end_round), "
+                     f"a callable that builds one, or a bot name")
+
+
+OPPONENT_GROUP = "robozoo.opponents"
+
+
+def _named_opponent(spec: str):
+    """A bot name resolved by whoever registered the ``robozoo.opponents`` entry point: robozoo's
+    own bots layer (``bots.envs:opponent``) returns a driver factory with a ``name``."""
+    from importlib import metadata as md
+    eps = sorted(md.entry_points(group=OPPONENT_GROUP), key=lambda ep: ep.name != "robozoo")
+    if not eps:
+        raise ValueError(f"opponent {spec!r}: bot names need robozoo's bots layer (its entry point "
+                         f"{OPPONENT_GROUP!r} is missing; reinstall with `pip install -e .`), or pass "
+                         f"controllers, or use bots.envs.parallel_env")
+    return eps[0].load()(spec)

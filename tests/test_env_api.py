@@ -1,26 +1,64 @@
-"""PettingZoo's own API tests, plus a long same-seed determinism check."""
+"""PettingZoo's own API, seed, max_cycles, render and state tests, plus the env's own checks."""
+import time
+
 import numpy as np
 import pytest
-from pettingzoo.test import api_test, parallel_api_test, render_test
+from pettingzoo.test import (api_test, max_cycles_test, parallel_api_test, parallel_seed_test,
+                             render_test, seed_test, state_test)
 
 import arena
+from arena import pettingzoo_env
 from arena.commands import Intent
 
 
-def test_parallel_api():
-    parallel_api_test(arena.parallel_env(max_ticks=300), num_cycles=300)
+@pytest.mark.parametrize("action_type", ["raw", "normalized", "discrete"])
+def test_parallel_api(action_type):
+    parallel_api_test(arena.parallel_env(max_cycles=300, action_type=action_type), num_cycles=300)
 
 
 def test_parallel_api_melee():
-    parallel_api_test(arena.parallel_env(num_robots=10, max_ticks=200), num_cycles=200)
+    parallel_api_test(arena.parallel_env(num_robots=10, max_cycles=200, action_repeat=2), num_cycles=200)
 
 
-def test_aec_api():
-    api_test(arena.env(max_ticks=300), num_cycles=300)
+@pytest.mark.parametrize("action_type", ["raw", "discrete"])
+def test_aec_api(action_type):
+    api_test(arena.env(max_cycles=300, action_type=action_type), num_cycles=300)
 
 
-def test_render():
-    render_test(lambda render_mode=None: arena.env(max_ticks=100, render_mode=render_mode))
+def test_module_conventions():
+    assert pettingzoo_env.metadata["render_modes"] == ["human", "rgb_array"]
+    for fn in (pettingzoo_env.raw_env, pettingzoo_env.env, pettingzoo_env.parallel_env, arena.raw_env):
+        assert fn(max_cycles=3).metadata == pettingzoo_env.metadata
+    max_cycles_test(pettingzoo_env)
+
+
+def test_seed():
+    seed_test(lambda: arena.env(max_cycles=200), num_cycles=200)
+    parallel_seed_test(lambda: arena.parallel_env(max_cycles=200, action_type="normalized"), num_cycles=200)
+
+
+def test_state():
+    state_test(arena.env(max_cycles=50), arena.parallel_env(max_cycles=50), num_cycles=50)
+    env = arena.parallel_env(num_robots=3)
+    env.reset(seed=2)
+    s = env.state()
+    assert s.shape == env.state_space.shape == (36,) and env.state_space.contains(s)
+
+
+def test_render(monkeypatch):
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")      # a real pygame window, invisible
+    render_test(lambda render_mode=None: arena.env(max_cycles=100, render_mode=render_mode))
+
+
+def test_human_render_without_display_is_a_clear_error(monkeypatch):
+    pytest.importorskip("pygame")
+    monkeypatch.delenv("SDL_VIDEODRIVER", raising=False)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    env = arena.parallel_env(render_mode="human")
+    with pytest.raises(RuntimeError, match="no display|cannot open a window"):
+        env.reset(seed=1)
+    env.close()
 
 
 def test_render_shows_robots():
@@ -34,6 +72,23 @@ def test_render_shows_robots():
         body_color = (patch.max(axis=1) > 60).sum()
         assert body_color > 300                 # the robot's body is drawn over the background
     assert (img.reshape(-1, 3).max(axis=1) > 60).sum() < 0.05 * 800 * 600
+    assert img is not env.render()              # a new picture every call
+    small = arena.parallel_env(render_mode="rgb_array", render_scale=0.5)
+    small.reset(seed=3)
+    assert small.render().shape == (300, 400, 3)
+
+
+def test_render_is_fast():
+    env = arena.parallel_env(render_mode="rgb_array", render_scale=0.5)
+    env.reset(seed=1)
+    for _ in range(30):
+        env.step({a: env.action_space(a).sample() for a in env.agents})
+    env.render()
+    n, start = 1000, time.perf_counter()
+    for _ in range(n):
+        env.render()
+    fps = n / (time.perf_counter() - start)
+    assert fps > 2000, f"{fps:.0f} frames/s at 400x300"   # ~14,000 on an idle core (tools.env_bench)
 
 
 def _rollout(seed: int, steps: int):
@@ -76,7 +131,7 @@ def test_malformed_actions_are_clipped_or_rejected():
     a, b = env.agents
     obs, *_ = env.step({a: [1e9, -1e9, np.nan, np.inf, 99, -5], b: Intent(distance=np.nan, fire_power=np.nan)})
     for o in obs.values():
-        assert np.all(np.isfinite(o[:8]))
+        assert np.all(np.isfinite(o)) and env.observation_space(a).contains(o)
     body = env.arena.bodies[0]
     assert abs(body.velocity) <= 1 and 0 <= body.heading < 360
     with pytest.raises(ValueError, match="expected 6"):
@@ -86,3 +141,104 @@ def test_malformed_actions_are_clipped_or_rejected():
     for _ in range(50):                       # the battle goes on after a rejected action
         env.step({a: [np.nan] * 6, b: [5, 5, 5, 5, 3, 8]})
     assert all(np.isfinite(v) for v in (body.x, body.y, body.energy, body.heading))
+    d = arena.parallel_env(action_type="discrete")
+    d.reset(seed=1)
+    with pytest.raises(ValueError, match="integer 0..4"):
+        d.step({"robot_0": 7, "robot_1": 0})
+
+
+def test_observation_bounds_are_honest():
+    env = arena.parallel_env(num_robots=4, action_type="normalized", action_repeat=3)
+    space = env.observation_space("robot_0")
+    assert space.low.min() >= -1 and space.high.max() <= 2 and len(pettingzoo_env.OBS_FIELDS) == space.shape[0]
+    obs, _ = env.reset(seed=4)
+    seen = []
+    rng = np.random.default_rng(0)
+    while env.agents:
+        obs, *_ = env.step({a: rng.uniform(-1, 1, 6) for a in env.agents})
+        for o in obs.values():
+            assert space.contains(o)
+            seen.append(o)
+    seen = np.array(seen)
+    f = pettingzoo_env.OBS_FIELDS.index
+    assert seen[:, f("rival_seen")].max() == 1            # robots find each other
+    assert np.allclose(seen[:, f("heading_sin")] ** 2 + seen[:, f("heading_cos")] ** 2, 1, atol=1e-5)
+    assert seen[:, f("bullet_hit")].max() == 1
+
+
+def test_normalized_and_discrete_actions():
+    env = arena.parallel_env(action_type="normalized")
+    env.reset(seed=5)
+    b = env.arena.bodies[0]
+    h0 = b.heading
+    env.step({"robot_0": [1, 1, 0, 0, -1, 1], "robot_1": [0] * 6})
+    assert b.velocity == 1 and (b.heading - h0) % 360 == pytest.approx(10)
+    assert env.action_space("robot_0").low.min() == -1 and env.action_space("robot_0").high.max() == 1
+    d = arena.parallel_env(action_type="discrete", action_repeat=4)
+    d.reset(seed=5)
+    b = d.arena.bodies[0]
+    h0, t0 = b.heading, d.arena.time
+    d.step({"robot_0": 0, "robot_1": 4})                    # turn right 10, fire 1
+    assert d.arena.time == t0 + 4                           # action_repeat ticks per step
+    assert (b.heading - h0) % 360 == pytest.approx(40)      # re-issued on every tick
+    assert d.action_space("robot_0").n == len(pettingzoo_env.PAPER_ACTIONS) == 5
+
+
+def test_reward_modes():
+    calls = []
+
+    def mine(env, agent, events):
+        calls.append(agent)
+        return -1.0
+
+    for reward in ("score", "energy", mine):
+        env = arena.parallel_env(reward=reward, action_type="discrete")
+        env.reset(seed=3)
+        total = {a: 0.0 for a in env.agents}
+        while env.agents:
+            _, rew, *_ = env.step({"robot_0": 4, "robot_1": 0} if "robot_1" in env.agents else {"robot_0": 4})
+            for a, r in rew.items():
+                total[a] += r
+        if reward == "score":
+            assert total["robot_0"] == pytest.approx(env.result.rounds[-1].scores["robot_0"].total)
+        elif reward == "energy":
+            assert total["robot_0"] != 0 and min(total.values()) < 0    # costs and damage are negative
+        else:
+            assert total["robot_0"] == -len([c for c in calls if c == "robot_0"])
+
+
+def test_supersuit_recipe_runs_across_round_ends():
+    ss = pytest.importorskip("supersuit")
+    from arena.wrappers import black_death, sb3_vec_env
+    env = black_death(arena.parallel_env(num_robots=3, action_type="normalized", max_cycles=150))
+    env = ss.frame_stack_v2(env, 3)
+    env = ss.frame_skip_v0(env, (1, 3))                      # needs env.unwrapped.np_random
+    venv = ss.pettingzoo_env_to_vec_env_v1(env)
+    venv = sb3_vec_env(ss.concat_vec_envs_v1(venv, 2, num_cpus=0, base_class="gymnasium"))
+    venv.seed(0)
+    obs = venv.reset()
+    assert np.array_equal(obs, (venv.seed(0), venv.reset())[1])     # seeded copies: seed + i
+    assert obs.shape == (6, 33 * 3)
+    dones = 0
+    for _ in range(400):
+        obs, rew, done, infos = venv.step(np.stack([venv.action_space.sample() for _ in range(6)]))
+        dones += int(done.sum())
+    assert dones >= 6                                        # several episodes ended and restarted
+    venv.close()
+
+
+def test_black_death_keeps_dead_agents_until_the_end():
+    from arena.wrappers import black_death
+    env = black_death(arena.parallel_env(num_robots=4, action_type="discrete"))
+    env.reset(seed=1)
+    agents = list(env.agents)
+    seen_dead = False
+    while env.agents:
+        assert env.agents == agents
+        dead_before = [a for a in agents if a not in env.unwrapped.agents]
+        obs, rew, term, trunc, _ = env.step({a: 4 for a in env.agents})
+        if env.agents and dead_before:
+            seen_dead = True
+            for a in dead_before:
+                assert not obs[a].any() and rew[a] == 0 and not term[a] and not trunc[a]
+    assert seen_dead and all(term.values())

@@ -1,0 +1,312 @@
+"""The arena as an RL environment against built-in or plugin bots, by name.
+
+    import gymnasium
+    import bots.envs                                   # registers robozoo/Arena-v0
+    env = gymnasium.make("robozoo/Arena-v0", opponent="walls", action_type="discrete")
+
+    from bots.envs import parallel_env                 # PettingZoo, bots by name
+    penv = parallel_env(opponents=["walls", "path/x.py:Bot"], action_type="normalized")
+
+``parallel_env``/``env``/``raw_env`` are ``arena.pettingzoo_env``'s with ``opponents`` resolved by
+the registry (names, ``sample.Walls`` aliases, plugin entry points, ``path/file.py:Class``) and
+played by ``BotDriver``, as in tournaments. ``ArenaEnv`` is a single-agent Gymnasium env: one
+learner against one or more bots, one episode per round (``reset()`` plays the battle's next
+round, ``reset(seed=s)`` starts a new battle).
+
+ArenaEnv arguments (keywords; anything else goes to ``arena.pettingzoo_env.parallel_env``:
+``width``, ``height``, ``gun_cooling_rate``, ``inactivity_time``, ``render_scale``, ...):
+
+==============  ============  ==================================================================
+argument        default       meaning
+==============  ============  ==================================================================
+opponent        "walls"       a bot name or spec, or a list of them (``opponents=`` works too)
+action_type     "normalized"  ``"normalized"``: ``Box(6)`` in [-1, 1]; ``"raw"``: ``Box(6)`` in
+                              Robocode units; ``"discrete"``: ``Discrete(len(actions))``
+actions         "paper"       discrete actions: ``"paper"`` (``PAPER_ACTIONS``: turn right/left
+                              10 deg, ahead/back 5 px, fire 1, each a blocking call that completes
+                              before the next decision, as in the paper), ``"tactics"`` (the DQN's
+                              8-tick macros ``TACTICS_ACTIONS``: strafe either way, advance or
+                              retreat, with radar lock and lead-aimed fire of power 1 or 3), or a
+                              tuple of names from both
+action_repeat   1             Box actions: ticks per step; discrete: the action runs again until
+                              this many ticks have passed (a blocking action always completes)
+reward          "score"       ``"score"``, ``"energy"`` (the paper's eq. 3) or ``f(env, agent, events)``
+max_cycles      None          steps (decisions) per episode; then it is truncated
+name            "learner"     the learner's robot name
+render_mode     None          ``"rgb_array"`` or ``"human"``
+==============  ============  ==================================================================
+
+Observation: ``Box(33)``, the parallel env's (``arena.pettingzoo_env.OBS_FIELDS``); event flags
+cover every tick of the step. ``info``: ``status``, ``events`` (all of the step's), ``ticks``
+(``(status, events)`` of each tick, what ``agents.dqn.gym_frames.KnowledgeFrames`` draws from),
+and at the episode's end ``won`` (the learner outlived every opponent) and ``scores``. The
+learner is an AdvancedRobot; with the paper's actions its gun and radar stay fixed to the body.
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+from typing import Sequence
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from arena import pettingzoo_env as _pz
+from arena import rules
+from arena.commands import Intent
+from bots.api import _Peer
+from bots.community.common import CommunityBot
+from bots.driver import BotDriver
+from bots.registry import bot_name, resolve
+
+ENV_ID = "robozoo/Arena-v0"
+PAPER_ACTIONS = _pz.PAPER_ACTIONS
+# the DQN's tactics (agents/dqn/tactics.py), built here on the community bots' helpers
+MOVES = ("strafe_cw", "strafe_ccw", "advance", "retreat")
+POWERS = (1, 3)
+TACTICS_ACTIONS = tuple(f"{m}_fire{p}" for p in POWERS for m in MOVES)
+MACRO_TICKS = 8
+STRAFE_DISTANCE = 300.0
+STRAFE_GAIN = 0.15
+LEAD = 1.0
+ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
+
+
+class DriverFactory:
+    """Builds a fresh ``BotDriver`` of one bot (the opponents of a new battle)."""
+
+    def __init__(self, spec: str | type):
+        self.cls = resolve(spec)
+        self.name = bot_name(spec)
+        self.advanced = bool(getattr(self.cls, "advanced", False))
+
+    def __call__(self) -> BotDriver:
+        return BotDriver(self.cls, self.name)
+
+
+def opponent(spec: str | type) -> DriverFactory:
+    """The ``robozoo.opponents`` entry point: a bot name or spec as an arena opponent."""
+    return DriverFactory(spec)
+
+
+def _opponents(opponents) -> list:
+    if isinstance(opponents, (str, type)):
+        opponents = [opponents]
+    return [DriverFactory(o) if isinstance(o, (str, type)) else o for o in opponents]
+
+
+def parallel_env(opponents: Sequence = (), **kwargs):
+    """``arena.pettingzoo_env.parallel_env`` with opponents by name (see its table)."""
+    return _pz.parallel_env(opponents=_opponents(opponents), **kwargs)
+
+
+def raw_env(opponents: Sequence = (), **kwargs):
+    return _pz.raw_env(opponents=_opponents(opponents), **kwargs)
+
+
+def env(opponents: Sequence = (), **kwargs):
+    return _pz.env(opponents=_opponents(opponents), **kwargs)
+
+
+# ---------------------------------------------------------------------- the single-agent env
+DECIDE = object()       # what the learner's program yields when it wants the next action
+
+
+class _Learner(CommunityBot):
+    """The learner's robot: each decision runs one action, a blocking call or a macro."""
+
+    actions: tuple[str, ...] = PAPER_ACTIONS
+
+    def run(self):
+        if any(a in TACTICS_ACTIONS for a in self.actions):
+            self.set_adjust_gun_for_robot_turn(True)
+            self.set_adjust_radar_for_gun_turn(True)
+        while True:
+            action = yield DECIDE
+            yield from self._do(self.actions[action])
+
+    def _do(self, name: str):
+        if name == "turn_right_10":
+            yield from self.turn_right(10)
+        elif name == "turn_left_10":
+            yield from self.turn_left(10)
+        elif name == "ahead_5":
+            yield from self.ahead(5)
+        elif name == "back_5":
+            yield from self.back(5)
+        elif name == "fire_1":
+            yield from self.fire(1)
+        else:
+            yield from self._tactic(name)
+
+    def _tactic(self, name: str):
+        move, _, fire = name.rpartition("_fire")
+        power = float(fire)
+        if move == "strafe_cw":
+            self.move_dir = 1
+        elif move == "strafe_ccw":
+            self.move_dir = -1
+        for _ in range(MACRO_TICKS):
+            if self._lock_radar():
+                if move == "advance":
+                    self.advance()
+                elif move == "retreat":
+                    self.retreat()
+                else:
+                    self.orbit(STRAFE_DISTANCE, STRAFE_GAIN)
+                if not power:
+                    self.aim_gun(1.0, LEAD)
+                elif self.aim_and_fire(power, LEAD):
+                    power = 0.0
+            yield from self.execute()
+
+    def _lock_radar(self) -> bool:
+        en = self.enemy
+        if en.time < 0 or self.time - en.time > 2:
+            self.set_turn_radar_right(360.0)
+            return False
+        turn = rules.normalize(en.abs_bearing - self.radar_heading)
+        self.set_turn_radar_right(turn * 2.0 if turn else 1.0)
+        return True
+
+
+class _LearnerProgram:
+    """Runs the learner's robot program between decisions (a BotDriver that stops at DECIDE)."""
+
+    def __init__(self, actions: tuple[str, ...]):
+        self.cls = type("Learner", (_Learner,), {"actions": actions})
+        self.battle = SimpleNamespace()
+
+    def start(self, status) -> None:
+        self.bot = bot = self.cls()             # attached as bots.driver.BotDriver does
+        self.peer = _Peer(bot, status)
+        object.__setattr__(bot, "_peer", self.peer)
+        object.__setattr__(bot, "battle", self.battle)
+        self.program = self.peer.main()
+        if next(self.program) is not DECIDE:
+            raise RuntimeError("the learner's program must start with a decision")
+
+    def act(self, action: int) -> Intent:
+        """Start ``action``; the commands of its first tick."""
+        if self.program.send(action) is DECIDE:
+            raise RuntimeError("an action must take at least one tick")
+        return self.peer.cmd
+
+    def step(self, status, events) -> Intent | None:
+        """One tick's status and events in; the next tick's commands, or None when the action is done."""
+        self.peer.update(status, events)
+        return None if next(self.program) is DECIDE else self.peer.cmd
+
+    def close(self) -> None:
+        if getattr(self, "program", None) is not None:
+            self.program.close()
+            self.program = None
+
+
+class ArenaEnv(gymnasium.Env):
+    """One learner against bots; see the module docstring for the arguments and spaces."""
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": _pz.metadata["render_fps"]}
+
+    def __init__(self, opponent: str | Sequence = "walls", opponents: Sequence | None = None,
+                 action_type: str = "normalized", actions: str | Sequence[str] = "paper",
+                 action_repeat: int = 1, reward="score", max_cycles: int | None = None,
+                 name: str = "learner", render_mode: str | None = None, **kwargs):
+        if action_type not in _pz.ACTION_TYPES:
+            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(_pz.ACTION_TYPES)}")
+        if int(action_repeat) < 1:
+            raise ValueError("action_repeat must be at least 1")
+        self.discrete = action_type == "discrete"
+        if isinstance(actions, str):
+            if actions not in ACTION_SETS:
+                raise ValueError(f"actions {actions!r}: choose {', '.join(ACTION_SETS)} or a tuple of names")
+            actions = ACTION_SETS[actions]
+        actions = tuple(actions)
+        unknown = [a for a in actions if a not in PAPER_ACTIONS + TACTICS_ACTIONS]
+        if unknown or not actions:
+            raise ValueError(f"unknown actions {unknown}: use names from {PAPER_ACTIONS + TACTICS_ACTIONS}")
+        self.actions = actions
+        self.action_repeat = int(action_repeat)
+        self.max_cycles = max_cycles
+        self.name = name
+        self.render_mode = render_mode
+        self.penv = parallel_env(opponents=opponents if opponents is not None else opponent, names=[name],
+                                 advanced=True, action_type="raw" if self.discrete else action_type,
+                                 action_repeat=1 if self.discrete else self.action_repeat,
+                                 reward=reward, render_mode=render_mode, **kwargs)
+        self.observation_space = self.penv.observation_space(name)
+        self.action_space = spaces.Discrete(len(actions)) if self.discrete else self.penv.action_space(name)
+        self._program = _LearnerProgram(actions) if self.discrete else None
+        self._done = True
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        obs, infos = self.penv.reset(seed=seed, options=options)
+        info = infos[self.name]
+        info["ticks"] = []
+        if self._program is not None:
+            self._program.close()
+            self._program.start(info["status"])
+        self._steps = 0
+        self._done = False
+        return obs[self.name], info
+
+    def step(self, action):
+        if self._done:
+            raise RuntimeError("call reset() before step(): the episode is over")
+        me = self.name
+        penv = self.penv
+        total, ticks, events = 0.0, [], []
+        if not self.discrete:
+            obs, rew, term, trunc, infos = penv.step({me: action})
+            info = infos[me]
+            total, term = rew[me], term[me]
+            ticks.append((info["status"], info["events"]))
+            events = info["events"]
+        else:
+            a = int(action)
+            if not 0 <= a < len(self.actions):
+                raise ValueError(f"action {action!r} is not in 0..{len(self.actions) - 1}")
+            intent = self._program.act(a)
+            while True:
+                _, rew, terms, _, infos = penv.step({me: intent})
+                info = infos[me]
+                total += rew[me]
+                ticks.append((info["status"], info["events"]))
+                events.extend(info["events"])
+                term = terms[me]
+                if term:
+                    break
+                intent = self._program.step(info["status"], info["events"])
+                if intent is None:
+                    if len(ticks) >= self.action_repeat:
+                        break
+                    intent = self._program.act(a)
+            obs = {me: penv.observe(me, events)}
+        self._steps += 1
+        trunc = not term and self.max_cycles is not None and self._steps >= self.max_cycles
+        info = {"status": info["status"], "events": events, "ticks": ticks}
+        if term or trunc:
+            self._done = True
+            if self._program is not None:
+                self._program.close()
+            body = penv.arena.by_name[me]
+            info["won"] = bool(body.alive and not any(b.alive for b in penv.arena.bodies if b is not body))
+            info["scores"] = penv.scores()      # a truncated round is closed by the next reset()
+        return obs[me], float(total), bool(term), bool(trunc), info
+
+    def render(self):
+        return self.penv.render()
+
+    def close(self) -> None:
+        self.penv.close()
+
+
+def register_envs() -> None:
+    """Register ``robozoo/Arena-v0`` with Gymnasium (done on import of this module)."""
+    from gymnasium.envs.registration import register, registry
+    if ENV_ID not in registry:
+        register(id=ENV_ID, entry_point="bots.envs:ArenaEnv")
+
+
+register_envs()
