@@ -54,7 +54,7 @@ class RemotePolicy:
         self.stack.reset()
 
     def observe(self, frame: np.ndarray, reward: float) -> int:
-        obs = self.stack.push(frame) if self.obs == "frames" else frame
+        obs = frame if self.obs == "vector" else self.stack.push(frame)
         done = False
         if self.terminal is not None:           # autoreset: the last round's end rides on this message
             reward, won = self.terminal
@@ -110,8 +110,8 @@ class ArenaVecEnv:
                  rounds: int = 1, seed: int = 0) -> None:
         self.n_envs = n_envs
         self.obs_kind = obs
-        self.obs_shape = (4, 80, 80) if obs == "frames" else (VECTOR_FEATURES,)
-        self.obs_dtype = np.uint8 if obs == "frames" else np.float32
+        self.obs_shape = (VECTOR_FEATURES,) if obs == "vector" else (4, 80, 80)
+        self.obs_dtype = np.float32 if obs == "vector" else np.uint8
         ctx = mp.get_context("spawn")
         self.conns, self.procs = [], []
         for i in range(n_envs):

@@ -1,6 +1,7 @@
 """Bare torch benchmark: DQN updates/s of the paper's network on random minibatches.
 
-    python -m agents.dqn.bench [--batch-size 32] [--threads 2] [--seconds 10]
+    python -m agents.dqn.bench [--batch-size 32] [--threads 1] [--seconds 10]
+    python -m agents.dqn.bench --loop-seconds 60     # and the training loops beside it, in one run
 
 This is the ceiling the training loop is measured against: the same network, batch, loss and
 optimizer as ``agents.dqn.learner.Learner``, without replay sampling or battles.
@@ -13,12 +14,16 @@ import time
 import torch
 import torch.nn.functional as F
 
+from pathlib import Path
+
 from agents.dqn.network import N_ACTIONS, QNetwork
+
+OLD_LOOP_COMMIT = "4ef70cc"   # the callback-driven loop that issue 9 measured (34 updates/s, 139 decisions/s)
 
 
 def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool = False,
                      double: bool = False, lr: float = 1e-4, n_actions: int = N_ACTIONS,
-                     warmup: int = 5) -> float:
+                     warmup: int = 5, bf16: bool = False) -> float:
     """Updates per second of a plain DQN update loop on random uint8 inputs."""
     q = QNetwork(n_actions, dueling=dueling)
     target = QNetwork(n_actions, dueling=dueling)
@@ -30,14 +35,15 @@ def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool =
     rew = torch.randn(batch_size)
 
     def step() -> None:
-        with torch.no_grad():
-            if double:
-                a = q(nxt).argmax(1, keepdim=True)
-                nq = target(nxt).gather(1, a).squeeze(1)
-            else:
-                nq = target(nxt).max(1).values
-            y = rew + 0.99 * nq
-        pred = q(obs).gather(1, act.unsqueeze(1)).squeeze(1)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            with torch.no_grad():
+                if double:
+                    a = q(nxt).argmax(1, keepdim=True)
+                    nq = target(nxt).gather(1, a).squeeze(1)
+                else:
+                    nq = target(nxt).max(1).values
+                y = rew + 0.99 * nq.float()
+            pred = q(obs).gather(1, act.unsqueeze(1)).squeeze(1).float()
         loss = F.smooth_l1_loss(pred, y)
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -52,18 +58,81 @@ def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool =
     return n / (time.perf_counter() - t0)
 
 
+def loop_rate(seconds: float, bf16: bool, n_envs: int, seed: int = 0) -> tuple[float, float]:
+    """(decisions/s, updates/s) of the real training loop (``--preset paper`` against SittingDuck,
+    frames and the paper's CNN, one update per 4 decisions) over ``seconds``."""
+    import tempfile
+
+    from agents.dqn import train
+    from agents.dqn.config import parse
+    from agents.dqn.learner import Learner
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = parse(["--preset", "paper", "--curriculum", "sittingduck:100000@0.1", "--learning-starts", "500",
+                     "--n-envs", str(n_envs), "--max-seconds", str(seconds), "--checkpoint-every", "1000000",
+                     "--out", tmp, "--no-plots", "--no-progress", "--seed", str(seed)] + (["--bf16"] if bf16 else []))
+        t0 = time.perf_counter()
+        import contextlib, io
+        with contextlib.redirect_stdout(io.StringIO()):
+            train.train(cfg)
+        wall = time.perf_counter() - t0
+        c = Learner.load(Path(tmp) / "dqn.pt").counters
+    return c.env_steps / wall, c.updates / wall
+
+
+def old_loop_rate(seconds: float, commit: str = OLD_LOOP_COMMIT) -> tuple[float, float] | str:
+    """(decisions/s, updates/s) of the training loop before this rewrite (the same network, task and
+    replay ratio), run from ``git archive COMMIT`` in a temporary folder; or why it could not run."""
+    import re
+    import subprocess
+    import sys
+    import tempfile
+    root = Path(__file__).resolve().parents[2]
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            tar = subprocess.run(["git", "-C", str(root), "archive", commit, "agents", "arena", "bots"],
+                                 capture_output=True, check=True).stdout
+            subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
+            out = subprocess.run([sys.executable, "-m", "agents.dqn.throughput", "--slices", "1", "--seconds",
+                                  str(seconds), "--threads", "1"], cwd=tmp, capture_output=True, text=True,
+                                 check=True, env={"PYTHONPATH": tmp, "PATH": "/usr/bin:/bin"}).stdout
+        except (OSError, subprocess.CalledProcessError) as exc:
+            return f"the old loop could not run ({type(exc).__name__})"
+    m = re.search(r"training loop ([\d.]+) updates/s .*?, (\d+) env steps/s", out)
+    return (float(m.group(2)), float(m.group(1))) if m else "the old loop printed no rate"
+
+
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--batch-size", type=int, default=32)
-    p.add_argument("--threads", type=int, default=2, help="torch intra-op threads")
-    p.add_argument("--seconds", type=float, default=10.0)
+    p = argparse.ArgumentParser(prog="python -m agents.dqn.bench", description=__doc__.splitlines()[0],
+                                formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("--batch-size", type=int, default=32, help="minibatch of the bare update")
+    p.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
+    p.add_argument("--seconds", type=float, default=10.0, help="length of each bare measurement")
+    p.add_argument("--loop-seconds", type=float, default=0.0,
+                   help="also time the training loop this long (new loop fp32 and bf16, and the old loop)")
+    p.add_argument("--n-envs", type=int, default=4, help="arenas of the new loop")
     p.add_argument("--dueling", action="store_true")
     p.add_argument("--double", action="store_true")
     a = p.parse_args(argv)
     torch.set_num_threads(a.threads)
-    rate = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)
-    print(f"bare torch DQN update: {rate:.1f} updates/s (batch {a.batch_size}, "
-          f"{a.threads} threads, {1000.0 / rate:.2f} ms/update)")
+    fp32 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)
+    bf16 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, bf16=True)
+    print(f"bare torch DQN update, batch {a.batch_size}, {a.threads} thread(s): fp32 {fp32:.1f} updates/s, "
+          f"bf16 autocast {bf16:.1f} updates/s ({bf16 / fp32:.2f}x)", flush=True)
+    if a.loop_seconds > 0:
+        old = old_loop_rate(a.loop_seconds)
+        new32 = loop_rate(a.loop_seconds, False, a.n_envs)
+        new16 = loop_rate(a.loop_seconds, True, a.n_envs)
+        print("\n| loop | decisions/s | updates/s | updates vs bare (same precision) |")
+        print("| --- | --- | --- | --- |")
+        if isinstance(old, str):
+            print(f"| old loop ({OLD_LOOP_COMMIT}) | {old} | | |")
+        else:
+            print(f"| old loop ({OLD_LOOP_COMMIT}), fp32 | {old[0]:.0f} | {old[1]:.1f} | {100 * old[1] / fp32:.0f}% |")
+        print(f"| new loop, {a.n_envs} arenas, fp32 | {new32[0]:.0f} | {new32[1]:.1f} | {100 * new32[1] / fp32:.0f}% |")
+        print(f"| new loop, {a.n_envs} arenas, bf16 | {new16[0]:.0f} | {new16[1]:.1f} | {100 * new16[1] / bf16:.0f}% |")
+        if not isinstance(old, str):
+            best = max(new32, new16)
+            print(f"\nnew / old decisions per second: {best[0] / old[0]:.2f}x (same replay ratio, one update per 4)")
     return 0
 
 

@@ -86,7 +86,7 @@ class GreedyPolicy:
             self.rng = np.random.default_rng(seed)
 
     def observe(self, frame: np.ndarray, reward: float) -> int:
-        s = self.stack.push(frame) if self.obs == "frames" else frame
+        s = frame if self.obs == "vector" else self.stack.push(frame)
         if self.epsilon > 0 and self.rng.random() < self.epsilon:
             return int(self.rng.integers(len(self.actions)))
         with self._torch.no_grad():
@@ -193,15 +193,16 @@ class DQNRobot(Robot):
         """What the agent knows now, as a drawable scene."""
         return self.knowledge.scene(self._status)
 
-    def frame(self) -> np.ndarray:
-        return render(self.scene())
+    def frame(self, aim_ray: bool = False) -> np.ndarray:
+        return render(self.scene(), aim_ray)
 
     def observation(self, kind: str = "frames") -> np.ndarray:
-        """This decision's input: an 80x80 frame (the policy stacks 4) or the knowledge vector."""
+        """This decision's input: an 80x80 frame (the policy stacks 4; ``frames-aim`` draws the
+        gun's aim ray) or the knowledge vector (``vector``)."""
         if kind == "vector":
             tact = getattr(self, "_tactician", None)
             return vector_observation(self._status, self.knowledge, tact.move_dir if tact else 0)
-        return self.frame()
+        return self.frame(aim_ray=kind == "frames-aim")
 
     # ---------------------------------------------------------------- events
     def _know(self, e) -> None:

@@ -21,7 +21,7 @@ class Config:
     """Every hyperparameter of a training run (defaults: ``--preset best``)."""
 
     seed: int = _f(1, "seed of the networks, exploration and the battles")
-    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN) or vector (the same knowledge as 19 numbers, an MLP)", choices=("frames", "vector"))
+    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN), frames-aim (the same with the gun's aim ray drawn) or vector (the same knowledge as 19 numbers, an MLP)", choices=("frames", "frames-aim", "vector"))
     actions: str = _f("tactics", "paper (the 5 actions), aim (+face_enemy), gun (+gun turns) or tactics (8 strafe/advance/retreat macros with lead-aimed fire)", choices=("paper", "aim", "gun", "tactics"))
     curriculum: str = _f("all:2400@1.0-0.05/0.4", "stages 'OPPONENTS:BATTLES[@EPS[-EPS_END[/FRACTION]]][!WINS]', comma-separated; OPPONENTS is a bot or a group (standard, community, all; '+' joins); EPS decays linearly to EPS_END over FRACTION of the stage; !WINS ends the stage after WINS battles won in a row")
     rounds: int = _f(1, "rounds per training battle (the paper counts one-round battles)")
@@ -44,6 +44,7 @@ class Config:
     threads: int = _f(1, "torch threads of the learner (the arenas are separate processes)")
     out: str = _f("runs/dqn", "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
     checkpoint_every: int = _f(100, "battles between checkpoints (and Q-vs-return checks)")
+    max_seconds: float = _f(0.0, "stop after this many seconds of training (0: no limit), e.g. for a timing run")
     resume: bool = _f(False, "continue from OUT/dqn.pt (weights, optimizer, counters, stage, and the replay when it was small enough to save)")
     plots: bool = _f(True, "draw the PNG plots at the end (--no-plots skips them)")
     progress: bool = _f(True, "a progress bar (--no-progress: one log line per checkpoint)")

@@ -19,6 +19,7 @@ SIZE = 80                 # output is SIZE x SIZE
 SELF_SHADE = 255          # grey levels: the agent, its rivals, bullets
 ENEMY_SHADE = 150
 BULLET_SHADE = 90
+RAY_SHADE = 60            # the aim ray: the line of fire from the agent's gun to the field's edge
 ROBOT_LENGTH = 40.0       # triangle tip-to-base, arena px (a robot is 36 px wide)
 ROBOT_WIDTH = 32.0
 _SHIFT = 4                # fixed-point bits for sub-pixel polygon vertices
@@ -43,6 +44,7 @@ class Scene:
     bullets: list[tuple[float, float]] = field(default_factory=list)
     width: float = 800.0
     height: float = 600.0
+    gun_heading: float | None = None   # drawn as the aim ray when ``render(..., aim_ray=True)``
 
 
 def geometry(width: float, height: float) -> tuple[float, int, int]:
@@ -70,10 +72,20 @@ def _triangle(robot: RobotView, width: float, height: float) -> np.ndarray:
     return np.array([[round(c * _ONE), round(r * _ONE)] for c, r in pix], dtype=np.int32)
 
 
-def render(scene: Scene) -> np.ndarray:
-    """Draw one 80x80 uint8 frame of ``scene``."""
+def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
+    """Draw one 80x80 uint8 frame of ``scene``; ``aim_ray`` adds the gun's line of fire.
+
+    Without the ray a robot is a triangle of about 4x3 pixels, so the agent's heading is legible
+    only to some tens of degrees (``agents.dqn.probe``), far coarser than a shot needs."""
     img = np.zeros((SIZE, SIZE), dtype=np.uint8)
     w, h = scene.width, scene.height
+    if aim_ray:
+        g = math.radians(scene.me.heading if scene.gun_heading is None else scene.gun_heading)
+        reach = math.hypot(w, h)
+        c0, r0 = to_pixel(scene.me.x, scene.me.y, w, h)
+        c1, r1 = to_pixel(scene.me.x + reach * math.sin(g), scene.me.y + reach * math.cos(g), w, h)
+        cv2.line(img, (round(c0 * _ONE), round(r0 * _ONE)), (round(c1 * _ONE), round(r1 * _ONE)),
+                 RAY_SHADE, 1, cv2.LINE_AA, _SHIFT)
     for enemy in scene.enemies:
         cv2.fillPoly(img, [_triangle(enemy, w, h)], ENEMY_SHADE, cv2.LINE_AA, _SHIFT)
     cv2.fillPoly(img, [_triangle(scene.me, w, h)], SELF_SHADE, cv2.LINE_AA, _SHIFT)

@@ -129,4 +129,4 @@ class Knowledge:
         self.bullets = keep
         enemies = [RobotView(e.x, e.y, e.heading) for e in self.enemies.values() if e.alive and e.seen]
         return Scene(RobotView(status.x, status.y, status.heading), enemies, pts,
-                     status.battlefield_width, status.battlefield_height)
+                     status.battlefield_width, status.battlefield_height, status.gun_heading)

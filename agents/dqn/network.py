@@ -87,7 +87,7 @@ class VectorQNetwork(nn.Module):
 
 def make_network(obs: str, n_actions: int, dueling: bool = False) -> nn.Module:
     """The Q-network for an observation kind: ``frames`` (the paper's CNN) or ``vector`` (MLP)."""
-    if obs == "frames":
+    if obs in ("frames", "frames-aim"):
         return QNetwork(n_actions, dueling=dueling)
     if obs == "vector":
         from agents.dqn.observation import VECTOR_FEATURES

@@ -35,7 +35,7 @@ import numpy as np
 from arena import rules
 
 VECTOR_FEATURES = 19
-OBS_KINDS = ("frames", "vector")
+OBS_KINDS = ("frames", "frames-aim", "vector")   # frames-aim: the frames with the gun's aim ray drawn
 
 
 def vector_observation(status, knowledge, move_dir: int = 0) -> np.ndarray:

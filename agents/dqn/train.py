@@ -169,6 +169,7 @@ def train(cfg: Config) -> Path:
     t_window, d_window, u_window, learn_s = time.perf_counter(), 0, 0, 0.0
     next_ckpt = progress_state["battles"] + cfg.checkpoint_every
     obs = envs.reset()
+    t_start = time.perf_counter()
     try:
         with bar:
             task = bar.add_task("dqn", total=total, completed=progress_state["battles"], info="")
@@ -221,7 +222,8 @@ def train(cfg: Config) -> Path:
                     if progress_state["stage"] < len(stages):
                         envs.set_opponents(stages[progress_state["stage"]].opponents)
                 # 5. checkpoint, with the Q-vs-return check and throughput
-                if progress_state["battles"] >= next_ckpt or progress_state["stage"] >= len(stages):
+                out_of_time = cfg.max_seconds > 0 and time.perf_counter() - t_start > cfg.max_seconds
+                if out_of_time or progress_state["battles"] >= next_ckpt or progress_state["stage"] >= len(stages):
                     next_ckpt = progress_state["battles"] + cfg.checkpoint_every
                     save()
                     wall = time.perf_counter() - t_window
@@ -240,6 +242,8 @@ def train(cfg: Config) -> Path:
                               f"updates {learner.counters.updates} {d_window / wall:.0f} dec/s "
                               f"{u_window / wall:.1f} upd/s Q {q:.2f} vs MC {g:.2f}", flush=True)
                     losses, t_window, d_window, u_window, learn_s = [], time.perf_counter(), 0, 0, 0.0
+                if out_of_time:
+                    break
     finally:
         envs.close()
         battles_fh.close()
