@@ -2,7 +2,10 @@
 
 ``run_battle(["corners", "walls"], rounds=35, seed=1)`` returns a ``BattleResult`` with every
 round's score components. The same bots and seed always give the same battle. Names are resolved
-by the registry and each bot is played by a ``BotDriver`` (an ``arena.controller.Controller``).
+by the registry. Built-in bots are played in-process by a ``BotDriver``; plugins (files, entry
+points of other packages, ``exec:`` protocol programs) each run in a sandboxed process behind
+the bot protocol (``bots.sandbox.SandboxController``) unless ``isolate=False`` or they are named
+in ``trusted``. Both are ``arena.controller.Controller``s.
 """
 from __future__ import annotations
 
@@ -13,27 +16,61 @@ from arena.engine import Arena, ArenaConfig
 from arena.results import BattleResult
 from arena.rules import MAX_SKIPPED_TURNS
 from bots.driver import BotDriver
-from bots.registry import bot_name, resolve
+from bots.registry import bot_name, is_plugin, resolve
+
+
+def sandboxed(spec: str | type, isolate: bool = True, trusted: Sequence[str] = ()) -> bool:
+    """Whether ``spec`` runs in a sandbox: a plugin, isolation on, and not named in ``trusted``
+    (by its spec, its robot name or its class name)."""
+    if not isolate or not is_plugin(spec):
+        return False
+    if isinstance(spec, str) and spec.startswith("exec:"):
+        return True        # a protocol program can only run behind the protocol
+    names = {t.strip().lower() for t in trusted}
+    return not ({spec.strip().lower(), bot_name(spec), spec.rsplit(":", 1)[-1].lower()} & names)
+
+
+def reply_timeout(turn_budget_ms: float | None, hang_timeout_s: float) -> float:
+    """How long a sandboxed bot may take to answer one tick: the tick guard's hard limit."""
+    if turn_budget_ms is None:
+        return hang_timeout_s
+    return min(hang_timeout_s, max(0.5, 100 * turn_budget_ms / 1000.0))
 
 
 def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, width: int = 800,
                height: int = 600, gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
                turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
                hang_timeout_s: float = 10.0, on_tick: Callable[[Arena], None] | None = None,
-               start_positions: list[tuple[float, float, float]] | None = None) -> BattleResult:
+               start_positions: list[tuple[float, float, float]] | None = None,
+               isolate: bool = True, trusted: Sequence[str] = (), limits=None) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
 
-    The guard and its arguments are ``arena.battle.play_battle``'s.
+    The guard and its arguments are ``arena.battle.play_battle``'s. ``isolate``/``trusted``:
+    see ``sandboxed``; ``limits`` (a ``bots.sandbox.Limits``) caps the sandboxed bots. A plugin
+    that cannot start in its sandbox plays disabled (every round counts as a crash).
     """
     if rounds < 1:
         raise ValueError("rounds must be at least 1")
     if len(bots) < 2:
         raise ValueError("a battle needs at least two bots")
-    classes = [resolve(b) for b in bots]
     names = robot_names([bot_name(b) for b in bots])
     config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, rounds)
-    drivers = [BotDriver(c, n) for c, n in zip(classes, names)]
-    return play_battle(drivers, names, [bool(getattr(c, "advanced", False)) for c in classes], config,
-                       seed, turn_budget_ms, max_skipped_turns, hang_timeout_s, on_tick,
-                       labels=[b if isinstance(b, str) else b.__name__ for b in bots],
-                       start_positions=start_positions)
+    controllers = []
+    boxes = []
+    try:
+        for b, n in zip(bots, names):
+            if sandboxed(b, isolate, trusted):
+                from bots import sandbox
+                c = sandbox.controller_for(b, n, reply_timeout(turn_budget_ms, hang_timeout_s),
+                                           limits or sandbox.DEFAULT_LIMITS)
+                boxes.append(c)
+                controllers.append(c)
+            else:
+                controllers.append(BotDriver(resolve(b), n))
+        return play_battle(controllers, names, [c.advanced for c in controllers], config,
+                           seed, turn_budget_ms, max_skipped_turns, hang_timeout_s, on_tick,
+                           labels=[b if isinstance(b, str) else b.__name__ for b in bots],
+                           start_positions=start_positions)
+    finally:
+        for c in boxes:
+            c.close()

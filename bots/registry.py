@@ -6,8 +6,10 @@ with a one-line message that says how to fix it.
 """
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.util
+import os
 import sys
 from dataclasses import dataclass
 from importlib import metadata
@@ -87,12 +89,107 @@ def is_file_spec(spec: str) -> bool:
 
 
 def bot_name(spec: str | type) -> str:
-    """The robot name a spec gets in a battle: the registry name, or the class name lower-cased."""
+    """The robot name a spec gets in a battle: the registry name, or the class name lower-cased
+    (``exec:path/to/bot.py``: the file's stem)."""
     if isinstance(spec, type):
         return spec.__name__.lower()
     if is_file_spec(spec):
         return spec.rsplit(":", 1)[1].lower()
+    if spec.strip().startswith("exec:"):
+        return Path(spec.strip()[5:].strip()).stem.lower() or "exec"
     return canonical(spec).strip().lower()
+
+
+def is_plugin(spec: str | type) -> bool:
+    """Code from outside robozoo: a file plugin, a protocol program (``exec:``) or an entry point of
+    another distribution. These run sandboxed by default (``bots.sandbox``); the built-in table
+    and robozoo's own entry points (its learned bots) run in-process. Nothing is imported here."""
+    if isinstance(spec, type):
+        return False
+    spec = spec.strip()
+    if is_file_spec(spec) or spec.startswith("exec:"):
+        return True
+    name = canonical(spec).lower()
+    if name in BY_NAME:
+        return False
+    ep = _entry_points().get(name)
+    return ep is not None and not _is_own(ep)
+
+
+_DATA_SUFFIXES = (".pt", ".pth", ".json", ".npz", ".npy", ".pkl", ".bin", ".onnx")
+_COMMUNITY_PARAMS = Path(__file__).resolve().parent / "community" / "params"
+
+
+def _hash_files(paths, root: Path | None = None) -> str:
+    h = hashlib.sha256()
+    for p in sorted({Path(p) for p in paths}):
+        try:
+            data = p.read_bytes()
+        except OSError:
+            data = b"<unreadable>"
+        h.update(str(p.relative_to(root) if root and p.is_relative_to(root) else p.name).encode())
+        h.update(hashlib.sha256(data).digest())
+    return h.hexdigest()[:16]
+
+
+def _package_dir(module: str) -> Path | None:
+    """The folder of a module's top package, found without running any of its code."""
+    try:
+        spec = importlib.util.find_spec(module.split(".", 1)[0])
+    except (ImportError, ValueError):
+        return None
+    if spec is None:
+        return None
+    if spec.submodule_search_locations:
+        return Path(list(spec.submodule_search_locations)[0])
+    return Path(spec.origin).parent if spec.origin else None
+
+
+def fingerprint(spec: str) -> str:
+    """A short hash of what decides how a bot plays, beyond robozoo's own code: a plugin's code
+    (the file, the ``exec:`` program, or every file of the distribution that provides an entry
+    point) and a learned bot's weights (its package's data files, and the file named by any
+    ``ROBOZOO_*CHECKPOINT`` variable). ``""`` for the built-in sample bots. Imports nothing."""
+    spec = spec.strip()
+    if is_file_spec(spec):
+        return _hash_files([spec.rsplit(":", 1)[0]])
+    if spec.startswith("exec:"):
+        return _hash_files([spec[5:].strip()])
+    name = canonical(spec).lower()
+    env_files = [v for k, v in sorted(os.environ.items())
+                 if k.startswith("ROBOZOO_") and k.endswith("CHECKPOINT") and v and Path(v).is_file()]
+    row = BY_NAME.get(name)
+    if row is not None:
+        if row.kind != "community":
+            return ""
+        return _hash_files([p for p in _COMMUNITY_PARAMS.glob(f"{name}.*")], _COMMUNITY_PARAMS)
+    ep = _entry_points().get(name)
+    if ep is None:
+        return ""
+    module = ep.value.split(":", 1)[0]
+    if _is_own(ep):
+        # robozoo's learned bots: the weights shipped in the bot's package, plus overrides
+        try:
+            mspec = importlib.util.find_spec(module.rsplit(".", 1)[0]) if "." in module else None
+        except (ImportError, ValueError):
+            mspec = None
+        folder = Path(list(mspec.submodule_search_locations)[0]) if mspec and mspec.submodule_search_locations else None
+        files = [p for p in folder.rglob("*") if p.suffix in _DATA_SUFFIXES] if folder else []
+        return _hash_files(files + [Path(f) for f in env_files], folder)
+    dist = getattr(ep, "dist", None)
+    files = []
+    if dist is not None and dist.files:
+        files = [Path(dist.locate_file(f)) for f in dist.files
+                 if str(f).endswith((".py",) + _DATA_SUFFIXES) and "__pycache__" not in str(f)]
+        files = [f for f in files if f.is_file()]
+    if not files:   # an editable install lists no code: hash its package folder
+        folder = _package_dir(module)
+        if folder is not None and folder.is_dir():
+            files = [p for p in folder.rglob("*") if p.suffix in (".py",) + _DATA_SUFFIXES
+                     and "__pycache__" not in p.parts]
+        elif folder is not None:
+            files = [folder]
+    return _hash_files(files)
 
 
 def resolve(spec: str | type) -> type:

@@ -218,8 +218,9 @@ def test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal(capsys, tmp_pa
 def test_a_dead_worker_has_its_battle_rerun(capsys, tmp_path, faulty, monkeypatch):
     monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "died-once"))
     js = tmp_path / "k.json"
+    # trusted, so it runs in the worker itself (sandboxed, it could only take down its sandbox)
     run_cli(capsys, "run", "--bots", f"corners,walls,{faulty}:Killer", "--rounds", 2, "--workers", 2,
-            "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
+            "--trusted", "Killer", "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
     doc = json.loads(js.read_text())
     assert (tmp_path / "died-once").exists()
     assert doc["failed_battles"] == [] and doc["battles_played"] == 3
@@ -244,7 +245,7 @@ def test_broken_plugins_are_reported_in_one_line_and_the_rest_play(capsys, tmp_p
 def test_ray_backend_gives_identical_tables(capsys, tmp_path, faulty, monkeypatch):
     # the Killer takes down one worker under each backend; both re-run its battle
     common = ["run", "--bots", f"corners,walls,spinbot,{faulty}:Killer", "--rounds", 2, "--workers", 2,
-              "--out", "", "--quiet"]
+              "--trusted", "Killer", "--out", "", "--quiet"]
     monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "local-died"))
     run_cli(capsys, *common, "--db", tmp_path / "l.sqlite", "--json", tmp_path / "local.json")
     monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "ray-died"))

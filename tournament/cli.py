@@ -9,6 +9,7 @@ import argparse
 import importlib
 import importlib.util
 import json
+import math
 import os
 import shlex
 import sys
@@ -40,6 +41,30 @@ def parse_field(text: str) -> tuple[int, int]:
     return w, h
 
 
+def _number(kind, low=None, high=None, low_open=False, what=""):
+    """An argparse type: a finite number (NaN and +-inf are refused) within [low, high]."""
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a {'whole ' if kind is int else ''}number") from None
+        if kind is float and not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
+        if low is not None and (value < low or (low_open and value == low)):
+            raise argparse.ArgumentTypeError(f"{text} is out of range: {what or ('more than' if low_open else 'at least') + f' {low:g}'}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"{text} is out of range: {what or f'at most {high:g}'}")
+        return value
+    parse.__name__ = "whole number" if kind is int else "number"
+    return parse
+
+
+POSITIVE_INT = _number(int, 1)
+COUNT = _number(int, 0)
+SEED = _number(int, 0, 2 ** 63 - 1, what="0 .. 2**63-1")
+POSITIVE = _number(float, 0.0, low_open=True)
+
+
 def _int_list(text: str, flag: str) -> list[int]:
     try:
         vals = [int(v) for v in text.split(",") if v.strip()]
@@ -65,12 +90,12 @@ def build_parser() -> Parser:
                    "entry-point plugins, or path/to/file.py:ClassName")
     r.add_argument("--mode", default=None, help="round-robin (every pair of bots, 1v1; the default), "
                    "melee (all bots in every battle) or series (exactly two bots)")
-    r.add_argument("--rounds", type=int, default=None, metavar="N", help="rounds per battle (default 35, RoboRumble's format)")
-    r.add_argument("--battles", type=int, default=1, metavar="K",
+    r.add_argument("--rounds", type=POSITIVE_INT, default=None, metavar="N", help="rounds per battle (default 35, RoboRumble's format)")
+    r.add_argument("--battles", type=POSITIVE_INT, default=1, metavar="K",
                    help="battles per pairing (melee/series: battles in all); more battles narrow the "
                    "confidence intervals (default 1)")
-    r.add_argument("--seed", type=int, default=0, metavar="S", help="tournament seed; every battle seed derives from it (default 0)")
-    r.add_argument("--workers", type=int, default=None, metavar="W",
+    r.add_argument("--seed", type=SEED, default=0, metavar="S", help="tournament seed, 0 or more; every battle seed derives from it (default 0)")
+    r.add_argument("--workers", type=POSITIVE_INT, default=None, metavar="W",
                    help=f"parallel battles (default: one per core, here {os.cpu_count()})")
     r.add_argument("--backend", default="local", help="local (a process pool, the default) or ray "
                    "(Ray tasks; needs pip install 'robozoo[ray]')")
@@ -81,16 +106,17 @@ def build_parser() -> Parser:
                    help=f"write the tables as Markdown and CSV into DIR (default {DEFAULT_OUT}/; '' to skip)")
     r.add_argument("--name", help="file stem of the tables in --out (default MODE-TOURNAMENTID)")
     r.add_argument("--field", default=None, metavar="WxH", help="battlefield WIDTHxHEIGHT (default 800x600)")
-    r.add_argument("--gun-cooling-rate", type=float, default=None, metavar="RATE", help="gun heat lost per tick (default 0.1)")
-    r.add_argument("--inactivity-time", type=int, default=None, metavar="TICKS",
+    r.add_argument("--gun-cooling-rate", type=_number(float, 0.0, 10.0, low_open=True, what="more than 0, at most 10"),
+                   default=None, metavar="RATE", help="gun heat lost per tick (default 0.1)")
+    r.add_argument("--inactivity-time", type=COUNT, default=None, metavar="TICKS",
                    help="ticks without damage before robots are zapped (default 450)")
-    r.add_argument("--turn-budget-ms", type=float, default=None, metavar="MS",
+    r.add_argument("--turn-budget-ms", type=POSITIVE, default=None, metavar="MS",
                    help="time a bot may think per tick, in ms: a slower tick is skipped; --max-skipped-turns "
                    "in a row, or one tick 100x over budget (at least 0.5 s, which also stops a bot that "
                    "hangs), disable the bot for the round (default: no budget)")
-    r.add_argument("--max-skipped-turns", type=int, default=30, metavar="N",
+    r.add_argument("--max-skipped-turns", type=POSITIVE_INT, default=30, metavar="N",
                    help="skipped ticks in a row that disable a bot for the round (default 30, as Robocode)")
-    r.add_argument("--battle-timeout", type=float, default=900.0, metavar="S",
+    r.add_argument("--battle-timeout", type=POSITIVE, default=900.0, metavar="S",
                    help="seconds a battle may take before its worker is killed and the battle is recorded "
                    "as failed (default 900; for bots that hang, --turn-budget-ms handles it inside the battle)")
     r.add_argument("--battle-file", metavar="FILE", help="a Robocode .battle file: its robots (sample.Corners -> "
@@ -98,6 +124,11 @@ def build_parser() -> Parser:
     r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
                    "(one block per battle, in schedule order)")
     r.add_argument("--quiet", action="store_true", help="no live progress view")
+    r.add_argument("--trusted", metavar="A,B", default="", help="plugins to run in-process, unsandboxed "
+                   "(by spec, robot name or class name): faster, but their code can do anything this "
+                   "process can. Plugins (files, other packages' entry points) run sandboxed by default")
+    r.add_argument("--no-isolate", action="store_true", help="run every plugin in-process (as --trusted "
+                   "with all of them; exec: protocol programs always run behind the protocol)")
 
     b = sub.add_parser("bots", help="list every registered bot", description="List every bot the registry knows.")
     b.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -117,11 +148,12 @@ def build_parser() -> Parser:
     t.add_argument("--opponents", default="corners,walls,tracker,spinbot",
                    help="comma-separated opponents (default corners,walls,tracker,spinbot)")
     t.add_argument("--battles", default="10,100,500", help="battle counts, at least two (default 10,100,500)")
-    t.add_argument("--rounds", type=int, default=1, help="rounds per battle (default 1); a battle is won by "
+    t.add_argument("--rounds", type=POSITIVE_INT, default=1, help="rounds per battle (default 1); a battle is won by "
                    "the higher total score")
-    t.add_argument("--alpha", type=float, default=0.05, help="significance level for the critical t (default 0.05)")
-    t.add_argument("--seed", type=int, default=0, help="seed (default 0)")
-    t.add_argument("--workers", type=int, default=None, help="parallel battles (default: one per core)")
+    t.add_argument("--alpha", type=_number(float, 0.0, 1.0, low_open=True, what="between 0 and 1"), default=0.05,
+                   help="significance level for the critical t (default 0.05)")
+    t.add_argument("--seed", type=SEED, default=0, help="seed, 0 or more (default 0)")
+    t.add_argument("--workers", type=POSITIVE_INT, default=None, help="parallel battles (default: one per core)")
     t.add_argument("--backend", default="local", help="local or ray")
     t.add_argument("--db", default=DEFAULT_DB, help=f"database for the battles (default {DEFAULT_DB}); resumable")
     t.add_argument("--field", default="800x600", help="battlefield WIDTHxHEIGHT (default 800x600)")
@@ -137,10 +169,24 @@ def build_parser() -> Parser:
 
 # -- run --------------------------------------------------------------------------------------------
 def _resolve_roster(specs: list[str], note) -> list[str]:
-    """Drop (with one line each) the bots that cannot be imported or constructed."""
-    from bots.registry import BotError, available, resolve
+    """Drop (with one line each) the bots that cannot be imported or constructed.
+
+    Built-in bots are checked here; plugins (files, exec: programs, other packages' entry points)
+    are imported and built only inside a sandbox (``bots.sandbox.check``), never in this process,
+    so a plugin that exits, hangs or patches robozoo at import cannot touch the tournament.
+    """
+    from bots import sandbox
+    from bots.registry import BotError, available, is_plugin, resolve
     ok = []
     for spec in specs:
+        if is_plugin(spec):
+            try:
+                sandbox.check(spec)
+            except sandbox.SandboxError as exc:
+                note(f"skipping bot '{spec}': {exc}")
+                continue
+            ok.append(spec)
+            continue
         try:
             cls = resolve(spec)
         except BotError as exc:
@@ -155,6 +201,27 @@ def _resolve_roster(specs: list[str], note) -> list[str]:
             continue
         ok.append(spec)
     return ok
+
+
+def _check_output(path: str | None, flag: str, is_dir: bool = False) -> None:
+    """Refuse an output path that cannot be written before anything is played (one line)."""
+    if not path:
+        return
+    p = Path(path)
+    if is_dir:
+        if p.exists() and not p.is_dir():
+            raise UsageError(f"{flag} {path} is a file, not a folder")
+        parent = p
+    else:
+        if p.is_dir() or path.endswith(("/", os.sep)):
+            raise UsageError(f"{flag} {path} is a folder: give a file path, e.g. {Path(path) / 'leaderboard.json'}")
+        parent = p.parent
+    while not parent.exists() and parent != parent.parent:
+        parent = parent.parent
+    if not parent.is_dir():
+        raise UsageError(f"{flag} {path}: {parent} is not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise UsageError(f"{flag} {path}: cannot write in {parent}")
 
 
 def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
@@ -197,6 +264,9 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     if a.backend == "ray" and importlib.util.find_spec("ray") is None:
         raise UsageError("the ray backend needs Ray: pip install 'robozoo[ray]' (or use --backend local)")
 
+    for path, flag, is_dir in ((a.json, "--json", False), (a.results, "--results", False), (a.out, "--out", True)):
+        _check_output(path, flag, is_dir)
+    trusted = _bot_list(a.trusted)
     roster = _resolve_roster(bots, note)
     settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
                                  **values)
@@ -207,13 +277,18 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
             raise UsageError(f"{exc} after skipping the bots above") from None
         raise UsageError(str(exc)) from None
     command = "tournament " + " ".join(shlex.quote(x) for x in argv)
-    run = runner.make_runner(a.backend, a.workers, battle_timeout=a.battle_timeout)
+    run = runner.make_runner(a.backend, a.workers, battle_timeout=a.battle_timeout,
+                             isolation={"isolate": not a.no_isolate, "trusted": trusted})
     with Store(a.db) as store:
         lb = session.play(t, store, run, command=command, live=not a.quiet, console=err)
         battles = store.results(t.id)[0] if a.results else None
     views.show(lb)
-    written = session.write_outputs(lb, json_path=a.json, out_dir=a.out or None, stem=a.name,
-                                    results_path=a.results, battles=battles)
+    try:
+        written = session.write_outputs(lb, json_path=a.json, out_dir=a.out or None, stem=a.name,
+                                        results_path=a.results, battles=battles)
+    except OSError as exc:
+        raise UsageError(f"cannot write {exc.filename or 'the outputs'}: {exc.strerror}; the results are "
+                         f"stored in {a.db} (`tournament show --db {a.db} --id {t.id[:8]}`)") from None
     for p in written:
         err.print(f"wrote {p}", markup=False, highlight=False, soft_wrap=True)
     return 0

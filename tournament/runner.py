@@ -62,14 +62,32 @@ def relabel(result: BattleResult, labels: Iterable[str]) -> BattleResult:
 
 
 def play(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
-    """Play one battle (in whatever process runs it); returns the relabelled result as a dict."""
+    """Play one battle (in whatever process runs it); returns the relabelled result as a dict.
+
+    The process's shared state (rule constants, handler tables, the engine's methods, ...) is
+    put back after the battle (``bots.hygiene``), so an in-process bot cannot change the next one.
+    """
+    from bots import hygiene
     from bots.battle import run_battle
 
+    base = hygiene.baseline()
     spec = BattleSpec.from_dict(spec_d)
     t0 = time.perf_counter()
-    res = run_battle(list(spec.bots), seed=spec.seed, **settings_d)
+    try:
+        res = run_battle(list(spec.bots), seed=spec.seed, **settings_d)
+        out = relabel(res, spec.labels).as_dict()
+    finally:
+        base.restore()
     wall = time.perf_counter() - t0
-    return relabel(res, spec.labels).as_dict(), wall
+    return out, wall
+
+
+def must_retire() -> bool:
+    """After a battle: this worker cannot be made clean again (a thread left running, or state
+    that would not restore), so it must exit and be replaced."""
+    from bots import hygiene
+    base = hygiene.baseline()
+    return bool(base.threads_left() or base.restore())
 
 
 def _one_line(exc: BaseException) -> str:
@@ -88,9 +106,26 @@ def _die_with_parent() -> None:
             pass
 
 
+def _prepare_worker() -> None:
+    """Import the engine and every built-in bot before any battle, then record the baseline that
+    ``play`` restores after each battle (``bots.hygiene``)."""
+    import importlib
+
+    from bots import hygiene
+    from bots.table import BY_NAME
+    import bots.battle  # noqa: F401
+    for row in BY_NAME.values():
+        try:
+            importlib.import_module(row.target.split(":", 1)[0])
+        except Exception:
+            pass
+    hygiene.baseline()
+
+
 def _worker_main(conn) -> None:
     _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C is the parent's to handle
+    _prepare_worker()
     while True:
         try:
             msg = conn.recv()
@@ -104,9 +139,15 @@ def _worker_main(conn) -> None:
         except BaseException as exc:   # a battle that cannot be played is reported, never fatal
             out = ("error", _one_line(exc))
         try:
-            conn.send(out)
+            retire = must_retire()
+        except BaseException:
+            retire = True
+        try:
+            conn.send(out + (("retire",) if retire else ()))
         except (BrokenPipeError, OSError):
             return
+        if retire:
+            os._exit(0)
 
 
 class _Worker:
@@ -126,9 +167,9 @@ class _Worker:
         self.spec: BattleSpec | None = None
         self.started = 0.0
 
-    def give(self, spec: BattleSpec, settings: Settings) -> None:
+    def give(self, spec: BattleSpec, battle_kwargs: dict) -> None:
         self.spec, self.started = spec, time.perf_counter()
-        self.conn.send((spec.as_dict(), settings.battle_kwargs()))
+        self.conn.send((spec.as_dict(), battle_kwargs))
 
     def stop(self) -> None:
         try:
@@ -170,7 +211,7 @@ class LocalRunner:
                     if w.spec is None and queue:
                         spec = queue.popleft()
                         attempts[spec.index] = attempts.get(spec.index, 0) + 1
-                        w.give(spec, settings)
+                        w.give(spec, _battle_kwargs(self, settings))
                 busy = [w for w in pool if w.spec is not None]
                 timeout = None
                 if self.battle_timeout:
@@ -195,7 +236,10 @@ class LocalRunner:
                     wall = time.perf_counter() - w.started
                     if msg is not None:
                         w.spec = None
-                        kind, payload = msg
+                        kind, payload = msg[0], msg[1]
+                        if msg[2:] == ("retire",):     # it could not be cleaned: a fresh one takes over
+                            w.stop()
+                            pool[i] = _Worker(ctx)
                         if kind == "ok":
                             result, wall = payload
                             on_outcome(Outcome(spec, BattleResult.from_dict(result), attempts[spec.index], wall))
@@ -253,7 +297,7 @@ class RayRunner:
         try:
             task = ray.remote(max_retries=self.max_attempts - 1, num_cpus=1,
                               runtime_env={"env_vars": {"PYTHONHASHSEED": WORKER_HASH_SEED}})(play)
-            settings_d = settings.battle_kwargs()
+            settings_d = _battle_kwargs(self, settings)
             refs = {}
             t0 = {}
             for spec in specs:
@@ -285,9 +329,18 @@ class RayRunner:
 
 
 def make_runner(backend: str, workers: int | None, max_attempts: int = 3,
-                battle_timeout: float | None = None) -> Runner:
+                battle_timeout: float | None = None, isolation: dict | None = None) -> Runner:
+    """``isolation``: ``{"isolate": bool, "trusted": [names]}`` for ``run_battle`` (which plugins
+    run sandboxed); it does not change results, so it is not part of the tournament's id."""
     if backend == "local":
-        return LocalRunner(workers, max_attempts, battle_timeout)
-    if backend == "ray":
-        return RayRunner(workers, max_attempts, battle_timeout)
-    raise ValueError(f"unknown backend '{backend}'; choose one of: {', '.join(BACKENDS)}")
+        r = LocalRunner(workers, max_attempts, battle_timeout)
+    elif backend == "ray":
+        r = RayRunner(workers, max_attempts, battle_timeout)
+    else:
+        raise ValueError(f"unknown backend '{backend}'; choose one of: {', '.join(BACKENDS)}")
+    r.isolation = dict(isolation or {})
+    return r
+
+
+def _battle_kwargs(runner, settings: Settings) -> dict:
+    return {**settings.battle_kwargs(), **getattr(runner, "isolation", {})}

@@ -37,10 +37,12 @@ class Settings:
 
 @dataclass(frozen=True)
 class Entrant:
-    """One bot in a tournament: ``label`` names it in every table, ``spec`` is what the registry resolves."""
+    """One bot in a tournament: ``label`` names it in every table, ``spec`` is what the registry
+    resolves, ``fingerprint`` a hash of its plugin code or learned weights (part of the id)."""
 
     label: str
     spec: str
+    fingerprint: str = ""
 
 
 @dataclass(frozen=True)
@@ -84,8 +86,11 @@ class Tournament:
 
     def config(self) -> dict:
         """Everything that determines the results; its hash is the tournament's identity."""
+        fps = {e.label: e.fingerprint for e in self.entrants if e.fingerprint}
         return {"mode": self.mode, "seed": self.seed, "battles_per_pairing": self.battles_per_pairing,
                 "entrants": [[e.label, e.spec] for e in self.entrants],
+                # plugin code and learned weights: a changed bot is a new tournament
+                **({"fingerprints": fps} if fps else {}),
                 "settings": asdict(self.settings),
                 "battles": hashlib.sha256(json.dumps([b.as_dict() for b in self.battles])
                                           .encode()).hexdigest()}
@@ -107,29 +112,55 @@ def derive_seed(seed: int, *parts: object) -> int:
 
 
 def label_for(spec: str) -> str:
-    """The name a bot goes by in tables: a registry name as is, ``path/file.py:Class`` as ``Class``."""
+    """The name a bot goes by in tables: a registry name as is, ``path/file.py:Class`` as ``Class``,
+    ``exec:path/to/bot.py`` as ``bot``."""
+    if spec.startswith("exec:"):
+        return Path(spec[5:].strip()).stem or spec
     if ":" in spec:
         return spec.rsplit(":", 1)[1]
     return spec
 
 
-def make_entrants(specs: list[str]) -> list[Entrant]:
-    """Entrants for the given bot specs, with unique labels; a bot named twice is an error."""
-    seen: dict[str, str] = {}
-    out = []
+def _is_plugin_spec(spec: str) -> bool:
+    return ":" in spec
+
+
+def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None) -> list[Entrant]:
+    """Entrants for the given bot specs, with unique labels; a bot named twice is an error.
+
+    Labels never collide, not even in case: a registry bot keeps its name, and a plugin whose
+    class is named like a registry bot or like another plugin goes by its full spec (then by
+    ``spec (2)``, ...). ``fingerprints`` (spec -> hash) default to ``bots.registry.fingerprint``.
+    """
+    from bots.registry import BY_NAME, fingerprint
+    if len(set(specs)) != len(specs):
+        twice = next(s for s in specs if specs.count(s) > 1)
+        raise ScheduleError(f"bot '{twice}' is listed twice; name each bot once")
+    taken = {s.lower() for s in specs if not _is_plugin_spec(s)} | set(BY_NAME)
+    labels: dict[str, str] = {}
     for spec in specs:
-        if spec in seen.values():
-            raise ScheduleError(f"bot '{spec}' is listed twice; name each bot once")
+        if not _is_plugin_spec(spec):
+            labels[spec] = spec
+    for spec in specs:
+        if spec in labels:
+            continue
         label = label_for(spec)
-        if label in seen:   # two plugins with the same class name: fall back to the full spec
+        if label.lower() in taken:
             label = spec
-        seen[label] = spec
-        out.append(Entrant(label, spec))
-    return out
+        base, k = label, 1
+        while label.lower() in taken:
+            k += 1
+            label = f"{base} ({k})"
+        taken.add(label.lower())
+        labels[spec] = label
+    fps = fingerprints if fingerprints is not None else {}
+    return [Entrant(labels[s], s, fps[s] if s in fps else fingerprint(s)) for s in specs]
 
 
 def _spec_path(spec: str) -> str:
     """File plugins are passed to workers with an absolute path (workers may start elsewhere)."""
+    if spec.startswith("exec:"):
+        return f"exec:{Path(spec[5:].strip()).resolve()}"
     if ":" in spec:
         path, cls = spec.rsplit(":", 1)
         if path.endswith(".py"):

@@ -1,0 +1,397 @@
+"""Untrusted bots in their own process, behind the bot protocol (``bots.protocol``).
+
+``SandboxController`` is an ``arena.controller.Controller``: the engine sees one more robot
+controller, while the bot's code runs in a child process started through ``jail.py`` (namespaces,
+its own uid, a private tmpfs, rlimits: see there and the README's "Isolation" section). The
+child holds no reference to any engine or tournament object: it gets the robot's status and
+events as JSON and answers with its intent, which the engine checks like every other input.
+
+Whatever the child does (raise, hang, print garbage, flood, exit, get killed by a limit) costs
+only its own robot: the controller marks it crashed (the robot is disabled), kills the process,
+and the battle goes on. A bot whose own code raised is disabled for the round, as in-process; a
+bot whose process is gone, hung or broke the protocol stays disabled for the rest of the battle.
+
+Two kinds of sandboxed bots:
+
+* ``plugin_command(spec)``: a file or entry-point plugin written against ``bots.Robot``, played
+  by ``bots.sandbox.runner`` (the ordinary ``BotDriver``) inside the sandbox;
+* ``exec_command(spec)``: ``exec:PATH`` (``exec:path/to/bot.py`` or any executable), a program
+  that speaks the protocol itself.
+"""
+from __future__ import annotations
+
+import json
+import os
+import select
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+from arena.commands import Intent
+from arena.events import Event, RoundEndedEvent
+from arena.status import RobotStatus
+from bots import protocol
+
+JAIL = Path(__file__).resolve().parent / "jail.py"
+EXEC_PREFIX = "exec:"
+_IDLE = Intent()
+_REPO = Path(__file__).resolve().parents[2]
+
+
+@dataclass(frozen=True)
+class Limits:
+    """What a sandboxed bot may use (see ``jail.py`` for how each is enforced)."""
+
+    cpu_s: int = 900                  # CPU seconds for the whole battle (RLIMIT_CPU)
+    memory_mb: int = 2048             # address space (RLIMIT_AS)
+    file_mb: int = 16                 # size of any file it writes, its log included (RLIMIT_FSIZE)
+    disk_mb: int = 64                 # its private /tmp (tmpfs size; root only)
+    nofile: int = 64                  # open files (RLIMIT_NOFILE)
+    nproc: int = 2                    # processes and threads of its uid (root only)
+    start_timeout_s: float = 20.0     # time to import and answer the hello
+
+
+DEFAULT_LIMITS = Limits()
+
+
+class SandboxError(Exception):
+    """The sandboxed bot could not be started; the message is one line."""
+
+
+def is_exec_spec(spec: str) -> bool:
+    return isinstance(spec, str) and spec.startswith(EXEC_PREFIX)
+
+
+def exec_path(spec: str) -> Path:
+    return Path(spec[len(EXEC_PREFIX):].strip())
+
+
+def _python_paths() -> list[str]:
+    """What a Python child needs to read: the interpreter's prefixes, site-packages, robozoo."""
+    out = {os.path.realpath(p) for p in (sys.base_prefix, sys.prefix, sys.exec_prefix, str(_REPO))}
+    out.add(os.path.dirname(os.path.realpath(sys.executable)))
+    for p in sys.path:
+        if p and os.path.isdir(p):
+            out.add(os.path.realpath(p))
+    return sorted(out)
+
+
+def _base_env() -> dict[str, str]:
+    return {"PATH": "/usr/local/bin:/usr/bin:/bin", "LANG": "C.UTF-8", "PYTHONHASHSEED": "0",
+            "PYTHONDONTWRITEBYTECODE": "1", "PYTHONUNBUFFERED": "1", "OPENBLAS_NUM_THREADS": "1",
+            "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
+
+
+def plugin_command(spec: str, check: bool = False) -> tuple[list[str], dict[str, str]]:
+    """(command, files to copy in) that play a ``bots.Robot`` plugin inside the sandbox."""
+    copy_in: dict[str, str] = {}
+    target = spec
+    if ":" in spec and spec.split(":", 1)[0].endswith(".py"):
+        path, cls = spec.rsplit(":", 1)
+        src = Path(path).resolve()
+        copy_in[src.name] = str(src)
+        target = f"{{workdir}}/{src.name}:{cls}"
+    # -I: no user site, no PYTHON* variables, no cwd on the path; the parent's import path is
+    # handed over explicitly (plugins installed with --target/PYTHONPATH are found as here)
+    cmd = [sys.executable, "-I", "-c", _BOOT, json.dumps([p for p in sys.path if p]), target]
+    return cmd + (["--check"] if check else []), copy_in
+
+
+_BOOT = ("import sys, json; sys.path[:] = json.loads(sys.argv.pop(1)); "
+         "from bots.sandbox.runner import run; run(sys.argv[1:])")
+
+
+def exec_command(spec: str) -> tuple[list[str], dict[str, str]]:
+    """(command, files to copy in) for ``exec:PATH``: a program that speaks the protocol."""
+    src = exec_path(spec).resolve()
+    if not src.is_file():
+        raise SandboxError(f"protocol bot '{src}' does not exist: give exec:path/to/program")
+    if src.suffix == ".py":
+        return [sys.executable, "-I", f"{{workdir}}/{src.name}"], {src.name: str(src)}
+    return [f"{{workdir}}/{src.name}"], {src.name: str(src)}
+
+
+class _Channel:
+    """The protocol pipe to one child: lines out, lines in, each with a deadline."""
+
+    def __init__(self, proc: subprocess.Popen):
+        self.proc = proc
+        self.out_fd = proc.stdin.fileno()
+        self.in_fd = proc.stdout.fileno()
+        os.set_blocking(self.out_fd, False)
+        os.set_blocking(self.in_fd, False)
+        self.buf = bytearray()
+
+    def send(self, data: bytes, deadline: float) -> None:
+        view = memoryview(data)
+        while view:
+            try:
+                n = os.write(self.out_fd, view)
+                view = view[n:]
+                continue
+            except BlockingIOError:
+                pass
+            except (BrokenPipeError, OSError):
+                raise protocol.ProtocolError("the bot's process closed its input (it exited)") from None
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError
+            select.select([], [self.out_fd], [], left)
+
+    def receive(self, deadline: float) -> bytes:
+        while True:
+            nl = self.buf.find(b"\n")
+            if nl >= 0:
+                line = bytes(self.buf[:nl])
+                del self.buf[:nl + 1]
+                return line
+            if len(self.buf) > protocol.MAX_LINE:
+                raise protocol.ProtocolError(f"a line over {protocol.MAX_LINE} bytes (output flood)")
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError
+            r, _, _ = select.select([self.in_fd], [], [], left)
+            if not r:
+                continue
+            try:
+                chunk = os.read(self.in_fd, 1 << 16)
+            except BlockingIOError:
+                continue
+            except OSError:
+                chunk = b""
+            if not chunk:
+                raise protocol.ProtocolError("the bot's process exited")
+            self.buf += chunk
+
+
+class SandboxController:
+    """A robot controller whose bot runs in a sandboxed child process (see the module docstring).
+
+    ``reply_timeout_s`` is how long the bot may take to answer one round start or tick; past it,
+    the bot is treated as hung (disabled, process killed). ``name`` is the robot's name in the
+    battle; the bot's own name and version come from its hello (``bot_name``, ``bot_version``).
+    """
+
+    def __init__(self, command: Sequence[str], name: str, copy_in: dict[str, str] | None = None,
+                 reply_timeout_s: float = 10.0, limits: Limits = DEFAULT_LIMITS,
+                 expose: Sequence[str] = ()):
+        self.name = name
+        self.reply_timeout_s = reply_timeout_s
+        self.limits = limits
+        self.crashed = False
+        self.error: str | None = None
+        self.dead: str | None = None          # why the process is gone for the rest of the battle
+        self.advanced = False
+        self.bot_name = name
+        self.bot_version = ""
+        self.jail: dict = {}
+        self.hello: dict = {}
+        self._status: RobotStatus | None = None
+        self._last: Intent | None = None
+        self._tmp = tempfile.TemporaryDirectory(prefix="robozoo-sandbox-")
+        self._log_path = Path(self._tmp.name) / "stderr.log"
+        self.proc: subprocess.Popen | None = None
+        self._chan: _Channel | None = None
+        if not command:
+            self._die("no program to start")
+            return
+        try:
+            self._start(list(command), dict(copy_in or {}), list(expose))
+        except SandboxError as exc:
+            self._die(str(exc))
+
+    # -- process ----------------------------------------------------------------------------------
+    def _start(self, command: list[str], copy_in: dict[str, str], expose: list[str]) -> None:
+        lim = self.limits
+        os.chmod(self._tmp.name, 0o755)
+        cfg = {"copy_in": copy_in, "expose": expose or _python_paths(), "disk_mb": lim.disk_mb,
+               "fallback_dir": self._tmp.name, "env": _base_env(),
+               "limits": {"cpu_s": lim.cpu_s, "as_bytes": lim.memory_mb << 20, "fsize_bytes": lim.file_mb << 20,
+                          "nofile": lim.nofile, "core": 0, "nproc": lim.nproc}}
+        log = open(self._log_path, "wb")
+        try:
+            self.proc = subprocess.Popen([sys.executable, "-I", "-S", str(JAIL), json.dumps(cfg), "--", *command],
+                                         stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log,
+                                         close_fds=True, start_new_session=True, cwd=self._tmp.name)
+        except OSError as exc:
+            raise SandboxError(f"cannot start the sandbox ({exc.strerror})") from None
+        finally:
+            log.close()
+        self._chan = _Channel(self.proc)
+        deadline = time.monotonic() + lim.start_timeout_s
+        try:
+            self.jail = protocol.loads(self._chan.receive(deadline))
+            if self.jail.get("type") != "jail":
+                raise protocol.ProtocolError("the sandbox did not start")
+            msg = protocol.loads(self._chan.receive(deadline))
+            self.hello = msg
+            if msg.get("error"):
+                why = str(msg["error"])
+                for name, src in copy_in.items():    # name the user's file, not the sandbox's copy
+                    why = why.replace(f"{self.jail.get('workdir', '')}/{name}", src)
+                raise SandboxError(why[:400])
+            self.bot_name, self.bot_version, self.advanced = protocol.check_hello(msg)
+        except TimeoutError:
+            raise SandboxError(f"it did not start within {lim.start_timeout_s:g} s (it hangs at import?)") from None
+        except protocol.ProtocolError as exc:
+            raise SandboxError(f"it did not start: {exc}{self._log_tail()}") from None
+
+    def _log_tail(self) -> str:
+        time.sleep(0.05)
+        try:
+            lines = [ln for ln in self._log_path.read_text(errors="replace").splitlines() if ln.strip()]
+        except OSError:
+            return ""
+        return f" ({lines[-1].strip()[:200]})" if lines else ""
+
+    def _kill(self) -> None:
+        p = self.proc
+        if p is None:
+            return
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+            try:
+                p.kill()
+            except ProcessLookupError:
+                pass
+        try:
+            p.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            pass
+        for f in (p.stdin, p.stdout):
+            try:
+                f.close()
+            except OSError:
+                pass
+
+    def _die(self, why: str) -> Intent:
+        """The process is gone for the rest of the battle; the robot is disabled."""
+        self.dead = self.dead or why
+        self.crashed = True
+        self.error = self.error or why
+        self._kill()
+        return _IDLE
+
+    def close(self) -> None:
+        """End the battle for this bot: say bye, then make sure the process and its files are gone."""
+        if self.proc is not None and self.dead is None and self.proc.poll() is None:
+            try:
+                self._chan.send(protocol.dumps({"type": "bye"}), time.monotonic() + 0.5)
+                self.proc.wait(timeout=0.5)
+            except (TimeoutError, protocol.ProtocolError, subprocess.TimeoutExpired, OSError):
+                pass
+        self._kill()
+        self._tmp.cleanup()
+
+    def __del__(self) -> None:
+        try:
+            self._kill()
+        except Exception:
+            pass
+
+    # -- the Controller protocol -----------------------------------------------------------------
+    def _ask(self, msg: dict, status: RobotStatus) -> Intent:
+        deadline = time.monotonic() + self.reply_timeout_s
+        try:
+            self._chan.send(protocol.dumps(msg), deadline)
+            reply = protocol.loads(self._chan.receive(deadline))
+            if reply.get("type") != "intent":
+                raise protocol.ProtocolError(f"expected an intent, got {reply.get('type')!r:.40}")
+            intent = protocol.decode_intent(reply, status, self._last)
+        except TimeoutError:
+            return self._die(f"hung: no answer within {self.reply_timeout_s:g} s")
+        except protocol.ProtocolError as exc:
+            return self._die(f"{exc}{self._log_tail()}")
+        self._last = intent
+        crashed = reply.get("crashed")
+        if crashed:
+            self.crashed = True
+            self.error = str(crashed)[:300]
+            return _IDLE
+        return intent
+
+    def _tell(self, msg: dict) -> None:
+        try:
+            self._chan.send(protocol.dumps(msg), time.monotonic() + self.reply_timeout_s)
+        except TimeoutError:
+            self._die(f"hung: not reading its input for {self.reply_timeout_s:g} s")
+        except protocol.ProtocolError as exc:
+            self._die(str(exc))
+
+    def start_round(self, status: RobotStatus) -> Intent:
+        if self.dead is not None:
+            self.crashed, self.error = True, self.dead
+            return _IDLE
+        self.crashed, self.error = False, None
+        self._last = None
+        return self._ask({"type": "round", "status": protocol.encode_status(status)}, status)
+
+    def step(self, status: RobotStatus, events: Sequence[Event]) -> Intent:
+        if self.crashed:
+            return _IDLE
+        return self._ask({"type": "tick", "status": protocol.encode_status(status),
+                          "events": [protocol.encode_event(e) for e in events]}, status)
+
+    def died(self, status: RobotStatus, events: Sequence[Event]) -> None:
+        if not self.crashed:
+            self._tell({"type": "death", "status": protocol.encode_status(status),
+                        "events": [protocol.encode_event(e) for e in events]})
+
+    def end_round(self, event: RoundEndedEvent) -> None:
+        if self.dead is None:
+            self._tell({"type": "round_end", "event": protocol.encode_event(event)})
+
+
+def controller_for(spec: str, name: str, reply_timeout_s: float = 10.0,
+                   limits: Limits = DEFAULT_LIMITS) -> SandboxController:
+    """The sandboxed controller of a plugin spec (file, entry point) or an ``exec:`` program."""
+    try:
+        if is_exec_spec(spec):
+            cmd, copy_in = exec_command(spec)
+            return SandboxController(cmd, name, copy_in, reply_timeout_s, limits)
+        cmd, copy_in = plugin_command(spec)
+    except SandboxError as exc:
+        c = SandboxController([], name)   # never started: disabled for the whole battle
+        c.dead = c.error = str(exc)
+        return c
+    return SandboxController(cmd, name, copy_in, reply_timeout_s, limits)
+
+
+def check(spec: str, limits: Limits = DEFAULT_LIMITS) -> dict:
+    """Import and build a plugin inside a sandbox, without importing it here.
+
+    Returns its hello (``name``, ``version``, ``advanced``) and the sandbox report (``jail``);
+    raises SandboxError (one line) if it cannot be imported, built, or started in time.
+    """
+    if is_exec_spec(spec):
+        cmd, copy_in = exec_command(spec)
+    else:
+        cmd, copy_in = plugin_command(spec, check=True)
+    c = SandboxController(cmd, "check", copy_in, limits.start_timeout_s, limits)
+    try:
+        if c.dead is not None:
+            raise SandboxError(c.dead)
+        return {**c.hello, "jail": c.jail}
+    finally:
+        c.close()
+
+
+def describe_jail(report: dict) -> str:
+    """One line: what the sandbox enforces on this machine, and what it could not."""
+    applied = [a for a in report.get("applied", []) if not a.startswith("exposed:")]
+    line = "sandbox: " + ", ".join(applied)
+    if report.get("missing"):
+        line += "; not available here: " + ", ".join(report["missing"])
+    return line
+
+
+__all__ = ["SandboxController", "Limits", "DEFAULT_LIMITS", "SandboxError", "controller_for", "check",
+           "is_exec_spec", "describe_jail"]

@@ -1,0 +1,102 @@
+"""Inside the sandbox: import one plugin bot and play it over the bot protocol.
+
+``python -I -m bots.sandbox.runner SPEC [--check]`` (``bots.sandbox`` starts it through
+``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class`` or an
+entry-point name. The plugin is driven by the ordinary ``bots.driver.BotDriver`` and every
+message is translated to and from ``bots.protocol`` JSON lines. ``--check`` imports the plugin,
+builds one instance, answers the hello (with ``"error"`` if that failed) and exits: how the
+tournament validates plugins without importing them itself.
+
+The protocol runs on private copies of the standard input and output taken before the plugin is
+imported; file descriptors 0 and 1 then point at /dev/null and ``sys.stdout`` at standard error,
+so a plugin's prints cannot corrupt the protocol.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+
+def _take_protocol_fds():
+    proto_in = os.fdopen(os.dup(0), "rb", buffering=0)
+    proto_out = os.fdopen(os.dup(1), "wb", buffering=0)
+    null = os.open(os.devnull, os.O_RDWR)
+    os.dup2(null, 0)
+    os.dup2(2, 1)
+    os.close(null)
+    sys.stdin = open(os.devnull)
+    sys.stdout = sys.stderr
+    return proto_in, proto_out
+
+
+def main(argv: list[str]) -> int:
+    proto_in, proto_out = _take_protocol_fds()
+    from bots import protocol
+    from bots.driver import BotDriver, describe
+    from bots.registry import BotError, bot_name, resolve
+
+    check = "--check" in argv
+    args = [a for a in argv if a != "--check"]
+    if not args:
+        return 2
+    spec = args[0]
+
+    def send(msg: dict) -> None:
+        proto_out.write(protocol.dumps(msg))
+
+    name = bot_name(spec)
+    try:
+        cls = resolve(spec)
+    except BaseException as exc:   # SystemExit or KeyboardInterrupt at import is a failure too
+        why = str(exc) if isinstance(exc, BotError) else f"failed to import ({describe(exc)})"
+        send(protocol.hello(name, error=why))
+        return 0
+    if check:
+        try:
+            cls()
+        except BaseException as exc:
+            send(protocol.hello(name, error=f"it failed to construct ({describe(exc)})"))
+            return 0
+    send(protocol.hello(name, version=str(getattr(cls, "version", "1")),
+                        advanced=bool(getattr(cls, "advanced", False)), module=getattr(cls, "__module__", "")))
+    if check:
+        return 0
+    driver = BotDriver(cls, name)
+    status = None
+    for line in proto_in:
+        try:
+            msg = protocol.loads(line)
+            kind = msg["type"]
+            if kind == "bye":
+                break
+            if kind in ("round", "tick", "death"):
+                status = protocol.decode_status(msg["status"])
+            if kind == "round":
+                intent = driver.start_round(status)
+            elif kind == "tick":
+                intent = driver.step(status, [protocol.decode_event(e) for e in msg.get("events", [])])
+            elif kind == "death":
+                driver.died(status, [protocol.decode_event(e) for e in msg.get("events", [])])
+                continue
+            elif kind == "round_end":
+                driver.end_round(protocol.decode_event(msg["event"]))
+                continue
+            else:
+                continue
+        except protocol.ProtocolError as exc:
+            print(f"runner: {exc}", file=sys.stderr)
+            return 3
+        send(protocol.encode_intent(intent, driver.error if driver.crashed else None))
+    return 0
+
+
+def run(argv: list[str]) -> None:
+    try:
+        code = main(argv)
+    except BaseException:   # the plugin tore the runner down (it raised from a finalizer, ...)
+        code = 4
+    os._exit(code)    # no atexit handlers or finalizers of the plugin's
+
+
+if __name__ == "__main__":
+    run(sys.argv[1:])
