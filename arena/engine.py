@@ -311,7 +311,9 @@ class Arena:
         assist = b.fire_assist_heading
         # fire assist: a basic Robot's shot from on_scanned_robot flies along the scanned bearing
         # if its radar turned with its gun over the last scan (RobotPeer.turnedRadarWithGun)
-        if assist is not None and not b.advanced and b.turned_radar_with_gun:
+        # (only toward a robot that scan saw: the heading is the one bots.Robot computes from the
+        # ScannedRobotEvent, so a forged heading, e.g. a lead-aimed one, is ignored)
+        if assist is not None and not b.advanced and b.turned_radar_with_gun and assist in b.scanned_headings:
             heading = _abs_angle(math.radians(assist))
         self._set_energy(b, b.energy - power, counts_as_activity=True)
         b.gun_heat += rules.gun_heat(power)
@@ -586,14 +588,18 @@ class Arena:
         b.turned_radar_with_gun = b.last_gun_heading_rad == b.last_radar_heading_rad and b.gun_heading_rad == b.radar_heading_rad
         start = _deg(b.last_radar_heading_rad)
         extent = _deg(_rel_angle(b.radar_heading_rad - b.last_radar_heading_rad))
+        seen = b.scanned_headings = []               # the fire-assist headings this scan allows
         for other in self.bodies:
             if other is b or not other.alive:
                 continue
             if not sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.box_x, other.box_y):
                 continue
             dx, dy = other.x - b.x, other.y - b.y
-            b.events.append(ScannedRobotEvent(other.name, _deg(_rel_angle(_atan2(dx, dy) - b.heading_rad)), math.hypot(dx, dy),
+            bearing = _deg(_rel_angle(_atan2(dx, dy) - b.heading_rad))
+            b.events.append(ScannedRobotEvent(other.name, bearing, math.hypot(dx, dy),
                                               other.energy, _deg(other.heading_rad), other.velocity, time=self.time))
+            if not b.advanced:
+                seen.append(normalize_absolute(b.heading + bearing))
 
     def drain(self, index: int) -> None:
         """Set a robot's energy to 0 (disabled), as Robocode does to a robot whose code failed."""
