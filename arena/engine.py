@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import random
+import struct
 from dataclasses import dataclass
 
 from arena import rules
@@ -37,6 +38,15 @@ _GUN_TURN_RATE_RAD = math.radians(rules.GUN_TURN_RATE)
 _RADAR_TURN_RATE_RAD = math.radians(rules.RADAR_TURN_RATE)
 _fmod = math.fmod
 _atan2 = math.atan2
+_F32 = struct.Struct("f")
+_f32_pack, _f32_unpack = _F32.pack, _F32.unpack
+_HALF = rules.HALF_ROBOT
+
+
+def _box(c: float) -> float:
+    """Centre of Robocode's hit box around ``c``: the box is a ``Rectangle2D.Float``, so its corner
+    c - 18 is rounded to single precision (and the far corner is that float + 36)."""
+    return _f32_unpack(_f32_pack(c - _HALF))[0] + _HALF
 
 
 def _deg(rad: float) -> float:
@@ -132,7 +142,7 @@ class Body:
 
     def reset(self, x: float, y: float, heading: float) -> None:
         self.x, self.y = x, y
-        self.box_x, self.box_y = x, y
+        self.box_x, self.box_y = _box(x), _box(y)
         self.heading_rad = self.gun_heading_rad = self.radar_heading_rad = self.last_heading_rad = self.last_gun_heading_rad = self.last_radar_heading_rad = math.radians(heading)
         self.heading = self.gun_heading = self.radar_heading = _deg_abs(self.heading_rad)
         self.last_heading = self.last_gun_heading = self.last_radar_heading = self.heading
@@ -447,7 +457,7 @@ class Arena:
             h = b.heading_rad
             b.x += v * _sin(h)
             b.y += v * _cos(h)
-            b.box_x, b.box_y = b.x, b.y
+            b.box_x, b.box_y = _box(b.x), _box(b.y)
 
     def _check_walls(self, b: Body) -> None:
         cfg = self.config
@@ -479,7 +489,7 @@ class Arena:
                 fix_x = fix_y * tan_h
         b.x = min(max(b.x + fix_x, half), cfg.width - half)
         b.y = min(max(b.y + fix_y, half), cfg.height - half)
-        b.box_x, b.box_y = b.x, b.y
+        b.box_x, b.box_y = _box(b.x), _box(b.y)
         if b.advanced:
             self._set_energy(b, b.energy - rules.wall_hit_damage(b.velocity), counts_as_activity=False)
         b.distance = 0.0

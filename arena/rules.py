@@ -42,21 +42,19 @@ RAM_KILL_BONUS_FRACTION = 0.30
 
 
 def normalize(angle: float) -> float:
-    """Wrap an angle to (-180, 180]."""
+    """Wrap an angle to [-180, 180), exactly as Robocode's ``Utils.normalRelativeAngleDegrees``
+    (so 180 becomes -180: Corners facing south turns left, not right, toward its corner 0)."""
     a = math.fmod(angle, 360.0)
-    if a <= -180.0:
-        a += 360.0
-    elif a > 180.0:
-        a -= 360.0
-    return a
+    if a >= 0.0:
+        return a if a < 180.0 else a - 360.0
+    return a if a >= -180.0 else a + 360.0
 
 
 def normalize_absolute(angle: float) -> float:
-    """Wrap an angle to [0, 360)."""
+    """Wrap an angle to [0, 360), exactly as Robocode's ``Utils.normalAbsoluteAngleDegrees``
+    (which can give 360.0 for a tiny negative angle)."""
     a = math.fmod(angle, 360.0)
-    if a < 0.0:
-        a += 360.0
-    return 0.0 if a >= 360.0 else a
+    return a if a >= 0.0 else a + 360.0
 
 
 def body_turn_rate(velocity: float) -> float:

@@ -159,21 +159,26 @@ class _Peer:
     """
 
     __slots__ = ("robot", "status", "cmd", "queue", "top_priority", "top_event", "interruptible",
-                 "conditions", "stopped", "radar_body_set")
+                 "conditions", "stopped", "radar_body_set", "rescan_was")
 
-    def __init__(self, robot: "Robot", status: RobotStatus):
+    def __init__(self, robot: "Robot", status: RobotStatus, interruptible: set[int] | None = None):
         self.robot = robot
         self.status = status
         self.cmd = Intent()
         self.queue: list[Event] = []
         self.top_priority = _NO_PRIORITY
         self.top_event: Event | None = None
-        self.interruptible: set[int] = set()
+        # Robocode's EventManager lives for the whole battle and its reset() keeps these flags, so a
+        # robot whose round ended while it was inside scan() called from on_scanned_robot starts the
+        # next round with ScannedRobot still interruptible (issue 12; the driver passes one set per
+        # battle and settles the flag of a robot that dies in scan())
+        self.interruptible: set[int] = set() if interruptible is None else interruptible
         self.conditions: list[Condition] = []
         # Robocode starts every round "stopped" with nothing saved (StandardRobotProxy.initializeRound),
         # so the first stop() saves nothing and the first resume() restores zero movement.
         self.stopped: tuple[float, float, float, float] | None = (0.0, 0.0, 0.0, 0.0)
         self.radar_body_set = False
+        self.rescan_was: bool | None = None   # inside scan() called from on_scanned_robot: the flag before it
 
     def update(self, status: RobotStatus, events: list[Event]) -> None:
         """After a tick: the new status, remaining amounts, and the tick's events."""
@@ -335,7 +340,11 @@ class Robot:
             return
         was = priority in self._peer.interruptible    # BasicRobotProxy.rescan: interruptible for this tick
         self._peer.interruptible.add(priority)
-        yield from self._tick()
+        self._peer.rescan_was = was     # what the driver restores if the robot dies in this tick
+        try:
+            yield from self._tick()
+        finally:
+            self._peer.rescan_was = None
         if not was:
             self._peer.interruptible.discard(priority)
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 from arena.commands import Intent
-from arena.events import DeathEvent, Event, RoundEndedEvent
+from arena.events import DeathEvent, Event, RoundEndedEvent, ScannedRobotEvent
 from arena.status import RobotStatus
 from bots.api import Robot, _Peer, drivable
 
@@ -40,6 +40,7 @@ class BotDriver:
         self.name = name
         self.advanced = bool(getattr(bot_cls, "advanced", False))
         self.battle = SimpleNamespace()
+        self.interruptible: set[int] = set()    # the peer's interruptible flags outlive a round, as in Robocode
         self.bot: Robot | None = None
         self.peer: _Peer | None = None
         self.crashed = False
@@ -54,7 +55,7 @@ class BotDriver:
         self.bot = self.peer = None
         try:
             bot = self.bot_cls()
-            peer = _Peer(bot, status)
+            peer = _Peer(bot, status, self.interruptible)
             object.__setattr__(bot, "_peer", peer)
             object.__setattr__(bot, "battle", self.battle)
             self.bot, self.peer = bot, peer
@@ -78,6 +79,10 @@ class BotDriver:
         if self.crashed or self.peer is None:
             self._close()
             return
+        if self.peer.rescan_was is False:
+            # Robocode: the scan() a robot dies in still returns and restores the flag (the next
+            # blocking call throws); only a round that ends inside scan() leaves it set (issue 12)
+            self.peer.interruptible.discard(ScannedRobotEvent.priority)
         try:
             self.peer.update(status, [])
         except BaseException as exc:

@@ -1,0 +1,129 @@
+"""Mutation check of the engine quirks: change one line, run the quirk tests, restore the file.
+
+Each mutation breaks one of the real-engine details the project exists for; the golden-trace and
+quirk tests must fail on every one. The file is always restored (``finally``, and a backup copy
+next to it is used if the process was killed mid-run: rerunning restores it first).
+
+    python -m tools.mutate              # all mutations; prints the score, exit 1 if any survived
+    python -m tools.mutate --list
+    python -m tools.mutate halt aging   # some of them
+"""
+from __future__ import annotations
+
+import argparse
+import shlex
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).absolute().parent.parent
+TESTS = ["tests/test_quirks.py", "tests/test_golden.py", "tests/test_rules.py"]
+
+
+@dataclass(frozen=True)
+class Mutation:
+    name: str
+    what: str
+    path: str
+    old: str
+    new: str
+
+
+MUTATIONS = (
+    # the five of the issue
+    Mutation("halt", "robots halted one tick early (endTimer > 119)", "arena/engine.py",
+             "if self.end_timer == rules.WIN_HALT_TICKS + 2:",
+             "if self.end_timer == rules.WIN_HALT_TICKS + 1:"),
+    Mutation("aging", "events kept one tick longer (dropped after 3 ticks)", "bots/api.py",
+             "e.time > now - rules.EVENT_MAX_AGE]",
+             "e.time > now - rules.EVENT_MAX_AGE - 1]"),
+    Mutation("fire-assist", "fire assist without the radar-turned-with-gun condition", "arena/engine.py",
+             "not b.advanced and b.turned_radar_with_gun",
+             "not b.advanced"),
+    Mutation("ram-box", "the hit box follows the robot back after a ram", "arena/engine.py",
+             "            b.y -= v * _cos(h)\n",
+             "            b.y -= v * _cos(h); b.box_x, b.box_y = b.x, b.y\n"),
+    Mutation("kill-bonus", "bullet kill bonus of 30 % (the ram kill fraction)", "arena/engine.py",
+             "rules.BULLET_KILL_BONUS_FRACTION * owner.damage_to",
+             "rules.RAM_KILL_BONUS_FRACTION * owner.damage_to"),
+    # the two real-engine details ported for issue 12
+    Mutation("f32-box", "double-precision hit-box corners", "arena/engine.py",
+             "    return _f32_unpack(_f32_pack(c - _HALF))[0] + _HALF\n", "    return c\n"),
+    Mutation("interruptible", "interruptible flags reset every round", "bots/driver.py",
+             "peer = _Peer(bot, status, self.interruptible)", "peer = _Peer(bot, status)"),
+    Mutation("died-in-scan", "a robot that dies inside scan() keeps the flag too", "bots/driver.py",
+             "            self.peer.interruptible.discard(ScannedRobotEvent.priority)\n", "            pass\n"),
+)
+
+
+def _backup(path: Path) -> Path:
+    return path.with_name(path.name + ".mutation-backup")
+
+
+def restore_leftovers() -> None:
+    """Put back any file a killed run left mutated."""
+    for m in MUTATIONS:
+        path = ROOT / m.path
+        bak = _backup(path)
+        if bak.exists():
+            shutil.copyfile(bak, path)
+            bak.unlink()
+            print(f"restored {m.path} from a previous interrupted run", file=sys.stderr)
+
+
+def run_one(m: Mutation, tests: list[str], python: str = sys.executable,
+            command: list[str] | None = None) -> tuple[bool, str]:
+    """Apply ``m``, run ``tests`` (or ``command``); True if a test failed (the mutation was killed)."""
+    path = ROOT / m.path
+    original = path.read_text()
+    if original.count(m.old) != 1:
+        raise SystemExit(f"mutation {m.name}: the line to mutate is not found exactly once in {m.path}; "
+                         f"update tools/mutate.py")
+    bak = _backup(path)
+    shutil.copyfile(path, bak)
+    try:
+        path.write_text(original.replace(m.old, m.new))
+        proc = subprocess.run(command or [python, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *tests],
+                              cwd=ROOT, capture_output=True, text=True)
+    finally:
+        path.write_text(original)
+        bak.unlink(missing_ok=True)
+    lines = proc.stdout.strip().splitlines()
+    failed = [ln for ln in lines if ln.startswith(("FAILED", "ERROR")) or "DIFFERS" in ln]
+    return proc.returncode != 0, failed[0] if failed else (lines[-1] if lines else "")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tools.mutate", description=__doc__.split("\n\n")[0])
+    p.add_argument("names", nargs="*", help="mutations to run (default: all)")
+    p.add_argument("--list", action="store_true")
+    p.add_argument("--tests", default=",".join(TESTS), help="comma-separated test files")
+    p.add_argument("--command", default=None, help="run this shell-split command instead of pytest "
+                   "(a non-zero exit kills the mutation), e.g. 'python -m tools.golden check --dir DIR'")
+    args = p.parse_args(argv)
+    if args.list:
+        for m in MUTATIONS:
+            print(f"{m.name:12} {m.path}: {m.what}")
+        return 0
+    restore_leftovers()
+    tests = args.tests.split(",")
+    command = shlex.split(args.command) if args.command else None
+    base = subprocess.run(command or [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *tests],
+                          cwd=ROOT, capture_output=True, text=True)
+    if base.returncode != 0:
+        print("the tests fail without any mutation: fix them first\n" + base.stdout[-2000:], file=sys.stderr)
+        return 2
+    chosen = [m for m in MUTATIONS if not args.names or m.name in args.names]
+    killed = 0
+    for m in chosen:
+        dead, detail = run_one(m, tests, command=command)
+        killed += dead
+        print(f"{'killed  ' if dead else 'SURVIVED'} {m.name:12} {m.what}" + (f"\n         {detail}" if detail else ""))
+    print(f"mutation score: {killed}/{len(chosen)} killed")
+    return 0 if killed == len(chosen) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
