@@ -87,7 +87,10 @@ def number(value: object, default: float, low: float, high: float, allow_inf: bo
     if type(value) is not float:
         if type(value) not in _NUMBER_TYPES:
             return default
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:            # an int beyond float range (JSON allows 1e400 as 10**400)
+            return high if value > 0 else low
     if value != value:
         return default
     if value == _inf or value == -_inf:
@@ -120,10 +123,31 @@ def heading(value: object) -> float | None:
     if type(value) is not float:
         if type(value) not in _NUMBER_TYPES:
             return None
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:
+            return None
     if value != value or value == _inf or value == -_inf:
         return None
     return value
+
+
+def action_values(action: object, size: int) -> list[float]:
+    """A flat action of exactly ``size`` real numbers as floats (an env action's boundary).
+
+    Refused with a one-line ``ValueError``: anything of another shape (``(2, 3)`` is not six
+    numbers), complex, boolean, string or object dtypes, and ragged input. NaN and +-inf pass
+    (the env maps them like the engine does: NaN is "no command")."""
+    import numpy as np
+    try:
+        arr = np.asarray(action)
+    except (TypeError, ValueError):
+        raise ValueError("not numeric (ragged or mixed input)") from None
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"not numeric: {arr.dtype} values, expected real numbers")
+    if arr.shape != (size,):
+        raise ValueError(f"shape {arr.shape}, expected {size} numbers in a flat array of shape ({size},)")
+    return arr.astype(np.float64).tolist()
 
 
 def sanitize(intent: object) -> Intent | None:

@@ -127,6 +127,9 @@ def build_parser() -> Parser:
     r.add_argument("--trusted", metavar="A,B", default="", help="plugins to run in-process, unsandboxed "
                    "(by spec, robot name or class name): faster, but their code can do anything this "
                    "process can. Plugins (files, other packages' entry points) run sandboxed by default")
+    r.add_argument("--plugin-start-timeout", type=POSITIVE, default=20.0, metavar="S",
+                   help="seconds a sandboxed plugin may take to import and say hello (default 20); "
+                   "one that exits or hangs at import is skipped")
     r.add_argument("--no-isolate", action="store_true", help="run every plugin in-process (as --trusted "
                    "with all of them; exec: protocol programs always run behind the protocol)")
 
@@ -168,7 +171,7 @@ def build_parser() -> Parser:
 
 
 # -- run --------------------------------------------------------------------------------------------
-def _resolve_roster(specs: list[str], note) -> list[str]:
+def _resolve_roster(specs: list[str], note, start_timeout: float = 20.0) -> list[str]:
     """Drop (with one line each) the bots that cannot be imported or constructed.
 
     Built-in bots are checked here; plugins (files, exec: programs, other packages' entry points)
@@ -181,7 +184,7 @@ def _resolve_roster(specs: list[str], note) -> list[str]:
     for spec in specs:
         if is_plugin(spec):
             try:
-                sandbox.check(spec)
+                sandbox.check(spec, sandbox.Limits(start_timeout_s=start_timeout))
             except sandbox.SandboxError as exc:
                 note(f"skipping bot '{spec}': {exc}")
                 continue
@@ -267,7 +270,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     for path, flag, is_dir in ((a.json, "--json", False), (a.results, "--results", False), (a.out, "--out", True)):
         _check_output(path, flag, is_dir)
     trusted = _bot_list(a.trusted)
-    roster = _resolve_roster(bots, note)
+    roster = _resolve_roster(bots, note, a.plugin_start_timeout)
     settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
                                  **values)
     try:

@@ -64,6 +64,27 @@ class StorageError(RuntimeError):
     """A database that cannot be opened or read; the message is one line."""
 
 
+def _guarded(method):
+    """Any failure of a damaged file (SQLite errors, a row that does not decode) becomes one
+    StorageError line; nothing is deleted or rewritten, so what is stored stays as it was."""
+    import functools
+
+    @functools.wraps(method)
+    def call(self, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except StorageError:
+            raise
+        except sqlite3.Error as exc:
+            raise StorageError(f"{self.path} is damaged or not a tournament database ({exc}); "
+                               f"its stored results are left as they are: repair it or give another --db") from None
+        except (ValueError, KeyError, TypeError, IndexError, AttributeError) as exc:
+            raise StorageError(f"{self.path} holds a row that does not decode ({type(exc).__name__}: "
+                               f"{str(exc)[:120]}); the stored results are left as they are: repair it "
+                               f"or give another --db") from None
+    return call
+
+
 class Store:
     """One SQLite file holding any number of tournaments."""
 
@@ -72,12 +93,23 @@ class Store:
         try:
             if self.path.parent and not self.path.parent.exists():
                 self.path.parent.mkdir(parents=True, exist_ok=True)
+            if self.path.is_dir():
+                raise StorageError(f"--db {self.path} is a folder: give a file path, e.g. {self.path / 'tournaments.sqlite'}")
             self.db = sqlite3.connect(str(self.path), timeout=30)
+            tables = {r[0] for r in self.db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            if tables and "tournaments" not in tables:
+                self.db.close()
+                raise StorageError(f"{self.path} is an SQLite file of something else (tables: "
+                                   f"{', '.join(sorted(tables)[:5])}); it is left untouched: give another --db")
             self.db.execute("PRAGMA journal_mode=WAL")
             self.db.execute("PRAGMA synchronous=NORMAL")
             self.db.executescript(SCHEMA)
+            self.db.execute("SELECT id, mode, config, schedule, command, created, updated FROM tournaments LIMIT 0")
+            self.db.execute("SELECT tournament, idx, spec, seed, status, result, attempts, wall_s, error, finished "
+                            "FROM battles LIMIT 0")
         except (sqlite3.Error, OSError) as exc:
-            raise StorageError(f"cannot open tournament database {self.path}: {exc}") from None
+            raise StorageError(f"cannot open tournament database {self.path}: {exc}; its contents are "
+                               f"left as they are") from None
 
     def close(self) -> None:
         self.db.close()
@@ -89,6 +121,7 @@ class Store:
         self.close()
 
     # -- tournaments ------------------------------------------------------------------------
+    @_guarded
     def register(self, tid: str, mode: str, config: dict, battles: list[BattleSpec],
                  command: str | None = None) -> None:
         """Record a tournament (once; a rerun of the same one keeps its first row)."""
@@ -99,6 +132,7 @@ class Store:
                 (tid, mode, json.dumps(config), json.dumps([b.as_dict() for b in battles]),
                  command, now, now))
 
+    @_guarded
     def tournament(self, tid: str | None = None) -> dict:
         """A stored tournament's row (the most recently updated one when ``tid`` is None)."""
         try:
@@ -113,9 +147,13 @@ class Store:
         if row is None:
             which = f"tournament '{tid}'" if tid else "any tournament"
             raise StorageError(f"{self.path} holds no {which}; run `tournament run ... --db {self.path}` first")
-        return {"id": row[0], "mode": row[1], "config": json.loads(row[2]),
+        cfg = json.loads(row[2])
+        for key in ("mode", "seed", "entrants", "settings", "battles_per_pairing"):
+            cfg[key]   # a config without them cannot make tables (KeyError: one line, see _guarded)
+        return {"id": row[0], "mode": row[1], "config": cfg,
                 "schedule": [BattleSpec.from_dict(d) for d in json.loads(row[3])], "command": row[4]}
 
+    @_guarded
     def list_tournaments(self) -> list[tuple[str, str, int, int]]:
         """(id, mode, battles done, battles scheduled) for every stored tournament."""
         rows = self.db.execute(
@@ -124,11 +162,13 @@ class Store:
         return [(r[0], r[1], r[3], len(json.loads(r[2]))) for r in rows]
 
     # -- battles ----------------------------------------------------------------------------
+    @_guarded
     def done(self, tid: str) -> set[int]:
         """Indices of battles finished for a tournament (failed ones are tried again on a rerun)."""
         return {r[0] for r in self.db.execute(
             "SELECT idx FROM battles WHERE tournament = ? AND status = 'done'", (tid,))}
 
+    @_guarded
     def save(self, tid: str, spec: BattleSpec, result: BattleResult, attempts: int = 1,
              wall_s: float | None = None) -> None:
         """Store one finished battle with its per-round components, atomically."""
@@ -152,6 +192,7 @@ class Store:
                  for n in result.names])
             self.db.execute("UPDATE tournaments SET updated = ? WHERE id = ?", (now, tid))
 
+    @_guarded
     def save_failed(self, tid: str, spec: BattleSpec, attempts: int, error: str) -> None:
         """Record a battle given up on (its worker died on every try), so the tables can say so."""
         now = time.time()
@@ -161,6 +202,7 @@ class Store:
                              None, attempts, None, error, now))
             self.db.execute("UPDATE tournaments SET updated = ? WHERE id = ?", (now, tid))
 
+    @_guarded
     def results(self, tid: str) -> tuple[list[tuple[BattleSpec, BattleResult]], list[tuple[BattleSpec, str]]]:
         """Finished battles in schedule order, and the failed ones with their error."""
         done, failed = [], []
@@ -173,6 +215,7 @@ class Store:
                 failed.append((s, error or "failed"))
         return done, failed
 
+    @_guarded
     def attempts(self, tid: str) -> int:
         """Total battle attempts beyond the first (worker deaths that forced a re-run)."""
         row = self.db.execute("SELECT COALESCE(SUM(attempts - 1), 0) FROM battles WHERE tournament = ?",
