@@ -96,7 +96,7 @@ from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 
 from arena import rules
 from arena.battle import RoundLoop, _TickGuard, robot_names
-from arena.commands import Intent
+from arena.commands import Intent, action_values
 from arena.engine import Arena, ArenaConfig
 from arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
                           HitWallEvent, RobotDeathEvent, ScannedRobotEvent)
@@ -402,15 +402,11 @@ class RobocodeParallelEnv(ParallelEnv):
             except (TypeError, ValueError, IndexError):
                 raise ValueError(f"action for {agent} must be an integer 0..{len(PAPER_ACTIONS) - 1} "
                                  f"({', '.join(PAPER_ACTIONS)}), got {action!r}") from None
-        try:
-            values = np.asarray(action, dtype=np.float64).reshape(-1)
-        except (TypeError, ValueError):
-            raise ValueError(f"action for {agent} is not numeric: give 6 numbers "
+        try:     # the engine's boundary for actions: exact shape, real dtype (arena.commands)
+            v = action_values(action, len(ACTION_FIELDS))
+        except ValueError as exc:
+            raise ValueError(f"action for {agent} is {exc}: give {len(ACTION_FIELDS)} numbers "
                              f"({', '.join(ACTION_FIELDS)}) or an arena.Intent") from None
-        if values.shape != (len(ACTION_FIELDS),):
-            raise ValueError(f"action for {agent} has {values.size} numbers, expected {len(ACTION_FIELDS)} "
-                             f"({', '.join(ACTION_FIELDS)})")
-        v = values.tolist()
         if self.action_type == "normalized":
             v = [max(-1.0, min(1.0, x)) if x == x else x for x in v]
             d, b, g, r = (x * s for x, s in zip(v[:4], NORMALIZED_SCALE))
