@@ -79,6 +79,7 @@ class GreedyPolicy:
         self.stack = FrameStack()
         self.seed = seed
         self.rng = np.random.default_rng(seed)
+        self.counts = np.zeros(len(actions), dtype=np.int64)   # decisions per action, for reports
 
     def begin_round(self, seed: int) -> None:
         self.stack.reset()
@@ -88,10 +89,12 @@ class GreedyPolicy:
     def observe(self, frame: np.ndarray, reward: float) -> int:
         s = frame if self.obs == "vector" else self.stack.push(frame)
         if self.epsilon > 0 and self.rng.random() < self.epsilon:
-            return int(self.rng.integers(len(self.actions)))
-        with self._torch.no_grad():
-            q = self.net(self._torch.from_numpy(s[None]))
-        return int(q.argmax(1).item())
+            a = int(self.rng.integers(len(self.actions)))
+        else:
+            with self._torch.no_grad():
+                a = int(self.net(self._torch.from_numpy(s[None])).argmax(1).item())
+        self.counts[a] += 1
+        return a
 
     def finish(self, reward: float, done: bool, won: bool) -> None:
         self.stack.reset()

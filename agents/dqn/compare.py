@@ -25,17 +25,28 @@ from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 REFERENCES = ("dqn-random",) + tuple(f"dqn-fixed-{a}" for a in TACTICS_ACTIONS)
 
 
+def agent_bot(agent: str):
+    """(bot, policy): a registry name, or for ``dqn`` and ``dqn@PATH`` (the ``dqn`` robot playing the
+    checkpoint at PATH) the robot with its own greedy policy, whose action counts the report shows."""
+    if agent != "dqn" and "@" not in agent:
+        return agent, None
+    from agents.dqn.bot import DQNRobot, default_policy
+    policy = default_policy(agent.split("@", 1)[1] if "@" in agent else None)
+    return type("dqn", (DQNRobot,), {"policy": policy}), policy
+
+
 def _battle(job: tuple[str, str, int, int]) -> dict:
-    from arena.results import BattleResult  # noqa: F401  (the worker's imports, once)
     from bots.battle import run_battle
     agent, opponent, seed, rounds = job
-    r = run_battle([agent, opponent], rounds=rounds, seed=seed)
+    bot, policy = agent_bot(agent)
+    r = run_battle([bot, opponent], rounds=rounds, seed=seed)
     me, opp = r.names
     s, o = r.totals[me].total, r.totals[opp].total
     return {"agent": agent, "opponent": opponent, "seed": seed,
             "share": s / (s + o) if s + o > 0 else 0.5,
             "round_wins": sum(1 for x in r.rounds if x.survivors == [me]) / len(r.rounds),
-            "bullet_damage": r.totals[me].bullet_damage}
+            "bullet_damage": r.totals[me].bullet_damage,
+            "actions": dict(zip(policy.actions, policy.counts.tolist())) if policy is not None else None}
 
 
 def compare(agents: list[str], opponents: list[str], seeds: list[int], rounds: int, workers: int = 2,
@@ -82,14 +93,37 @@ def markdown(res: dict, command: str) -> str:
             "| against | mean difference | t | p | pairs |", "| --- | --- | --- | --- | --- |"]
     for a, t in res["paired_tests"].items():
         out.append(f"| {a} | {t['mean_difference']:+.4f} | {t['t']:.2f} | {t['p_one_sided']:.2g} | {t['pairs']} |")
+    shares = action_shares(res, agents[0])
+    if shares:
+        names = list(next(iter(shares.values())))
+        out += ["", f"How `{agents[0]}` plays: the share of its decisions per action against each opponent:", "",
+                "| opponent | " + " | ".join(names) + " |", "| --- | " + " | ".join("---" for _ in names) + " |"]
+        for o, sh in shares.items():
+            out.append(f"| {o} | " + " | ".join(f"{100 * sh[n]:.0f}%" for n in names) + " |")
     return "\n".join(out) + "\n"
+
+
+def action_shares(res: dict, agent: str) -> dict[str, dict[str, float]]:
+    """Opponent -> action -> share of ``agent``'s decisions (empty for agents without a network)."""
+    out = {}
+    for o in res["opponents"]:
+        counts: dict[str, int] = {}
+        for r in res["rows"]:
+            if r["agent"] == agent and r["opponent"] == o and r.get("actions"):
+                for k, v in r["actions"].items():
+                    counts[k] = counts.get(k, 0) + v
+        total = sum(counts.values())
+        if total:
+            out[o] = {k: v / total for k, v in counts.items()}
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m agents.dqn.compare", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--agents", default=",".join(("dqn",) + REFERENCES),
-                   help="bots to compare; the first is tested against each other one")
+                   help="bots to compare (registry names, or dqn@PATH for a checkpoint); the first is tested "
+                        "against each other one")
     p.add_argument("--opponents", default=",".join(SAMPLE_BOTS + COMMUNITY_BOTS), help="opponents (registry names)")
     p.add_argument("--seeds", default="101,102,103", help="battle seeds (never used in training)")
     p.add_argument("--rounds", type=int, default=35, help="rounds per battle")
@@ -97,14 +131,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default="runs/compare/compare", help="write OUT.md and OUT.json")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
+    from agents.dqn.learner import CheckpointError
     from bots.registry import BotError, resolve
     agents = [x.strip() for x in a.agents.split(",") if x.strip()]
     opponents = [x.strip() for x in a.opponents.split(",") if x.strip()]
     try:
         seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
         for b in agents + opponents:
-            resolve(b)
-    except (ValueError, BotError) as exc:
+            if "@" in b:
+                from agents.dqn.bot import default_policy
+                default_policy(b.split("@", 1)[1])
+            else:
+                resolve(b)
+    except (ValueError, BotError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress)

@@ -36,3 +36,38 @@ class DQNPaperRobot(DQNRobot):
     """The paper-exact agent with its shipped checkpoint (``dqn-paper``)."""
 
     checkpoint = PAPER_CHECKPOINT
+
+
+class PaperScripted:
+    """The best hand-written policy we found on the paper's 5 actions (a ceiling for ``dqn-paper``).
+
+    Turn 10 degrees at a time toward the rival's last scanned position; once the gun points
+    within 5 degrees of it, fire when the gun is cool and otherwise step 5 px toward it (closer
+    shots miss less); with no rival seen yet, turn (the radar turns with the body)."""
+
+    obs = "vector"
+    actions = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
+
+    def begin_round(self, seed: int) -> None:
+        pass
+
+    def observe(self, features, reward: float) -> int:
+        sin_b, cos_b, gun_heat = float(features[7]), float(features[8]), float(features[6])
+        if sin_b == 0.0 and cos_b == 0.0:
+            return 0
+        import math
+        bearing = math.degrees(math.atan2(sin_b, cos_b))
+        if bearing > 5.0:
+            return 0
+        if bearing < -5.0:
+            return 1
+        return 4 if gun_heat == 0.0 else 2
+
+    def finish(self, reward: float, done: bool, won: bool) -> None:
+        pass
+
+
+class DQNPaperScripted(DQNRobot):
+    """``PaperScripted`` on the paper's actions (``dqn-paper-scripted``)."""
+
+    policy = PaperScripted()

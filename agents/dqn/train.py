@@ -1,6 +1,6 @@
 """Train the DQN agent in real arena battles: one loop, top to bottom, CleanRL-style.
 
-    tournament train dqn                         # --preset best: 2,400 battles against all 15 bots
+    tournament train dqn                         # --preset best: 6,000 battles against all 15 bots
     tournament train dqn --preset paper          # the paper's agent and curriculum
     tournament train dqn --preset paper --curriculum sittingduck:500@0.1 --out runs/paper-s1
 
