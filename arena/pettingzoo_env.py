@@ -76,7 +76,8 @@ scanned robot still alive: whether one was seen, the scan's age, bearing from th
 body as sin/cos, distance / field diagonal, energy, heading, velocity; the bearing is recomputed
 every tick from the rival's last scanned position), and the step's events as 0/1 flags.
 ``infos[agent]``: ``status`` (``RobotStatus``) and ``events`` (the step's Robocode events),
-what plugin bots consume. ``state()`` is the true state of every robot (``STATE_FIELDS``).
+what plugin bots consume, and on the agent's last step ``won`` (it outlived every other robot).
+``state()`` is the true state of every robot (``STATE_FIELDS``).
 
 Episodes. A robot that dies is terminated and leaves ``agents``; at the round end (about 150
 ticks after the last death) the survivors are terminated too; ``max_cycles`` steps truncate.
@@ -309,6 +310,10 @@ class RobocodeParallelEnv(ParallelEnv):
         self._cycles += 1
         truncate = self.max_cycles is not None and self._cycles >= self.max_cycles
         obs, terms, truncs, infos = {}, {}, {}, {}
+
+        def others_dead(me) -> bool:
+            return not any(b.alive for b in arena.bodies if b is not me)
+
         for agent in agents:
             i = index[agent]
             body = arena.bodies[i]
@@ -318,6 +323,8 @@ class RobocodeParallelEnv(ParallelEnv):
             infos[agent] = {"status": arena.status(body), "events": events[agent]}
             if not body.alive:
                 intents[i] = None
+            if terms[agent] or truncs[agent]:
+                infos[agent]["won"] = body.alive and others_dead(body)
         self.agents = [a for a in agents if not (terms[a] or truncs[a])]
         if not self.agents:
             if not arena.round_over and self.finish_rounds and not truncate:

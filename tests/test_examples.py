@@ -1,0 +1,46 @@
+"""The RL examples run on small budgets, and one of them is shown to learn."""
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def _example(name: str):
+    pytest.importorskip("stable_baselines3")
+    spec = importlib.util.spec_from_file_location(f"example_{name}", EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_ppo_supersuit_learns_to_beat_sittingduck():
+    """PPO through SuperSuit: untrained it destroys SittingDuck in no held-out round; after a short
+    run (the README's command, about 25 s on one core) it wins most of them."""
+    out = _example("sb3_ppo_supersuit").main(
+        ["--opponent", "sittingduck", "--timesteps", "16384", "--field", "400", "--max-cycles", "200",
+         "--stack", "1", "--repeat", "4", "--gamma", "0.95", "--seed", "3", "--eval-rounds", "10"])
+    assert out["untrained"]["won"] <= 1
+    assert out["trained"]["won"] >= out["untrained"]["won"] + 5
+    assert len(out["curve"]) >= 4                       # a learning curve, one row per PPO update
+
+
+def test_ppo_supersuit_runs_against_walls(tmp_path):
+    out = _example("sb3_ppo_supersuit").main(["--timesteps", "512", "--n-steps", "128", "--max-cycles", "60",
+                                               "--eval-rounds", "1", "--plot", str(tmp_path / "ppo.png")])
+    assert out["curve"] and (tmp_path / "ppo.png").stat().st_size > 0
+
+
+def test_sb3_dqn_gym_runs(tmp_path):
+    out = _example("sb3_dqn_gym").main(["--timesteps", "1200", "--max-cycles", "60", "--eval-rounds", "1",
+                                         "--plot", str(tmp_path / "dqn.png")])
+    assert len(out["curve"]) == 5 and (tmp_path / "dqn.png").stat().st_size > 0
+
+
+def test_cleanrl_dqn_frames_runs():
+    out = _example("cleanrl_dqn_frames").main(["--total-timesteps", "500", "--learning-starts", "100",
+                                                "--max-cycles", "60", "--log-every", "2"])
+    assert out["episodes"] >= 2 and out["curve"]

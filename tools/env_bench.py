@@ -1,0 +1,119 @@
+"""Benchmark the RL environments: steps/s beside PettingZoo's performance_benchmark, and rendering.
+
+    python -m tools.env_bench                  # everything (about 20 s)
+    python -m tools.env_bench --seconds 1      # shorter runs of the own measurements
+
+Printed: PettingZoo's ``performance_benchmark`` on the AEC env (its own 5 s loop and output),
+the parallel env's steps/s and ticks/s with random actions (2 agents; 1 agent against Walls),
+the Gymnasium env's steps/s with the paper's blocking actions and with the tactics, and
+``render()`` frames/s to ``rgb_array`` at 400x300 (``render_scale=0.5``) and 800x600.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import time
+
+
+def _timed(fn, seconds: float) -> tuple[int, float, int]:
+    """Run ``fn()`` (returns ticks done) until ``seconds`` pass: (calls, elapsed, ticks)."""
+    n = ticks = 0
+    start = time.perf_counter()
+    while True:
+        ticks += fn()
+        n += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds:
+            return n, elapsed, ticks
+
+
+def parallel_rate(seconds: float, **kwargs) -> tuple[float, float]:
+    import arena
+    from bots.envs import parallel_env
+    env = parallel_env(**kwargs) if kwargs.get("opponents") else arena.parallel_env(**kwargs)
+    env.reset(seed=0)
+    spaces = {a: env.action_space(a) for a in env.possible_agents}
+    for s in spaces.values():
+        s.seed(0)
+
+    def step() -> int:
+        if not env.agents:
+            env.reset()
+        t = env.arena.time
+        env.step({a: spaces[a].sample() for a in env.agents})
+        return env.arena.time - t if env.arena.time >= t else env.arena.time
+
+    n, elapsed, ticks = _timed(step, seconds)
+    return n / elapsed, ticks / elapsed
+
+
+def gym_rate(seconds: float, **kwargs) -> tuple[float, float]:
+    from bots.envs import ArenaEnv
+    env = ArenaEnv(**kwargs)
+    env.reset(seed=0)
+    env.action_space.seed(0)
+
+    def step() -> int:
+        _, _, term, trunc, info = env.step(env.action_space.sample())
+        if term or trunc:
+            env.reset()
+        return len(info["ticks"])
+
+    n, elapsed, ticks = _timed(step, seconds)
+    return n / elapsed, ticks / elapsed
+
+
+def render_rate(seconds: float, scale: float) -> tuple[float, tuple[int, int]]:
+    import arena
+    env = arena.parallel_env(render_mode="rgb_array", render_scale=scale)
+    env.reset(seed=1)
+    for _ in range(40):
+        env.step({a: env.action_space(a).sample() for a in env.agents})
+    frame = env.render()
+
+    def draw() -> int:
+        env.render()
+        return 0
+
+    n, elapsed, _ = _timed(draw, seconds)
+    return n / elapsed, frame.shape[:2]
+
+
+def pettingzoo_benchmark() -> str:
+    import arena
+    from pettingzoo.test import performance_benchmark
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        performance_benchmark(arena.env())
+    return " | ".join(line.strip() for line in out.getvalue().splitlines() if "per second" in line)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tools.env_bench", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seconds", type=float, default=2.0, help="length of each own measurement (default 2)")
+    p.add_argument("--no-pettingzoo", action="store_true", help="skip PettingZoo's 5 s performance_benchmark")
+    args = p.parse_args(argv)
+    s = args.seconds
+    if not args.no_pettingzoo:
+        print(f"pettingzoo performance_benchmark (AEC, 2 agents, raw Box) : {pettingzoo_benchmark()}")
+    rows = [
+        ("parallel env, 2 agents, raw Box", parallel_rate(s)),
+        ("parallel env, 2 agents, normalized Box, repeat 4", parallel_rate(s, action_type="normalized", action_repeat=4)),
+        ("parallel env, 1 agent vs walls, discrete", parallel_rate(s, opponents=["walls"], action_type="discrete")),
+        ("gym env vs walls, normalized Box", gym_rate(s, opponent="walls")),
+        ("gym env vs walls, discrete paper (blocking)", gym_rate(s, opponent="walls", action_type="discrete")),
+        ("gym env vs walls, discrete tactics (8 ticks)", gym_rate(s, opponent="walls", action_type="discrete",
+                                                              actions="tactics")),
+    ]
+    for label, (steps, ticks) in rows:
+        print(f"{label:<52}: {steps:9.0f} steps/s {ticks:9.0f} ticks/s")
+    for scale in (0.5, 1.0):
+        fps, (h, w) = render_rate(s, scale)
+        print(f"{'render rgb_array ' + f'{w}x{h}':<52}: {fps:9.0f} frames/s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
