@@ -46,6 +46,7 @@ action_repeat       1           ticks per step; the action is re-issued on every
 reward              "score"     ``"score"``: change of the agent's Robocode score; ``"energy"``: the
                                 paper's eq. 3, own energy change minus the rivals' (true energies);
                                 a callable ``f(env, agent, events) -> float``, called after every tick
+                                (``env.arena`` is the world: ``env.arena.by_name[agent].energy``, ...)
 max_cycles          None        steps per episode; more truncates the round (None: the round decides)
 finish_rounds       True        when every agent is dead, the opponents play the round out within
                                 that step, so ``scores()`` and later rounds are exactly a battle's
@@ -111,6 +112,7 @@ ACTION_LOW = np.array([-1000, -360, -360, -360, 0, 0], dtype=np.float32)
 ACTION_HIGH = np.array([1000, 360, 360, 360, rules.MAX_BULLET_POWER, rules.MAX_VELOCITY], dtype=np.float32)
 NORMALIZED_SCALE = (100.0, rules.MAX_TURN_RATE, rules.GUN_TURN_RATE, rules.RADAR_TURN_RATE)
 _NAN_DEFAULTS = (0.0, 0.0, 0.0, 0.0, 0.0, rules.MAX_VELOCITY)
+_LOW_LIST, _HIGH_LIST = ACTION_LOW.tolist(), ACTION_HIGH.tolist()
 ACTION_TYPES = ("raw", "normalized", "discrete")
 
 # the paper's five actions, as one tick's commands (the Gymnasium env runs them as blocking calls)
@@ -415,13 +417,12 @@ class RobocodeParallelEnv(ParallelEnv):
             raise ValueError(f"action for {agent} is {exc}: give {len(ACTION_FIELDS)} numbers "
                              f"({', '.join(ACTION_FIELDS)}) or an arena.Intent") from None
         if self.action_type == "normalized":
-            v = [max(-1.0, min(1.0, x)) if x == x else x for x in v]
-            d, b, g, r = (x * s for x, s in zip(v[:4], NORMALIZED_SCALE))
-            f = v[4] if v[4] != v[4] else (0.0 if v[4] <= 0 else 0.1 + 2.9 * v[4])
-            m = v[5] if v[5] != v[5] else 4.0 * (v[5] + 1.0)
-            v = [d, b, g, r, f, m]
-        clean = [d if math.isnan(x) else x for x, d in zip(v, _NAN_DEFAULTS)]
-        clipped = np.clip(clean, ACTION_LOW, ACTION_HIGH).tolist()
+            v = [x if x != x else (-1.0 if x < -1.0 else 1.0 if x > 1.0 else x) for x in v]
+            f, m, k = v[4], v[5], NORMALIZED_SCALE
+            v = [v[0] * k[0], v[1] * k[1], v[2] * k[2], v[3] * k[3],
+                 f if f != f else (0.0 if f <= 0 else 0.1 + 2.9 * f), m if m != m else 4.0 * (m + 1.0)]
+        clipped = [d if x != x else (lo if x < lo else hi if x > hi else x)     # NaN: no command
+                   for x, d, lo, hi in zip(v, _NAN_DEFAULTS, _LOW_LIST, _HIGH_LIST)]
         intent = self._intents[agent]
         (intent.distance, intent.body_turn, intent.gun_turn, intent.radar_turn,
          intent.fire_power, intent.max_velocity) = clipped

@@ -31,6 +31,7 @@ actions         "paper"       discrete actions: ``"paper"`` (``PAPER_ACTIONS``: 
 action_repeat   1             Box actions: ticks per step; discrete: the action runs again until
                               this many ticks have passed (a blocking action always completes)
 reward          "score"       ``"score"``, ``"energy"`` (the paper's eq. 3) or ``f(env, agent, events)``
+                              (``env``: the underlying parallel env, ``ArenaEnv.penv``)
 max_cycles      None          steps (decisions) per episode; then it is truncated
 name            "learner"     the learner's robot name
 render_mode     None          ``"rgb_array"`` or ``"human"``
