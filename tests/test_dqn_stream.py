@@ -92,3 +92,29 @@ def test_frames_probe_collects_labelled_stacks():
     assert plain.shape == aim.shape == (4, 80, 80) and y.shape == (5,)
     assert (aim > 0).sum() > (plain > 0).sum()          # the aim ray adds pixels
     assert np.allclose(y[0] ** 2 + y[1] ** 2, 1, atol=1e-5)
+
+
+def test_arenas_exit_when_the_learner_is_killed():
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    code = ("from agents.dqn.arenas import ArenaVecEnv; from agents.dqn.tactics import TACTICS_ACTIONS; "
+            "import os, numpy as np; e = ArenaVecEnv(2, ['walls'], 'vector', TACTICS_ACTIONS); e.reset(); "
+            "print(' '.join(str(p.pid) for p in e.procs), flush=True); e.step(np.zeros(2)); os.kill(os.getpid(), 9)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    pids = [int(p) for p in out.stdout.split()]
+    assert len(pids) == 2
+    deadline = time.time() + 20
+    while time.time() < deadline and any(_alive(p) for p in pids):
+        time.sleep(0.2)
+    assert not any(_alive(p) for p in pids), "orphaned arenas keep running"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().split()[2] != "Z"
+    except FileNotFoundError:
+        return False

@@ -60,9 +60,12 @@ class RemotePolicy:
             reward, won = self.terminal
             self.info["won"] = won
             self.terminal, done = None, True
-        self.conn.send((obs, float(reward), done, self.info))
+        try:
+            self.conn.send((obs, float(reward), done, self.info))
+            msg = self.conn.recv()
+        except (EOFError, OSError):              # the learner is gone (killed): so is this arena
+            os._exit(0)
         self.info = {}
-        msg = self.conn.recv()
         if msg is None:                          # the learner is done with this arena
             os._exit(0)
         action, pool = msg

@@ -50,12 +50,17 @@ def _battle(job: tuple[str, str, int, int]) -> dict:
 
 
 def compare(agents: list[str], opponents: list[str], seeds: list[int], rounds: int, workers: int = 2,
-            progress: bool = True) -> dict:
-    """Run every (agent, opponent, seed) battle; returns the raw rows and the statistics."""
+            progress: bool = True, reuse: list[dict] | None = None) -> dict:
+    """Run every (agent, opponent, seed) battle; returns the raw rows and the statistics.
+
+    ``reuse``: rows of an earlier run with the same rounds; their battles are not played again
+    (battles are deterministic, so a row is the battle), except the trained agent's."""
     from rich.progress import Progress
     from scipy import stats
-    jobs = [(a, o, s, rounds) for a in agents for o in opponents for s in seeds]
-    rows = []
+    have = {(r["agent"], r["opponent"], r["seed"]): r for r in (reuse or [])
+            if r["agent"] != "dqn" and "@" not in r["agent"]}   # a checkpoint may have changed since
+    rows = [have[a, o, s] for a in agents for o in opponents for s in seeds if (a, o, s) in have]
+    jobs = [(a, o, s, rounds) for a in agents for o in opponents for s in seeds if (a, o, s) not in have]
     with ProcessPoolExecutor(max_workers=workers) as pool, Progress(disable=not progress) as bar:
         task = bar.add_task("battles", total=len(jobs))
         for row in pool.map(_battle, jobs, chunksize=1):
@@ -129,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rounds", type=int, default=35, help="rounds per battle")
     p.add_argument("--workers", type=int, default=2, help="battles in parallel")
     p.add_argument("--out", default="runs/compare/compare", help="write OUT.md and OUT.json")
+    p.add_argument("--reuse", default=None, help="an earlier OUT.json with the same --rounds: its battles are not replayed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
     from agents.dqn.learner import CheckpointError
@@ -146,7 +152,20 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, BotError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress)
+    reuse = None
+    if a.reuse:
+        try:
+            old = json.loads(Path(a.reuse).read_text())
+        except (OSError, ValueError) as exc:
+            print(f"error: cannot read --reuse {a.reuse} ({type(exc).__name__}): give an OUT.json of this tool",
+                  file=sys.stderr)
+            return 2
+        if old.get("rounds") != a.rounds:
+            print(f"error: --reuse {a.reuse} has {old.get('rounds')}-round battles, not {a.rounds}: drop --reuse",
+                  file=sys.stderr)
+            return 2
+        reuse = old["rows"]
+    res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress, reuse)
     cmd = "python -m agents.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
     md = markdown(res, cmd.strip())
     print(md)
