@@ -152,15 +152,13 @@ class _Channel:
                 return line
             if len(self.buf) > protocol.MAX_LINE:
                 raise protocol.ProtocolError(f"a line over {protocol.MAX_LINE} bytes (output flood)")
-            left = deadline - time.monotonic()
-            if left <= 0:
-                raise TimeoutError
-            r, _, _ = select.select([self.in_fd], [], [], left)
-            if not r:
-                continue
             try:
                 chunk = os.read(self.in_fd, 1 << 16)
-            except BlockingIOError:
+            except BlockingIOError:       # nothing yet: wait for it, up to the deadline
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise TimeoutError from None
+                select.select([self.in_fd], [], [], left)
                 continue
             except OSError:
                 chunk = b""

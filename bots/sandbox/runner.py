@@ -18,7 +18,7 @@ import sys
 
 
 def _take_protocol_fds():
-    proto_in = os.fdopen(os.dup(0), "rb", buffering=0)
+    proto_in = os.fdopen(os.dup(0), "rb")          # buffered: readline is one read, not one per byte
     proto_out = os.fdopen(os.dup(1), "wb", buffering=0)
     null = os.open(os.devnull, os.O_RDWR)
     os.dup2(null, 0)
