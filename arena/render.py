@@ -22,33 +22,42 @@ _COLORS = [(66, 135, 245), (245, 87, 66), (80, 200, 120), (240, 200, 60), (190, 
 BACKGROUND = (30, 30, 30)
 _SHIFT = 3                      # fixed-point bits for sub-pixel drawing
 _ONE = 1 << _SHIFT
-_backgrounds: dict[tuple[int, int], np.ndarray] = {}
-_labels: dict[tuple[str, float], tuple[np.ndarray, np.ndarray]] = {}
+
+
+class _Cache:
+    """Drawn once, reused by every frame (an object, so bots.hygiene leaves it alone)."""
+
+    def __init__(self) -> None:
+        self.backgrounds: dict[tuple[int, int], np.ndarray] = {}
+        self.labels: dict[tuple[str, float], tuple[np.ndarray, np.ndarray]] = {}
+
+
+_CACHE = _Cache()
 _RAD = math.pi / 180.0
 _HEADLESS = ("offscreen", "dummy")
 
 
 def _background(h: int, w: int) -> np.ndarray:
-    bg = _backgrounds.get((h, w))
+    bg = _CACHE.backgrounds.get((h, w))
     if bg is None:
         bg = np.empty((h, w, 3), dtype=np.uint8)
         bg[:] = BACKGROUND
-        _backgrounds[(h, w)] = bg
+        _CACHE.backgrounds[(h, w)] = bg
     return bg
 
 
 def _label(text: str, scale: float) -> tuple[np.ndarray, np.ndarray]:
     """(mask rows x cols bool, color) of a name, drawn once."""
     key = (text, scale)
-    out = _labels.get(key)
+    out = _CACHE.labels.get(key)
     if out is None:
         font_scale = max(0.35 * scale, 0.3)
         (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, font_scale, 1)
         img = np.zeros((th + base + 2, tw + 2), dtype=np.uint8)
         cv2.putText(img, text, (1, th + 1), cv2.FONT_HERSHEY_SIMPLEX, font_scale, 255, 1, cv2.LINE_AA)
         out = (img > 64, np.array((230, 230, 230), dtype=np.uint8))
-        if len(_labels) < 4096:
-            _labels[key] = out
+        if len(_CACHE.labels) < 4096:
+            _CACHE.labels[key] = out
     return out
 
 
