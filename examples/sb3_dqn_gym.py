@@ -1,6 +1,6 @@
 """Stable-Baselines3 DQN on the Gymnasium env with the paper's five discrete actions.
 
-    python examples/sb3_dqn_gym.py                          # vs SittingDuck, ~25 s on one core
+    python examples/sb3_dqn_gym.py                          # vs SittingDuck, about a minute
     python examples/sb3_dqn_gym.py --opponent walls --timesteps 200000 --plot dqn.png
 
 The learner picks one of the paper's actions (turn right/left 10 deg, ahead/back 5 px, fire 1;
@@ -10,6 +10,11 @@ rule), so that a round can be won in that time: 25 hits of power 1 destroy Sitti
 round is *won* when the opponent is destroyed and the learner still lives. The script
 evaluates the greedy policy before training and after every quarter of the budget on the same
 held-out seeds, and prints that learning curve (``--plot FILE`` also draws it).
+
+On the default budget the damage dealt rises from about 19 (untrained, by ramming) to 35-55 of
+100, and the rounds won from 0 to a noisy 1-4 of 10: DQN on these five fine-grained actions
+learns slowly (aiming in 10 deg steps at a 36 px robot). ``sb3_ppo_supersuit.py`` with
+``--opponent sittingduck`` is the example that learns to win reliably within CI's budget.
 """
 from __future__ import annotations
 
@@ -48,11 +53,13 @@ def main(argv: list[str] | None = None) -> dict:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--opponent", default="sittingduck")
     p.add_argument("--timesteps", type=int, default=24_000)
-    p.add_argument("--max-cycles", type=int, default=300, help="decisions per round before it is cut")
+    p.add_argument("--max-cycles", type=int, default=600, help="decisions per round before it is cut")
     p.add_argument("--field", type=int, default=400, help="square battlefield side, px")
     p.add_argument("--gun-cooling-rate", type=float, default=0.7)
     p.add_argument("--reward", default="score", choices=["score", "energy"])
-    p.add_argument("--eval-rounds", type=int, default=20)
+    p.add_argument("--eval-rounds", type=int, default=10)
+    p.add_argument("--lr", type=float, default=1e-3)
+    p.add_argument("--gamma", type=float, default=0.95)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--plot", default=None, help="write the learning curve to this PNG")
     args = p.parse_args(argv)
@@ -62,8 +69,8 @@ def main(argv: list[str] | None = None) -> dict:
     torch.set_num_threads(1)
 
     env, eval_env = make_env(args), make_env(args)
-    model = DQN("MlpPolicy", env, learning_rate=2e-3, buffer_size=50_000, learning_starts=1_000, batch_size=64,
-                gamma=0.99, train_freq=4, target_update_interval=250, exploration_fraction=0.2,
+    model = DQN("MlpPolicy", env, learning_rate=args.lr, buffer_size=50_000, learning_starts=1_000, batch_size=64,
+                gamma=args.gamma, train_freq=4, target_update_interval=500, exploration_fraction=0.3,
                 exploration_final_eps=0.05, policy_kwargs=dict(net_arch=[64, 64]), seed=args.seed, verbose=0)
     eval_seed = 10_000 + args.seed
     curve = [(0, evaluate(model, eval_env, args.eval_rounds, eval_seed))]
