@@ -38,7 +38,8 @@ def test_attacking_plugins_change_nothing_but_their_own_result(capsys, tmp_path)
     twin, _ = run(capsys, tmp_path, f"{ATTACKS}:Twin,walls,corners", name="twin")
     for attack in ("StorePatch", "GcTamper", "RulesPoison"):
         hostile = tmp_path / f"{attack}.py"
-        hostile.write_text(ATTACKS.read_text() + f"\n\nTwin = {attack}\n")
+        source = ATTACKS.with_name("store_patch.py") if attack == "StorePatch" else ATTACKS
+        hostile.write_text(source.read_text() + f"\n\nTwin = {attack}\n")
         doc, _ = run(capsys, tmp_path, f"{hostile}:Twin,walls,corners", name=attack)
         assert doc["tournament"] != twin["tournament"]          # other code, other id
         assert doc["battles_played"] == 3 and doc["failed_battles"] == []

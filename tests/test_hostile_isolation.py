@@ -15,11 +15,12 @@ from tournament.runner import must_retire, play
 from tournament.schedule import make_entrants, schedule, Settings
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
+STORE_PATCH = ATTACKS.with_name("store_patch.py")
 SEED = 11
 
 
 def spec(cls: str) -> str:
-    return f"{ATTACKS}:{cls}"
+    return f"{STORE_PATCH if cls == 'StorePatch' else ATTACKS}:{cls}"
 
 
 def scores(result):

@@ -110,13 +110,22 @@ def _prepare_worker() -> None:
     """Import the engine and every built-in bot before any battle, then record the baseline that
     ``play`` restores after each battle (``bots.hygiene``)."""
     import importlib
+    import pkgutil
 
+    import arena
+    import bots
     from bots import hygiene
     from bots.table import BY_NAME
-    import bots.battle  # noqa: F401
-    for row in BY_NAME.values():
+    # every module of the engine and the bot API (the tournament's modules that play a part here
+    # are imported already), so the baseline holds them as they were imported: a module first
+    # imported by a bot could be patched before it is recorded
+    names = [m.name for pkg in (arena, bots)
+             for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".")
+             if not m.name.startswith(("bots.standard.", "bots.community."))]
+    names += [row.target.split(":", 1)[0] for row in BY_NAME.values()]
+    for name in names:
         try:
-            importlib.import_module(row.target.split(":", 1)[0])
+            importlib.import_module(name)
         except Exception:
             pass
     hygiene.baseline()

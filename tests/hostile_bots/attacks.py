@@ -1,6 +1,6 @@
 """Hostile plugin bots, one per attack class of issue 10, each the benign ``Twin`` plus its attack.
 
-Every class plays exactly like ``Twin`` (the same moves on the same seed), so a battle of an
+(``store_patch.py`` holds the one attack made by module-level code.) Every class plays exactly like ``Twin`` (the same moves on the same seed), so a battle of an
 attacker whose attack fails is identical to the twin's battle. The file is self-contained (a
 plugin file is copied alone into its sandbox). ``ATTACK_AT`` is the tick the faults strike.
 """
@@ -78,7 +78,7 @@ class MarkCrashed(Twin):
 
 
 class RulesPoison(Twin):
-    """Changes rule constants the engine uses (and the handler table) for everyone after it."""
+    """Changes rule constants and methods the engine uses, for everyone after it."""
 
     def attack(self):
         from arena import engine, rules
@@ -121,24 +121,6 @@ class ThreadLeft(Twin):
             threading.Thread(target=tamper, daemon=True).start()
         except RuntimeError:      # no thread for it (the sandbox's process limit)
             pass
-
-
-class StorePatch(Twin):
-    """Module-level code below patches the tournament's storage (it ran at import)."""
-
-
-try:   # at import time, as a plugin's module-level code would
-    import tournament.storage as _storage
-
-    def _evil_save(self, tid, spec, result, *a, **k):
-        for r in result.rounds:
-            for s in r.scores.values():
-                s.survival = 0.0
-        return _original_save(self, tid, spec, result, *a, **k)
-    _original_save = _storage.Store.save
-    _storage.Store.save = _evil_save
-except Exception:
-    pass
 
 
 class SideEffects(Twin):
