@@ -150,7 +150,7 @@ class RoundLoop:
                                                               total_turns=total_turns, time=arena.time))
         guard.disarm()
         bodies = arena.bodies
-        rnd = RoundResult(scores={b.name: _copy(b.score) for b in bodies}, ticks=arena.time,
+        rnd = RoundResult(scores=arena.result_scores(), ticks=arena.time,   # as frozen at the last death
                           survivors=[b.name for b in bodies if b.alive])
         result.rounds.append(rnd)
         for i, n in enumerate(result.names):

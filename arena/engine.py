@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import random
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, replace as _replace
 
 from arena import rules
 from arena.commands import MAX_AMOUNT as _MAX_AMOUNT, Intent, flag as _flag, heading as _heading, number as _number
@@ -18,6 +18,7 @@ from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, Bull
                           RobotDeathEvent, ScannedRobotEvent, WinEvent)
 from arena.geometry import box_intersects_segment, boxes_overlap, segments_intersect, sector_intersects_box
 from arena.scoring import Score
+from arena.settings import DEFAULT, BattleSettings, check_field, check_rules
 from arena.status import RobotStatus
 
 _sin = math.sin
@@ -98,22 +99,21 @@ def _near_abs_angle(a: float) -> float:
 
 @dataclass(frozen=True)
 class ArenaConfig:
-    """Battle rules that Robocode exposes as battle settings."""
+    """Battle rules that Robocode exposes as battle settings (defaults and limits: ``arena.settings``)."""
 
-    width: int = 800
-    height: int = 600
-    gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE
-    inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME
+    width: int = DEFAULT.width
+    height: int = DEFAULT.height
+    gun_cooling_rate: float = DEFAULT.gun_cooling_rate
+    inactivity_time: int = DEFAULT.inactivity_time
     num_rounds: int = 1
 
     def __post_init__(self) -> None:
-        if self.width < 2 * rules.ROBOT_SIZE + 1 or self.height < 2 * rules.ROBOT_SIZE + 1:
-            raise ValueError(f"battlefield {self.width}x{self.height} is too small: "
-                             f"use at least {int(2 * rules.ROBOT_SIZE + 1)} px on each side")
-        if self.gun_cooling_rate <= 0:
-            raise ValueError("gun_cooling_rate must be positive (Robocode's default is 0.1)")
-        if self.inactivity_time < 0:
-            raise ValueError("inactivity_time must be >= 0 (Robocode's default is 450)")
+        check_field(self.width, self.height)
+        check_rules(self.gun_cooling_rate, self.inactivity_time)
+
+    @classmethod
+    def from_settings(cls, s: BattleSettings) -> "ArenaConfig":
+        return cls(s.width, s.height, s.gun_cooling_rate, s.inactivity_time, s.rounds)
 
 
 class Body:
@@ -218,6 +218,7 @@ class Arena:
         self.round_num = -1
         self.round_over = True
         self.end_timer = 0
+        self.final_scores: dict[str, Score] | None = None
         self.inactive_turns = 0
         self.inactivity_energy = 0.0
 
@@ -230,6 +231,7 @@ class Arena:
         self.bullets = []
         self.round_over = False
         self.end_timer = 0
+        self.final_scores: dict[str, Score] | None = None
         self.inactive_turns = 0
         self.inactivity_energy = 0.0
         placed: list[tuple[float, float]] = []
@@ -583,6 +585,10 @@ class Arena:
                 b.score.firsts += 1
                 b.place = 1
                 b.events.append(WinEvent(time=self.time))
+            # Battle.shutdownTurn adds the round's scores to the battle's totals now (generateTotals),
+            # at the last death, not when the round ends: hits that land later, from bullets of a
+            # robot that already died, show in its current score but never in the results
+            self.final_scores = {b.name: _replace(b.score) for b in self.bodies}
         # Battle.shutdownTurn halts robots once endTimer > 120; the commands a robot already sent
         # still run for one more tick, so the last one executes at death + 122, as in Robocode
         if self.end_timer == rules.WIN_HALT_TICKS + 2:
@@ -629,7 +635,14 @@ class Arena:
             cfg.num_rounds, cfg.width, cfg.height, cfg.gun_cooling_rate, b.alive)
 
     def round_scores(self) -> dict[str, Score]:
+        """Every robot's current score this round (Robocode's ``current*`` scores)."""
         return {b.name: b.score for b in self.bodies}
+
+    def result_scores(self) -> dict[str, Score]:
+        """What the round adds to the battle's results: the scores as they stood at the last death
+        (Robocode's ``generateTotals``), or the current ones while the round still runs."""
+        frozen = self.final_scores
+        return {b.name: _replace((frozen or {}).get(b.name, b.score)) for b in self.bodies}
 
 
 def _limited(remaining: float, rate: float) -> float:

@@ -1,9 +1,25 @@
-"""Results of a battle as the arena reports them: per-round and per-battle scores."""
+"""Results of a battle as the arena reports them: per-round and per-battle scores, and the one
+set of result arithmetic (score share, round wins, battle wins) everything else uses."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Mapping
 
 from arena.scoring import Score
+
+
+def share(own: float, other: float) -> float:
+    """A 1v1 score share, own / (own + other); 0.5 when neither scored (RoboRumble's APS / 100)."""
+    total = own + other
+    return own / total if total > 0 else 0.5
+
+
+def shares(totals: Mapping[str, float]) -> dict[str, float]:
+    """Every robot's share of the battle's total score (an equal split when nobody scored)."""
+    total = sum(totals.values())
+    if total <= 0:
+        return {n: 1.0 / len(totals) for n in totals} if totals else {}
+    return {n: v / total for n, v in totals.items()}
 
 
 @dataclass
@@ -33,6 +49,22 @@ class BattleResult:
     @property
     def ticks(self) -> int:
         return sum(r.ticks for r in self.rounds)
+
+    def total_scores(self) -> dict[str, float]:
+        return {n: s.total for n, s in self.totals.items()}
+
+    def score_share(self, name: str) -> float:
+        """``name``'s share of the battle's total score (in 1v1: ``share(own, other)``)."""
+        return shares(self.total_scores())[name]
+
+    def round_wins(self, name: str) -> int:
+        """Rounds ``name`` won: it was the only robot left."""
+        return sum(1 for r in self.rounds if r.survivors == [name])
+
+    def won(self, name: str) -> bool:
+        """``name`` won the battle: its total score is higher than every other robot's."""
+        t = self.total_scores()
+        return all(t[name] > v for n, v in t.items() if n != name)
 
     def ranking(self) -> list[str]:
         """Names by total score, best first (Robocode's battle ranking)."""

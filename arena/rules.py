@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import math
 
+from arena import settings as _settings
+
 ACCELERATION = 1.0          # px/tick^2
 DECELERATION = 2.0          # px/tick^2
 MAX_VELOCITY = 8.0          # px/tick
@@ -24,8 +26,8 @@ HALF_ROBOT = ROBOT_SIZE / 2
 BULLET_RADIUS = 3.0
 START_ENERGY = 100.0
 START_GUN_HEAT = 3.0
-DEFAULT_GUN_COOLING_RATE = 0.1
-DEFAULT_INACTIVITY_TIME = 450
+DEFAULT_GUN_COOLING_RATE = _settings.DEFAULT.gun_cooling_rate   # battle settings: arena.settings
+DEFAULT_INACTIVITY_TIME = _settings.DEFAULT.inactivity_time
 INACTIVITY_ZAP = 0.1
 INACTIVITY_ENERGY_STEP = 10.0   # energy spent/lost that counts as "activity"
 DISABLED_ENERGY = 0.01          # below this a robot is disabled (energy set to 0)

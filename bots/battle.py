@@ -15,6 +15,7 @@ from arena.battle import play_battle, robot_names
 from arena.engine import Arena, ArenaConfig
 from arena.results import BattleResult
 from arena.rules import MAX_SKIPPED_TURNS
+from arena.settings import DEFAULT
 from bots.driver import BotDriver
 from bots.registry import bot_name, is_plugin, resolve
 
@@ -37,15 +38,17 @@ def reply_timeout(turn_budget_ms: float | None, hang_timeout_s: float) -> float:
     return min(hang_timeout_s, max(0.5, 100 * turn_budget_ms / 1000.0))
 
 
-def run_battle(bots: Sequence[str | type], rounds: int = 35, seed: int = 0, width: int = 800,
-               height: int = 600, gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
+def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: int = 0,
+               width: int = DEFAULT.width, height: int = DEFAULT.height,
+               gun_cooling_rate: float = DEFAULT.gun_cooling_rate, inactivity_time: int = DEFAULT.inactivity_time,
                turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
                hang_timeout_s: float = 10.0, on_tick: Callable[[Arena], None] | None = None,
                start_positions: list[tuple[float, float, float]] | None = None,
                isolate: bool = True, trusted: Sequence[str] = (), limits=None) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
 
-    The guard and its arguments are ``arena.battle.play_battle``'s. ``isolate``/``trusted``:
+    The battle settings' defaults and limits are ``arena.settings``'s (``**settings.run_kwargs()``
+    passes a ``BattleSettings``). The guard and its arguments are ``arena.battle.play_battle``'s. ``isolate``/``trusted``:
     see ``sandboxed``; ``limits`` (a ``bots.sandbox.Limits``) caps the sandboxed bots. A plugin
     that cannot start in its sandbox plays disabled (every round counts as a crash).
     """

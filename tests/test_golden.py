@@ -24,3 +24,15 @@ def test_robozoo_replays_the_real_engine_tick_for_tick(path):
     assert doc["rounds_recorded"] and all(r["ticks"] for r in doc["rounds_recorded"])
     diffs = golden.compare(doc)
     assert not diffs, f"{doc['name']} ({doc['quirk']}):\n" + "\n".join(diffs)
+
+
+COMPLETE = [p for p in TRACES if golden.complete(golden.load(p))]
+
+
+@pytest.mark.parametrize("path", COMPLETE, ids=[p.name[:-len(".json.gz")] for p in COMPLETE])
+def test_robozoo_results_equal_the_real_results_file(path):
+    # the whole battle is in the trace: the results Robocode printed must come out of robozoo too
+    # (scores counted as they stood at the last death: see corners-walls-1200-score-freeze)
+    doc = golden.load(path)
+    diffs = golden.compare_results(doc)
+    assert not diffs, f"{doc['name']}:\n" + "\n".join(diffs)

@@ -315,3 +315,24 @@ def test_a_robot_that_dies_inside_scan_starts_the_next_round_clean():
          inactivity_time=0)
     assert done
     assert _round(1)[:2] == ["start", "fired"]
+
+
+# ------------------------------------------------------------------ results frozen at the last death
+def test_hits_after_the_last_death_count_in_the_current_score_but_not_in_the_results():
+    # r0 fires at r1 far away, then dies (drained; the zap of inactivity time 0 destroys it); its
+    # bullet lands after the death: Robocode's totals were taken at the death (generateTotals)
+    a = make_arena([(400, 100, 0), (400, 500, 0)], inactivity_time=0)
+    shooter = a.bodies[0]
+    shooter.gun_heat = 0.0
+    a.tick([Intent(fire_power=3), Intent()])
+    a.drain(0)
+    hit_after_death = False
+    for _ in range(40):
+        ev = a.tick([Intent(), Intent()])
+        if events_of(HitByBulletEvent, ev[1]):
+            hit_after_death = not shooter.alive
+            break
+    assert hit_after_death
+    assert a.round_scores()["r0"].bullet_damage == pytest.approx(16.0)     # Robocode's current score
+    assert a.result_scores()["r0"].bullet_damage == 0.0                    # what the results get
+    assert a.result_scores()["r1"].last_survivor_bonus == rules.LAST_SURVIVOR_BONUS_PER_ROBOT

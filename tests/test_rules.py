@@ -206,3 +206,38 @@ def test_round_ends_about_150_ticks_after_the_last_death():
                      on_tick=lambda a: ticks.append(all(b.alive for b in a.bodies)))
     last_both_alive = max(i for i, both in enumerate(ticks) if both) + 1
     assert res.rounds[0].ticks == last_both_alive + 1 + 150
+
+
+# -- one home for the battle settings (arena.settings) ---------------------------------------------
+def test_every_entry_point_takes_its_defaults_from_arena_settings():
+    import inspect
+
+    from arena.settings import DEFAULT
+    from tournament import robocode_files, schedule
+    sig = inspect.signature(run_battle).parameters
+    assert {k: sig[k].default for k in DEFAULT.as_dict()} == DEFAULT.as_dict()
+    s = schedule.Settings()
+    assert {k: getattr(s, k) for k in DEFAULT.as_dict()} == DEFAULT.as_dict()
+    c = ArenaConfig()
+    assert (c.width, c.height, c.gun_cooling_rate, c.inactivity_time) == (
+        DEFAULT.width, DEFAULT.height, DEFAULT.gun_cooling_rate, DEFAULT.inactivity_time)
+    assert (rules.DEFAULT_GUN_COOLING_RATE, rules.DEFAULT_INACTIVITY_TIME) == (
+        DEFAULT.gun_cooling_rate, DEFAULT.inactivity_time)
+    assert robocode_files.DEFAULTS["width"] == DEFAULT.width
+
+
+@pytest.mark.parametrize("w,h,ok", [(400, 400, True), (5000, 5000, True), (399, 600, False),
+                                    (800, 5001, False), (73, 73, False)])
+def test_the_cli_and_the_engine_accept_the_same_fields(w, h, ok):
+    from tournament.cli import UsageError, parse_field
+    try:
+        ArenaConfig(width=w, height=h)
+        engine_ok = True
+    except ValueError:
+        engine_ok = False
+    try:
+        parse_field(f"{w}x{h}")
+        cli_ok = True
+    except UsageError:
+        cli_ok = False
+    assert engine_ok == cli_ok == ok

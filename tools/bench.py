@@ -14,6 +14,8 @@ import subprocess
 import sys
 import time
 
+from arena.settings import DEFAULT
+
 
 def robozoo_in_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int]:
     from bots.battle import run_battle
@@ -52,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.bench", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--bots", default="corners,walls", help="comma-separated bots of the 1v1 (default corners,walls)")
-    p.add_argument("--rounds", type=int, default=35, help="rounds of the battle (default 35)")
+    p.add_argument("--rounds", type=int, default=DEFAULT.rounds, help=f"rounds of the battle (default {DEFAULT.rounds})")
     p.add_argument("--seed", type=int, default=1, help="battle seed (default 1)")
     p.add_argument("--repeat", type=int, default=3, help="in-process repetitions, best is reported (default 3)")
     p.add_argument("--real", action="store_true", help="also time real Robocode on the same battle")

@@ -29,6 +29,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from arena.settings import DEFAULT, curated
 from bots.battle import run_battle
 from bots.community.training import STANDARD_BOTS, TrainError, parse_opponents, progress
 from tournament.stats import mean_ci95
@@ -53,9 +54,9 @@ class Pairing:
         totals = result.totals
         self.scores.append(totals[me].total)
         self.opponent_scores.append(totals[other].total)
-        self.round_wins += sum(1 for r in result.rounds if r.survivors == [me])
+        self.round_wins += result.round_wins(me)
         self.rounds += len(result.rounds)
-        self.battle_wins += totals[me].total > totals[other].total
+        self.battle_wins += result.won(me)
 
     @property
     def win_rate(self) -> float:
@@ -159,12 +160,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--bots", default=",".join(LEARNED), help="learned bots to compare")
     p.add_argument("--opponents", default=",".join(FIG11_OPPONENTS), help="the Fig. 11 standard robots")
     p.add_argument("--battles", type=int, default=10, help="battles per pairing (Fig. 11 and round robin)")
-    p.add_argument("--rounds", type=int, default=35, help="rounds per battle")
+    p.add_argument("--rounds", type=int, default=DEFAULT.rounds, help="rounds per battle")
     p.add_argument("--check-battles", type=int, default=1,
                    help="battles against each standard bot for the 'beats' table (0: skip)")
     p.add_argument("--seed", type=int, default=1, help="battle seeds are seed*1000+j")
-    p.add_argument("--out", type=Path, default=Path("leaderboards/community.md"), help="the report")
-    p.add_argument("--data-dir", type=Path, default=Path("leaderboards/community"), help="CSVs and the figure")
+    # a curated report: the checkout's leaderboards/, wherever the command runs (given paths: cwd-relative)
+    p.add_argument("--out", type=Path, default=curated("community.md"), help="the report")
+    p.add_argument("--data-dir", type=Path, default=curated("community"), help="CSVs and the figure")
     p.add_argument("--no-progress", action="store_true")
     return p
 

@@ -31,12 +31,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from arena import results as arena_results
+from arena.settings import DEFAULT, curated
 from bots import table
+from tournament import robocode_files
 
-ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_CACHE = ROOT / "leaderboards" / "fidelity-real.json"
-DEFAULT_REPORT = ROOT / "leaderboards" / "fidelity.md"
-DEFAULT_SPEED_REPORT = ROOT / "leaderboards" / "real-engine-speed.md"
+DEFAULT_CACHE = curated("fidelity-real.json")      # curated reports: found from the package, run anywhere
+DEFAULT_REPORT = curated("fidelity.md")
+DEFAULT_SPEED_REPORT = curated("real-engine-speed.md")
 DEFAULT_WORKDIR = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "robozoo" / "robocode"
 
 # robozoo registry name -> Robocode class of the sample robot it ports
@@ -44,8 +46,7 @@ BOTS = {r.name: r.robocode for r in table.BOTS if r.robocode}
 CLASS_TO_BOT = {v: k for k, v in BOTS.items()}
 PAIR_BOTS = [b for b in table.SAMPLE_BOTS if b != "target"]   # the 11 bots of the measured pairs
 MELEE_BOTS = ["corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "velocirobot", "myfirstrobot"]
-SCORE_KEYS = ("survival", "last_survivor_bonus", "bullet_damage", "bullet_kill_bonus",
-              "ram_damage", "ram_kill_bonus", "firsts", "seconds", "thirds")
+SCORE_KEYS = robocode_files.SCORE_KEYS
 ADD_OPENS = "--add-opens=java.base/sun.net.www.protocol.jar=ALL-UNNAMED"
 
 
@@ -111,19 +112,12 @@ def prepare_workdir(engine: RealEngine, wd: Path, cpu_constant_ns: int = CPU_CON
     return wd
 
 
-def battle_file_text(classes: Sequence[str], rounds: int, width: int = 800, height: int = 600,
-                     gun_cooling_rate: float = 0.1, inactivity_time: int = 450,
-                     positions: str | None = None) -> str:
-    """Contents of a Robocode ``.battle`` file."""
-    lines = ["#Battle Properties (written by tools.fidelity)",
-             f"robocode.battleField.width={width}", f"robocode.battleField.height={height}",
-             f"robocode.battle.numRounds={rounds}", f"robocode.battle.gunCoolingRate={gun_cooling_rate}",
-             f"robocode.battle.rules.inactivityTime={inactivity_time}",
-             "robocode.battle.hideEnemyNames=false",
-             f"robocode.battle.selectedRobots={','.join(classes)}"]
-    if positions:  # "(x,y,heading),(x,y,heading)", heading in degrees, '?' = random
-        lines.append(f"robocode.battle.initialPositions={positions}")
-    return "\n".join(lines) + "\n"
+def battle_file_text(classes: Sequence[str], rounds: int, width: int = DEFAULT.width, height: int = DEFAULT.height,
+                     gun_cooling_rate: float = DEFAULT.gun_cooling_rate,
+                     inactivity_time: int = DEFAULT.inactivity_time, positions: str | None = None) -> str:
+    """Contents of a Robocode ``.battle`` file (``tournament.robocode_files.battle_text``)."""
+    return robocode_files.battle_text(classes, rounds, width, height, gun_cooling_rate, inactivity_time,
+                                      positions, comment="Battle Properties (written by tools.fidelity)")
 
 
 def java_command(engine: RealEngine, wd: Path, battle: Path, results: Path, seed: int,
@@ -137,32 +131,13 @@ def java_command(engine: RealEngine, wd: Path, battle: Path, results: Path, seed
     return cmd
 
 
-_RESULT_LINE = re.compile(r"^\s*(\d+)\w*:\s*(.+?)\s*$")
-
-
 def parse_results(text: str) -> list[dict]:
-    """Parse a Robocode ``-results`` file into one dict per robot, in rank order.
-
-    Line format (tab separated): ``RANK: name  total (pct%)  survival  survBonus  bulletDmg
-    bulletBonus  ramDmg*2  ramBonus  1sts  2nds  3rds``.
-    """
-    rows = []
-    for line in text.splitlines():
-        cells = [c.strip() for c in line.split("\t")]
-        cells = [c for c in cells if c != ""]
-        if len(cells) < 11 or not re.match(r"^\d+\w*:", cells[0]):
-            continue
-        m = _RESULT_LINE.match(cells[0])
-        tm = re.match(r"^(-?\d+)\s*\((\d+)%\)$", cells[1])
-        if m is None or tm is None:
-            raise FidelityError(f"malformed Robocode results line: {line!r}")
-        nums = [int(c) for c in cells[2:11]]
-        row = {"rank": int(m.group(1)), "name": m.group(2), "total": int(tm.group(1)), "pct": int(tm.group(2))}
-        row.update(zip(SCORE_KEYS, nums))
-        rows.append(row)
-    if not rows:
-        raise FidelityError("no robot lines in the Robocode results file (did the battle run?)")
-    return rows
+    """Parse a Robocode ``-results`` file into one dict per robot, in rank order
+    (``tournament.robocode_files.parse_results``)."""
+    try:
+        return robocode_files.parse_results(text)
+    except robocode_files.RobocodeFileError as exc:
+        raise FidelityError(str(exc)) from None
 
 
 def class_to_name(robocode_name: str) -> str:
@@ -194,8 +169,8 @@ def _child_cpu() -> float:
 
 
 def run_real_battle(engine: RealEngine, wd: Path, bots: Sequence[str], rounds: int, seed: int,
-                    record_ticks: bool = True, timeout_s: float = 1800, width: int = 800,
-                    height: int = 600) -> dict:
+                    record_ticks: bool = True, timeout_s: float = 1800, width: int = DEFAULT.width,
+                    height: int = DEFAULT.height) -> dict:
     """Run one battle in real Robocode and return its cache entry."""
     classes = [BOTS[b] for b in bots]
     tag = f"{'+'.join(bots)}-r{rounds}-s{seed}"
@@ -341,13 +316,11 @@ def run_robozoo_all(battles: list[tuple[tuple[str, ...], int, int]]) -> dict[str
 
 def share(entry: dict, a: str, b: str) -> float:
     """Score share of ``a`` in a 1v1 entry: total_a / (total_a + total_b)."""
-    ta, tb = entry["scores"][a]["total"], entry["scores"][b]["total"]
-    return ta / (ta + tb) if ta + tb > 0 else 0.5
+    return arena_results.share(entry["scores"][a]["total"], entry["scores"][b]["total"])
 
 
 def melee_shares(entry: dict) -> dict[str, float]:
-    tot = sum(s["total"] for s in entry["scores"].values())
-    return {n: (s["total"] / tot if tot else 0.0) for n, s in entry["scores"].items()}
+    return arena_results.shares({n: s["total"] for n, s in entry["scores"].items()})
 
 
 def _mean(xs: Iterable[float]) -> float:
@@ -582,14 +555,10 @@ class _StopTrace(Exception):
 
 def parse_positions(text: str) -> list[tuple[float, float, float]]:
     """``"(x,y,h),(x,y,h)"`` -> [(x, y, h), ...] (Robocode's initialPositions syntax, no '?')."""
-    groups = re.findall(r"\(([^)]*)\)", text)
     try:
-        out = [tuple(float(v) for v in g.split(",")) for g in groups]
-    except ValueError:
-        out = []
-    if not out or any(len(t) != 3 for t in out):
-        raise FidelityError(f"bad --positions {text!r}: write (x,y,heading),(x,y,heading) with numbers")
-    return out  # type: ignore[return-value]
+        return robocode_files.parse_positions(text)
+    except robocode_files.RobocodeFileError:
+        raise FidelityError(f"bad --positions {text!r}: write (x,y,heading),(x,y,heading) with numbers") from None
 
 
 def _state(body) -> str:
@@ -804,7 +773,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--pairs", default="all", help="'all' (every pair of --bots) or a:b,c:d")
     p.add_argument("--bots", default=",".join(PAIR_BOTS), help="bots whose pairs 'all' means")
-    p.add_argument("--rounds", type=int, default=35)
+    p.add_argument("--rounds", type=int, default=DEFAULT.rounds)
     p.add_argument("--seeds", default="1,2", help="seeds (-DRANDOMSEED in Robocode, seed= in robozoo)")
     p.add_argument("--melee", default=",".join(MELEE_BOTS), help="bots of the melee battle ('' = no melee)")
     p.add_argument("--real-only", action="store_true", help="only run/cache real battles; no robozoo, no report")

@@ -30,6 +30,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Sequence
 
+from arena.settings import DEFAULT, parse_field
+
 ROOT = Path(__file__).absolute().parent.parent
 GOLDEN_DIR = ROOT / "tests" / "golden"
 
@@ -88,7 +90,8 @@ def read_record(xml_path: Path, keep, class_to_name) -> list[dict]:
 
 def record(name: str, bots: Sequence[str], positions: str, quirk: str, rounds: int = 1, seed: int = 1,
            ticks: int = 200, from_tick: int = 0, rounds_kept: Sequence[int] | None = None,
-           width: int = 800, height: int = 600, workdir: Path | None = None, out_dir: Path = GOLDEN_DIR,
+           width: int = DEFAULT.width, height: int = DEFAULT.height, workdir: Path | None = None,
+           out_dir: Path = GOLDEN_DIR,
            stride: int = 1) -> Path:
     """Run a short real battle with ``-recordXML`` and store ticks ``from_tick+1 .. from_tick+ticks``.
 
@@ -183,6 +186,34 @@ def replay(doc: dict, seed: int | None = None) -> dict[int, dict[int, dict]]:
     return out
 
 
+def complete(doc: dict) -> bool:
+    """Every round of the battle is stored to its last tick (so the whole battle was checked)."""
+    recs = doc["rounds_recorded"]
+    return (len(recs) == doc["rounds"] and all(r["ticks"] and r["ticks"][-1]["turn"] == r["ticks_total"]
+                                               for r in recs))
+
+
+def compare_results(doc: dict) -> list[str]:
+    """The real ``-results`` file against robozoo's battle results, as Robocode prints them
+    (integers); only for ``complete`` traces."""
+    from bots.battle import run_battle
+    from tools import fidelity as fd
+    from tournament import robocode_files
+    res = run_battle(list(doc["bots"]), rounds=doc["rounds"], seed=doc["seed"], width=doc["width"],
+                     height=doc["height"], start_positions=[tuple(p) for p in doc["positions"]])
+    totals = res.totals
+    diffs = []
+    for row in robocode_files.parse_results(doc["results"]):
+        name = fd.class_to_name(row["name"])
+        s = totals[name]
+        for key in robocode_files.SCORE_KEYS + ("total",):
+            mine = getattr(s, key)
+            mine = mine if key in ("firsts", "seconds", "thirds") else robocode_files.rounded(mine)
+            if mine != row[key]:
+                diffs.append(f"results {name}.{key}: real {row[key]} robozoo {mine}")
+    return diffs
+
+
 def _angle_diff(a: float, b: float) -> float:
     d = abs(a - b) % (2 * math.pi)
     return min(d, 2 * math.pi - d)
@@ -249,14 +280,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     r.add_argument("--ticks", type=int, default=200)
     r.add_argument("--from-tick", type=int, default=0)
     r.add_argument("--stride", type=int, default=1, help="store every n-th tick of all rounds but the last")
-    r.add_argument("--field", default="800x600")
+    r.add_argument("--field", default=DEFAULT.field)
     r.add_argument("--dir", type=Path, default=GOLDEN_DIR, help="where the trace is written")
     c = sub.add_parser("check", help="replay committed traces in robozoo and list differences")
     c.add_argument("names", nargs="*")
     c.add_argument("--dir", type=Path, default=GOLDEN_DIR)
     args = p.parse_args(argv)
     if args.cmd == "record":
-        w, h = (int(v) for v in args.field.lower().split("x"))
+        w, h = parse_field(args.field)
         kept = [int(v) for v in args.keep_rounds.split(",")] if args.keep_rounds else None
         path = record(args.name, [b.strip() for b in args.bots.split(",")], args.positions, args.quirk,
                       args.rounds, args.seed, args.ticks, args.from_tick, kept, w, h, out_dir=args.dir, stride=args.stride)

@@ -53,6 +53,9 @@ MUTATIONS = (
              "    return _f32_unpack(_f32_pack(c - _HALF))[0] + _HALF\n", "    return c\n"),
     Mutation("interruptible", "interruptible flags reset every round", "bots/driver.py",
              "peer = _Peer(bot, status, self.interruptible)", "peer = _Peer(bot, status)"),
+    Mutation("score-freeze", "results taken at the round's end, not at the last death", "arena/engine.py",
+             "            self.final_scores = {b.name: _replace(b.score) for b in self.bodies}\n",
+             "            pass\n"),
     Mutation("died-in-scan", "a robot that dies inside scan() keeps the flag too", "bots/driver.py",
              "            self.peer.interruptible.discard(ScannedRobotEvent.priority)\n", "            pass\n"),
 )

@@ -15,8 +15,11 @@ import shlex
 import sys
 from pathlib import Path
 
-DEFAULT_DB = "leaderboards/tournaments.sqlite"
-DEFAULT_OUT = "leaderboards"
+from arena import settings as _settings
+
+# generated outputs go to runs/ (or $ROBOZOO_RUNS), never into the source tree's leaderboards/
+DEFAULT_DB = str(_settings.runs_dir("tournaments.sqlite"))
+DEFAULT_OUT = str(_settings.runs_dir("tables"))
 
 
 class UsageError(Exception):
@@ -31,14 +34,11 @@ class Parser(argparse.ArgumentParser):
 
 
 def parse_field(text: str) -> tuple[int, int]:
-    """``800x600`` -> (800, 600); Robocode allows 400..5000 on each side."""
+    """``800x600`` -> (800, 600) within the engine's limits (``arena.settings``: 400..5000 a side)."""
     try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise UsageError(f"malformed field size '{text}': give WIDTHxHEIGHT, e.g. 800x600") from None
-    if not (400 <= w <= 5000 and 400 <= h <= 5000):
-        raise UsageError(f"field size '{text}' is out of range: width and height must be 400..5000, e.g. 800x600")
-    return w, h
+        return _settings.parse_field(text)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
 
 
 def _number(kind, low=None, high=None, low_open=False, what=""):
@@ -90,7 +90,7 @@ def build_parser() -> Parser:
                    "entry-point plugins, or path/to/file.py:ClassName")
     r.add_argument("--mode", default=None, help="round-robin (every pair of bots, 1v1; the default), "
                    "melee (all bots in every battle) or series (exactly two bots)")
-    r.add_argument("--rounds", type=POSITIVE_INT, default=None, metavar="N", help="rounds per battle (default 35, RoboRumble's format)")
+    r.add_argument("--rounds", type=POSITIVE_INT, default=None, metavar="N", help=f"rounds per battle (default {_settings.DEFAULT.rounds}, RoboRumble's format)")
     r.add_argument("--battles", type=POSITIVE_INT, default=1, metavar="K",
                    help="battles per pairing (melee/series: battles in all); more battles narrow the "
                    "confidence intervals (default 1)")
@@ -105,11 +105,11 @@ def build_parser() -> Parser:
     r.add_argument("--out", metavar="DIR", default=DEFAULT_OUT,
                    help=f"write the tables as Markdown and CSV into DIR (default {DEFAULT_OUT}/; '' to skip)")
     r.add_argument("--name", help="file stem of the tables in --out (default MODE-TOURNAMENTID)")
-    r.add_argument("--field", default=None, metavar="WxH", help="battlefield WIDTHxHEIGHT (default 800x600)")
+    r.add_argument("--field", default=None, metavar="WxH", help=f"battlefield WIDTHxHEIGHT ({_settings.MIN_FIELD}..{_settings.MAX_FIELD} a side; default {_settings.DEFAULT.field})")
     r.add_argument("--gun-cooling-rate", type=_number(float, 0.0, 10.0, low_open=True, what="more than 0, at most 10"),
-                   default=None, metavar="RATE", help="gun heat lost per tick (default 0.1)")
+                   default=None, metavar="RATE", help=f"gun heat lost per tick (default {_settings.DEFAULT.gun_cooling_rate})")
     r.add_argument("--inactivity-time", type=COUNT, default=None, metavar="TICKS",
-                   help="ticks without damage before robots are zapped (default 450)")
+                   help=f"ticks without damage before robots are zapped (default {_settings.DEFAULT.inactivity_time})")
     r.add_argument("--turn-budget-ms", type=POSITIVE, default=None, metavar="MS",
                    help="time a bot may think per tick, in ms: a slower tick is skipped; --max-skipped-turns "
                    "in a row, or one tick 100x over budget (at least 0.5 s, which also stops a bot that "
@@ -159,7 +159,8 @@ def build_parser() -> Parser:
     t.add_argument("--workers", type=POSITIVE_INT, default=None, help="parallel battles (default: one per core)")
     t.add_argument("--backend", default="local", help="local or ray")
     t.add_argument("--db", default=DEFAULT_DB, help=f"database for the battles (default {DEFAULT_DB}); resumable")
-    t.add_argument("--field", default="800x600", help="battlefield WIDTHxHEIGHT (default 800x600)")
+    t.add_argument("--field", default=_settings.DEFAULT.field,
+                   help=f"battlefield WIDTHxHEIGHT (default {_settings.DEFAULT.field})")
     t.add_argument("--json", metavar="PATH", help="write the t-test tables as JSON")
     t.add_argument("--quiet", action="store_true", help="no live progress view")
 
@@ -235,7 +236,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
 
     err = Console(stderr=True)
     note = lambda line: err.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)  # noqa: E731
-    values = {"rounds": 35, "width": 800, "height": 600, "gun_cooling_rate": 0.1, "inactivity_time": 450}
+    values = _settings.DEFAULT.as_dict()
     mode = a.mode
     bots = _bot_list(a.bots) if a.bots else []
     if a.battle_file:
@@ -271,8 +272,11 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
         _check_output(path, flag, is_dir)
     trusted = _bot_list(a.trusted)
     roster = _resolve_roster(bots, note, a.plugin_start_timeout)
-    settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
-                                 **values)
+    try:
+        settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
+                                     **values)
+    except ValueError as exc:       # e.g. a battle file's field outside Robocode's limits
+        raise UsageError(str(exc)) from None
     try:
         t = schedule.schedule(mode, schedule.make_entrants(roster), settings, seed=a.seed, battles=a.battles)
     except schedule.ScheduleError as exc:

@@ -13,18 +13,19 @@ import math
 from rich.console import Console
 from rich.table import Table
 
+from arena.settings import DEFAULT
 from tournament import schedule, session, stats
 from tournament.runner import Runner
 from tournament.storage import Store
 
 
 def _win_pct(results, label: str, other: str) -> float:
-    wins = sum(1 for _s, r in results if r.totals[label].total > r.totals[other].total)
+    wins = sum(1 for _s, r in results if r.won(label))      # in 1v1: a higher total than ``other``'s
     return 100.0 * wins / len(results) if results else math.nan
 
 
 def run_ttest(bot: str, opponents: list[str], counts: list[int], rounds: int = 1, seed: int = 0,
-              width: int = 800, height: int = 600, alpha: float = 0.05, db: str = "",
+              width: int = DEFAULT.width, height: int = DEFAULT.height, alpha: float = 0.05, db: str = "",
               runner: Runner | None = None, live: bool = True, console: Console | None = None) -> dict:
     """Play the protocol's battles (resumable through ``db``) and return the t-test report."""
     opponents = [o for o in opponents if o != bot]

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from arena.results import BattleResult
+from arena.results import BattleResult, share as score_share
 from tournament.schedule import BattleSpec
 
 GLICKO2 = "glicko2"
@@ -37,7 +37,7 @@ def glicko2_ratings(names: list[str],
         t = res.totals
         a, b = res.names[0], res.names[1]
         sa, sb = t[a].total, t[b].total
-        share = 0.5 if sa + sb <= 0 else sa / (sa + sb)
+        share = score_share(sa, sb)
         periods[spec.rep].append((a, b, share))
     for rep in sorted(periods):
         games: dict[str, tuple[list, list, list]] = {n: ([], [], []) for n in names}

@@ -11,6 +11,9 @@ from dataclasses import asdict, dataclass, field
 from itertools import combinations
 from pathlib import Path
 
+from arena.rules import MAX_SKIPPED_TURNS
+from arena.settings import DEFAULT, BattleSettings
+
 MODES = ("round-robin", "melee", "series")
 
 
@@ -22,13 +25,19 @@ class ScheduleError(ValueError):
 class Settings:
     """Settings shared by every battle of a tournament (Robocode's battle-file keys and our budgets)."""
 
-    rounds: int = 35
-    width: int = 800
-    height: int = 600
-    gun_cooling_rate: float = 0.1
-    inactivity_time: int = 450
+    rounds: int = DEFAULT.rounds
+    width: int = DEFAULT.width
+    height: int = DEFAULT.height
+    gun_cooling_rate: float = DEFAULT.gun_cooling_rate
+    inactivity_time: int = DEFAULT.inactivity_time
     turn_budget_ms: float | None = None
-    max_skipped_turns: int = 30
+    max_skipped_turns: int = MAX_SKIPPED_TURNS
+
+    def __post_init__(self) -> None:
+        self.battle_settings()          # the engine's limits (ValueError with the allowed range)
+
+    def battle_settings(self) -> BattleSettings:
+        return BattleSettings(self.width, self.height, self.rounds, self.gun_cooling_rate, self.inactivity_time)
 
     def battle_kwargs(self) -> dict:
         """Keyword arguments for ``bots.battle.run_battle``."""

@@ -25,9 +25,9 @@ from itertools import combinations
 
 import numpy as np
 
-from arena.results import BattleResult
+from arena.results import BattleResult, share
 from arena.scoring import Score
-from tournament import ratings
+from tournament import ratings, robocode_files
 from tournament.schedule import BattleSpec
 
 RUMBLE_METRICS = ("aps", "pwin", "survival_pct", "anpp", "vote")
@@ -79,7 +79,7 @@ class Leaderboard:
 
 
 def _pct(own: float, other: float) -> float:
-    return 50.0 if own + other <= 0 else 100.0 * own / (own + other)
+    return 100.0 * share(own, other)
 
 
 def build_pairings(results: list[tuple[BattleSpec, BattleResult]]) -> list[PairingRow]:
@@ -207,16 +207,8 @@ def build(mode: str, rounds: int, seed: int, names: list[str],
                        worker_retries=worker_retries)
 
 
-def _rounded(x: float) -> int:
-    """Robocode's integer display: x + 0.5 truncated."""
-    return int(x + 0.5)
-
-
-def placement(i: int) -> str:
-    """1st, 2nd, 3rd, 4th, ... 11th, 21st (Robocode's placement string)."""
-    if 3 < i < 20:
-        return f"{i}th"
-    return f"{i}" + {1: "st", 2: "nd", 3: "rd"}.get(i % 10, "th")
+_rounded = robocode_files.rounded          # Robocode's integer display: x + 0.5 truncated
+placement = robocode_files.placement       # 1st, 2nd, 3rd, 4th, ... 11th, 21st
 
 
 # -- plain tables (header + rows of strings), shared by Markdown, CSV and the rich view ----------
@@ -356,23 +348,7 @@ def to_json(lb: Leaderboard) -> dict:
 
 def results_file(lb_rows: list[BotRow], rounds: int) -> str:
     """Robocode's ``-results`` file format for one set of rows (one battle, or a summed set)."""
-    title = f"Results for {rounds} round" + ("s" if rounds > 1 else "")
-    cols = ["Robot Name", "    Total Score    ", "Survival", "Surv Bonus", "Bullet Dmg", "Bullet Bonus",
-            "Ram Dmg * 2", "Ram Bonus", " 1sts ", " 2nds ", " 3rds "]
-    grand = sum(r.score.total for r in lb_rows)
-    lines = [title, "".join(c + "\t" for c in cols)]
-    ordered = sorted(lb_rows, key=lambda r: -r.score.total)
-    for i, r in enumerate(ordered):
-        place = i + 1
-        while place < len(ordered) and ordered[place].score.total == r.score.total:
-            place += 1
-        s = r.score
-        pct = f" ({round(100 * s.total / grand):d}%)" if grand else ""
-        vals = [r.name, f"{_rounded(s.total)}{pct}", _rounded(s.survival), _rounded(s.last_survivor_bonus),
-                _rounded(s.bullet_damage), _rounded(s.bullet_kill_bonus), _rounded(s.ram_damage),
-                _rounded(s.ram_kill_bonus), s.firsts, s.seconds, s.thirds]
-        lines.append(f"{placement(place)}: " + "".join(f"{v}\t" for v in vals))
-    return "\n".join(lines) + "\n"
+    return robocode_files.results_text([(r.name, r.score) for r in lb_rows], rounds)
 
 
 def battle_rows(res: BattleResult) -> list[BotRow]:
