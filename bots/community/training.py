@@ -54,11 +54,7 @@ def check_positive(**values: float) -> None:
 
 def score_share(result: BattleResult, me: str) -> tuple[float, float, int]:
     """(my share of the battle's total score, my score, rounds I won) for robot ``me``."""
-    totals = result.totals
-    mine = totals[me].total
-    all_ = sum(s.total for s in totals.values())
-    wins = sum(1 for r in result.rounds if r.survivors == [me])
-    return (mine / all_ if all_ > 0 else 0.5), mine, wins
+    return result.score_share(me), result.totals[me].total, result.round_wins(me)
 
 
 def progress(disabled: bool) -> Progress:
