@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from bots import hygiene
 from bots.battle import run_battle
 from tournament.runner import must_retire, play
 from tournament.schedule import make_entrants, schedule, Settings
@@ -56,7 +57,7 @@ def test_reaching_for_engine_objects_or_rules_changes_nothing(attack, twin, clea
     hostile = worker_battle([spec(attack), "walls"])
     assert scores(hostile) == twin                       # its own battle: exactly the twin's
     assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other   # and the next one
-    assert not must_retire()
+    assert not hygiene.baseline().restore()              # nothing of this process was changed
 
 
 def test_handler_table_poison_hurts_only_itself(clean_other):
@@ -89,20 +90,22 @@ def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other):
     assert engine._RADAR_TURN_RATE_RAD > 0.7 and engine.Arena._zap.__name__ == "_zap"
     assert not hasattr(engine.Arena, "_original_zap")
     assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other
-    assert not must_retire()
+    assert not hygiene.baseline().restore()
 
 
 def test_a_trusted_bot_that_leaves_a_thread_retires_its_worker():
     before = set(threading.enumerate())
     worker_battle([spec("ThreadLeft"), "walls"], trusted=["ThreadLeft"])
-    assert must_retire()      # the thread cannot be stopped: the worker exits and is replaced
+    left = [t for t in threading.enumerate() if t not in before]
+    assert left and must_retire()   # the thread cannot be stopped: the worker exits and is replaced
     import sys
     for name, mod in list(sys.modules.items()):       # (this test process goes on: end the thread)
         if name.startswith("robozoo_plugin_") and hasattr(mod, "STOP"):
             mod.STOP.set()
-    for t in set(threading.enumerate()) - before:
+    for t in left:
         t.join(timeout=2)
-    assert not must_retire()
+    assert not any(t.is_alive() for t in left)
+    assert not hygiene.baseline().restore()
 
 
 @pytest.mark.parametrize("attack", ["GcTamper", "MarkCrashed"])
