@@ -233,7 +233,8 @@ class Arena:
         self.end_timer = 0
         self.final_scores: dict[str, Score] | None = None
         self.inactive_turns = 0
-        self.inactivity_energy = 0.0
+        # not self.inactivity_energy: Battle.initializeRound resets only the inactive-turn count, so
+        # the energy spent toward the next 10 carries over from round to round for the whole battle
         placed: list[tuple[float, float]] = []
         rand = self.rng.random
         for i, body in enumerate(self.bodies):

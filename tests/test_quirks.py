@@ -336,3 +336,23 @@ def test_hits_after_the_last_death_count_in_the_current_score_but_not_in_the_res
     assert a.round_scores()["r0"].bullet_damage == pytest.approx(16.0)     # Robocode's current score
     assert a.result_scores()["r0"].bullet_damage == 0.0                    # what the results get
     assert a.result_scores()["r1"].last_survivor_bonus == rules.LAST_SURVIVOR_BONUS_PER_ROBOT
+
+
+# ------------------------------------------------------------------ inactivity energy across rounds
+def test_energy_spent_toward_the_inactivity_reset_carries_over_to_the_next_round():
+    # 6 energy of shots in round 0 and 6 in round 1: the 10 is reached in round 1 (the counter
+    # resets there), so its zap starts later than an idle round's tick 452
+    a = make_arena([(100, 100, 0), (700, 500, 180)])
+    zap_start = []
+    for rnd in range(2):
+        if rnd:
+            a.start_round([(100, 100, 0), (700, 500, 180)])
+        shooter = a.bodies[0]
+        for _ in range(2):
+            shooter.gun_heat = 0.0
+            a.tick([Intent(fire_power=3), Intent()])
+        while a.bodies[1].energy == 100.0 and a.time < 600:
+            a.tick([Intent(), Intent()])
+        zap_start.append(a.time)
+    assert zap_start[0] == 452
+    assert zap_start[1] == 452 + 2 - 1      # reset by the second shot of round 1 (tick 2)

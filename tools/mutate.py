@@ -56,6 +56,9 @@ MUTATIONS = (
     Mutation("score-freeze", "results taken at the round's end, not at the last death", "arena/engine.py",
              "            self.final_scores = {b.name: _replace(b.score) for b in self.bodies}\n",
              "            pass\n"),
+    Mutation("inactivity-carry", "the inactivity energy reset every round", "arena/engine.py",
+             "        self.inactive_turns = 0\n        # not self.inactivity_energy:",
+             "        self.inactive_turns = 0\n        self.inactivity_energy = 0.0\n        # not self.inactivity_energy:"),
     Mutation("died-in-scan", "a robot that dies inside scan() keeps the flag too", "bots/driver.py",
              "            self.peer.interruptible.discard(ScannedRobotEvent.priority)\n", "            pass\n"),
 )
