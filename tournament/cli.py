@@ -82,7 +82,7 @@ def _bot_list(text: str) -> list[str]:
 def build_parser() -> Parser:
     p = Parser(prog="tournament", description="Robocode-style tournaments of robozoo bots: "
                "Robocode results tables, RoboRumble rankings, ratings and the paper's t-test.")
-    sub = p.add_subparsers(dest="command", metavar="{run,bots,show,ttest,train}", parser_class=Parser)
+    sub = p.add_subparsers(dest="command", metavar="{run,bots,show,replay,watch,ttest,train}", parser_class=Parser)
 
     r = sub.add_parser("run", help="play a tournament and show its leaderboard",
                        description="Play a tournament (resuming one stopped midway) and show its leaderboard.")
@@ -124,6 +124,8 @@ def build_parser() -> Parser:
     r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
                    "(one block per battle, in schedule order)")
     r.add_argument("--quiet", action="store_true", help="no live progress view")
+    r.add_argument("--record", action="store_true", help="keep every battle's replay in the database "
+                   "(`tournament replay` draws them); battles stored without one are played again")
     r.add_argument("--trusted", metavar="A,B", default="", help="plugins to run in-process, unsandboxed "
                    "(by spec, robot name or class name): faster, but their code can do anything this "
                    "process can. Plugins (files, other packages' entry points) run sandboxed by default")
@@ -163,6 +165,9 @@ def build_parser() -> Parser:
                    help=f"battlefield WIDTHxHEIGHT (default {_settings.DEFAULT.field})")
     t.add_argument("--json", metavar="PATH", help="write the t-test tables as JSON")
     t.add_argument("--quiet", action="store_true", help="no live progress view")
+
+    from tournament import replay as _replay
+    _replay.add_parsers(sub, DEFAULT_DB)
 
     tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
                         description="Pass the remaining arguments to the bot's training script.")
@@ -286,6 +291,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     command = "tournament " + " ".join(shlex.quote(x) for x in argv)
     run = runner.make_runner(a.backend, a.workers, battle_timeout=a.battle_timeout,
                              isolation={"isolate": not a.no_isolate, "trusted": trusted})
+    run.record = a.record
     with Store(a.db) as store:
         lb = session.play(t, store, run, command=command, live=not a.quiet, console=err)
         battles = store.results(t.id)[0] if a.results else None
@@ -429,6 +435,10 @@ def main(argv: list[str] | None = None) -> int:
             return cmd_show(a)
         if a.command == "ttest":
             return cmd_ttest(a)
+        if a.command in ("replay", "watch"):
+            from tournament import replay
+            return (replay.cmd_replay(a) if a.command == "replay"
+                    else replay.cmd_watch(a, parse_field, _bot_list))
         return cmd_train(a)
     except UsageError as exc:
         print(f"tournament: error: {exc}", file=sys.stderr)
@@ -440,7 +450,8 @@ def main(argv: list[str] | None = None) -> int:
         from bots.registry import BotError
         from tournament.battlefile import BattleFileError
         from tournament.storage import StorageError
-        if isinstance(exc, (BotError, BattleFileError, StorageError)):
+        from tournament.replay import ReplayError, ReplayUsageError
+        if isinstance(exc, (BotError, BattleFileError, StorageError, ReplayError, ReplayUsageError)):
             print(f"tournament: error: {exc}", file=sys.stderr)
             return 2
         raise

@@ -36,6 +36,7 @@ class Outcome:
     attempts: int
     wall_s: float
     error: str | None = None
+    replay: bytes | None = None     # the battle's replay file (arena.replay), with --record
 
 
 OnOutcome = Callable[[Outcome], None]
@@ -72,10 +73,18 @@ def play(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
 
     base = hygiene.baseline()
     spec = BattleSpec.from_dict(spec_d)
+    settings_d = dict(settings_d)
+    recorder = None
+    if settings_d.pop("record", False):        # --record: keep a replay (tournament.replay)
+        from arena.replay import Recorder
+        recorder = Recorder({"labels": list(spec.labels), "seed": spec.seed, "battle": spec.index})
     t0 = time.perf_counter()
     try:
-        res = run_battle(list(spec.bots), seed=spec.seed, **settings_d)
+        res = run_battle(list(spec.bots), seed=spec.seed, **settings_d,
+                         **({"on_tick": recorder} if recorder is not None else {}))
         out = relabel(res, spec.labels).as_dict()
+        if recorder is not None:
+            out["replay"] = recorder.replay().to_bytes()
     finally:
         base.restore()
     wall = time.perf_counter() - t0
@@ -251,7 +260,9 @@ class LocalRunner:
                             pool[i] = _Worker(ctx)
                         if kind == "ok":
                             result, wall = payload
-                            on_outcome(Outcome(spec, BattleResult.from_dict(result), attempts[spec.index], wall))
+                            replay = result.pop("replay", None)
+                            on_outcome(Outcome(spec, BattleResult.from_dict(result), attempts[spec.index], wall,
+                                               replay=replay))
                         else:
                             on_outcome(Outcome(spec, None, attempts[spec.index], wall, payload))
                         continue
@@ -325,7 +336,8 @@ class RayRunner:
                     spec = refs.pop(ref)
                     try:
                         result, wall = ray.get(ref)
-                        on_outcome(Outcome(spec, BattleResult.from_dict(result), 1, wall))
+                        replay = result.pop("replay", None)
+                        on_outcome(Outcome(spec, BattleResult.from_dict(result), 1, wall, replay=replay))
                     except ray.exceptions.RayTaskError as exc:
                         on_outcome(Outcome(spec, None, 1, 0.0, _one_line(exc.cause or exc)))
                     except (ray.exceptions.WorkerCrashedError, ray.exceptions.TaskCancelledError) as exc:
@@ -352,4 +364,5 @@ def make_runner(backend: str, workers: int | None, max_attempts: int = 3,
 
 
 def _battle_kwargs(runner, settings: Settings) -> dict:
-    return {**settings.battle_kwargs(), **getattr(runner, "isolation", {})}
+    record = {"record": True} if getattr(runner, "record", False) else {}   # not part of the id either
+    return {**settings.battle_kwargs(), **getattr(runner, "isolation", {}), **record}

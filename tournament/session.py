@@ -25,6 +25,9 @@ def execute(t: Tournament, store: Store, runner: Runner, command: str | None = N
     """Play (with the live view) every battle of ``t`` not yet in ``store``, storing each as it ends."""
     store.register(t.id, t.mode, t.config(), list(t.battles), command)
     done = store.done(t.id)
+    if getattr(runner, "record", False):      # --record: battles stored without a replay play again
+        from tournament.replay import recorded
+        done -= {i for i in done if i not in recorded(store, t.id)}
     todo = [b for b in t.battles if b.index not in done]
     with LiveView(total=len(t.battles), done=len(done), rounds_per_battle=t.settings.rounds,
                   console=console, enabled=live) as view:
@@ -33,7 +36,8 @@ def execute(t: Tournament, store: Store, runner: Runner, command: str | None = N
 
         def on_outcome(o: Outcome) -> None:
             if o.result is not None:
-                store.save(t.id, o.spec, o.result, attempts=o.attempts, wall_s=o.wall_s)
+                store.save(t.id, o.spec, o.result, attempts=o.attempts, wall_s=o.wall_s,
+                           replay=getattr(o, "replay", None))
                 view.battle_done(len(o.result.rounds))
             else:
                 store.save_failed(t.id, o.spec, o.attempts, o.error or "failed")

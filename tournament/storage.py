@@ -49,6 +49,13 @@ CREATE TABLE IF NOT EXISTS round_scores (
     survived INTEGER NOT NULL,
     PRIMARY KEY (tournament, idx, round, robot)
 );
+CREATE TABLE IF NOT EXISTS replays (
+    tournament TEXT NOT NULL,
+    idx INTEGER NOT NULL,
+    created REAL NOT NULL,
+    data BLOB NOT NULL,          -- an arena.replay file (tournament run --record; tournament replay)
+    PRIMARY KEY (tournament, idx)
+);
 CREATE TABLE IF NOT EXISTS battle_faults (
     tournament TEXT NOT NULL,
     idx INTEGER NOT NULL,
@@ -170,8 +177,8 @@ class Store:
 
     @_guarded
     def save(self, tid: str, spec: BattleSpec, result: BattleResult, attempts: int = 1,
-             wall_s: float | None = None) -> None:
-        """Store one finished battle with its per-round components, atomically."""
+             wall_s: float | None = None, replay: bytes | None = None) -> None:
+        """Store one finished battle with its per-round components (and its replay), atomically."""
         now = time.time()
         with self.db:
             self.db.execute("INSERT OR REPLACE INTO battles VALUES (?,?,?,?,?,?,?,?,?,?)",
@@ -190,6 +197,9 @@ class Store:
                 "INSERT OR REPLACE INTO battle_faults VALUES (?,?,?,?,?)",
                 [(tid, spec.index, n, int(result.crashes.get(n, 0)), int(result.skipped_turns.get(n, 0)))
                  for n in result.names])
+            if replay is not None:
+                self.db.execute("INSERT OR REPLACE INTO replays VALUES (?,?,?,?)",
+                                (tid, spec.index, now, sqlite3.Binary(replay)))
             self.db.execute("UPDATE tournaments SET updated = ? WHERE id = ?", (now, tid))
 
     @_guarded
