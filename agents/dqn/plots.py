@@ -37,6 +37,7 @@ def make_plots(run_dir: str | Path, out_dir: str | Path | None = None) -> list[P
 
     run_dir = Path(run_dir)
     out_dir = Path(out_dir or run_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
     rows = read_log(run_dir / "battles.csv")
     if not rows:
         return []
@@ -49,6 +50,9 @@ def make_plots(run_dir: str | Path, out_dir: str | Path | None = None) -> list[P
         sel = [r for r in rows if r["opponent"] == opp]
         x = [int(r["battle"]) for r in sel]
         ax.plot(x, moving_average(np.array([float(r["score_share"]) for r in sel]), 20), label=opp, lw=1.2)
+    allx = [int(r["battle"]) for r in rows]
+    ax.plot(allx, moving_average(np.array([float(r["score_share"]) for r in rows]), 200), c="k", lw=2.5,
+            label="all opponents (200 battles)")
     ax.set(xlabel="training battle", ylabel="score share (moving average of 20 battles)", ylim=(0, 1.02),
            title="Score share against each opponent while training")
     ax.legend(ncol=3, fontsize=7)
