@@ -214,6 +214,30 @@ def _nearest(rp: Replay, k: int, turn: int) -> int:
     return r["start"] + off
 
 
+def strip(replay: Replay, count: int = 8, rounds: Sequence[int] | None = None, zoom: int = 2) -> np.ndarray:
+    """The overlay's input frames as one picture: ``count`` decisions spread over the chosen
+    stored rounds, each ``zoom``-times enlarged and captioned with its tick and chosen action."""
+    ov = replay.overlay
+    if not ov or not len(ov["ticks"]):
+        raise ValueError("the replay has no overlay frames (record them with --dqn)")
+    picks = [j for j, g in enumerate(ov["ticks"]) if rounds is None or replay.locate(int(g))[0] in rounds]
+    if not picks:
+        raise ValueError("no overlay frames in the chosen rounds")
+    chosen = [picks[int(round(x))] for x in np.linspace(0, len(picks) - 1, min(count, len(picks)))]
+    fh, fw = ov["frames"].shape[1:]
+    cell_w, cell_h = fw * zoom + 8, fh * zoom + 34
+    img = np.empty((cell_h, cell_w * len(chosen), 3), np.uint8)
+    img[:] = PANEL
+    for c, j in enumerate(chosen):
+        big = cv2.resize(ov["frames"][j], (fw * zoom, fh * zoom), interpolation=cv2.INTER_NEAREST)
+        x0 = c * cell_w + 4
+        img[4:4 + fh * zoom, x0:x0 + fw * zoom] = big[:, :, None]
+        _, turn = replay.locate(int(ov["ticks"][j]))
+        _text(img, f"tick {turn}", x0, fh * zoom + 17, 0.35, TEXT)
+        _text(img, ov["actions"][int(ov["chosen"][j])].replace("_", " ")[:18], x0, fh * zoom + 30, 0.3, DIM)
+    return img
+
+
 def _even(img: np.ndarray) -> np.ndarray:
     h, w = img.shape[:2]
     return np.ascontiguousarray(img[:h - h % 2, :w - w % 2])

@@ -145,6 +145,8 @@ def add_parsers(sub, default_db: str) -> None:
                    "Robocode's, from `python -m tools.replay_real`)")
     p.add_argument("--dqn", action="store_true", help="replay the battle again with the DQN robot logging its "
                    "decisions, and draw its 80x80 input frames and Q-values beside the arena")
+    p.add_argument("--strip", metavar="PNG", help="with --dqn: write a strip of the DQN's input frames (--strip-frames of them)")
+    p.add_argument("--strip-frames", type=int, default=8, metavar="N", help="frames in --strip (default 8)")
     p.add_argument("--rounds", metavar="R,S", help="rounds to draw, 1-based (default: all)")
     p.add_argument("--every", type=int, default=None, metavar="K",
                    help="draw every K-th tick (default: 3 for --gif, 1 for --mp4)")
@@ -221,9 +223,18 @@ def cmd_replay(a: argparse.Namespace) -> int:
     rounds = _rounds_arg(a.rounds, replay)
     n_rounds = len(replay.rounds)
     err(f"{where}: {' vs '.join(replay.labels)}, {n_rounds} round{'s' * (n_rounds != 1)}, {replay.ticks} ticks")
-    if not (a.gif or a.mp4 or a.html or a.save):
+    if not (a.gif or a.mp4 or a.html or a.save or a.strip):
         err("nothing to write: give --gif, --mp4, --html or --save")
         return 0
+    if a.strip:
+        if not a.dqn:
+            raise ReplayUsageError("--strip draws the DQN's input frames: add --dqn")
+        import cv2
+        pic = replay_video.strip(replay, max(1, a.strip_frames), rounds)
+        Path(a.strip).parent.mkdir(parents=True, exist_ok=True)
+        if not cv2.imwrite(str(a.strip), cv2.cvtColor(pic, cv2.COLOR_RGB2BGR)):
+            raise ReplayUsageError(f"cannot write {a.strip} (give a .png path)")
+        err(f"wrote {a.strip} ({pic.shape[1]}x{pic.shape[0]})")
     titles = [replay.meta.get("title") or replay.meta.get("engine", "robozoo")] + \
         [o.meta.get("title") or o.meta.get("engine", "replay") for o in others]
     if a.save:
