@@ -159,9 +159,10 @@ class _Peer:
     """
 
     __slots__ = ("robot", "status", "cmd", "queue", "top_priority", "top_event", "interruptible",
-                 "conditions", "stopped", "radar_body_set", "rescan_was")
+                 "conditions", "stopped", "radar_body_set", "rescan_was", "last_saved")
 
-    def __init__(self, robot: "Robot", status: RobotStatus, interruptible: set[int] | None = None):
+    def __init__(self, robot: "Robot", status: RobotStatus, interruptible: set[int] | None = None,
+                 saved_stop: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)):
         self.robot = robot
         self.status = status
         self.cmd = Intent()
@@ -174,9 +175,12 @@ class _Peer:
         # battle and settles the flag of a robot that dies in scan())
         self.interruptible: set[int] = set() if interruptible is None else interruptible
         self.conditions: list[Condition] = []
-        # Robocode starts every round "stopped" with nothing saved (StandardRobotProxy.initializeRound),
-        # so the first stop() saves nothing and the first resume() restores zero movement.
-        self.stopped: tuple[float, float, float, float] | None = (0.0, 0.0, 0.0, 0.0)
+        # Robocode starts every round "stopped" (StandardRobotProxy.initializeRound sets isStopped)
+        # but keeps the proxy's saved movement: the first stop() saves nothing and the first
+        # resume() restores what the last stop() of the previous round saved (zeros in round 0;
+        # the driver passes it on, issue 12)
+        self.last_saved = saved_stop
+        self.stopped: tuple[float, float, float, float] | None = saved_stop
         self.radar_body_set = False
         self.rescan_was: bool | None = None   # inside scan() called from on_scanned_robot: the flag before it
 
@@ -379,7 +383,7 @@ class Robot:
     def set_stop(self, overwrite: bool = False) -> None:
         c = self._peer.cmd
         if self._peer.stopped is None or overwrite:
-            self._peer.stopped = (c.distance, c.body_turn, c.gun_turn, c.radar_turn)
+            self._peer.stopped = self._peer.last_saved = (c.distance, c.body_turn, c.gun_turn, c.radar_turn)
         c.distance = c.body_turn = c.gun_turn = c.radar_turn = 0.0
 
     def set_resume(self) -> None:

@@ -41,6 +41,7 @@ class BotDriver:
         self.advanced = bool(getattr(bot_cls, "advanced", False))
         self.battle = SimpleNamespace()
         self.interruptible: set[int] = set()    # the peer's interruptible flags outlive a round, as in Robocode
+        self.saved_stop = (0.0, 0.0, 0.0, 0.0)  # ... and so does the movement its last stop() saved
         self.bot: Robot | None = None
         self.peer: _Peer | None = None
         self.crashed = False
@@ -49,13 +50,15 @@ class BotDriver:
 
     def start_round(self, status: RobotStatus) -> Intent:
         """Build this round's bot and run its code up to its first tick."""
+        if self.peer is not None:
+            self.saved_stop = self.peer.last_saved
         self._close()
         self.crashed = False
         self.error = None
         self.bot = self.peer = None
         try:
             bot = self.bot_cls()
-            peer = _Peer(bot, status, self.interruptible)
+            peer = _Peer(bot, status, self.interruptible, self.saved_stop)
             object.__setattr__(bot, "_peer", peer)
             object.__setattr__(bot, "battle", self.battle)
             self.bot, self.peer = bot, peer

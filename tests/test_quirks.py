@@ -16,7 +16,7 @@ from arena.commands import Intent
 from arena.engine import Arena, ArenaConfig
 from arena.events import (BulletHitBulletEvent, DeathEvent, HitByBulletEvent, HitRobotEvent,
                           ScannedRobotEvent)
-from bots import Robot
+from bots import AdvancedRobot, Robot
 from bots.battle import run_battle
 
 
@@ -356,3 +356,37 @@ def test_energy_spent_toward_the_inactivity_reset_carries_over_to_the_next_round
         zap_start.append(a.time)
     assert zap_start[0] == 452
     assert zap_start[1] == 452 + 2 - 1      # reset by the second shot of round 1 (tick 2)
+
+
+# ------------------------------------------------------------------ the movement saved by stop()
+class Saver(AdvancedRobot):
+    """Round 0: a stop()/resume() pair (saves nothing: rounds start stopped), then a stop() that
+    saves the move in progress. Round 1: resume() first thing, and log what it restored."""
+
+    restored: list = []
+
+    def run(self):
+        if self.round_num == 0:
+            type(self).restored = []
+            self.set_ahead(300)
+            yield from self.execute()
+            yield from self.stop()
+            yield from self.resume()
+            self.set_ahead(300)
+            yield from self.execute()
+            yield from self.stop()                 # saves about 299 px to go
+        else:
+            yield from self.resume()
+            type(self).restored.append(self.distance_remaining)
+        while True:
+            yield from self.do_nothing()
+
+
+def test_the_first_resume_of_a_round_restores_what_the_last_round_saved():
+    # StandardRobotProxy.initializeRound sets isStopped but keeps the saved movement
+    def hook(arena):
+        if arena.round_num == 0 and arena.time == 10:
+            arena.drain(1)
+    play([Saver, "sittingduck"], [(400, 100, 0), (400, 500, 0)], ticks=5, rounds=2, hook=hook,
+         inactivity_time=0)
+    assert len(Saver.restored) == 1 and Saver.restored[0] > 290

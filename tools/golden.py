@@ -247,8 +247,8 @@ def compare(doc: dict, zoo: dict[int, dict[int, dict]] | None = None, limit: int
                     b = zr["score"][field]
                     if not abs(a - b) <= SCORE_TOLERANCE:
                         diffs.append(f"{where} {name}.score.{field}: real {a!r} robozoo {b!r}")
-            real_b = sorted(t["bullets"], key=lambda bl: (bl["owner"], bl["x"], bl["y"]))
-            zoo_b = sorted(z["bullets"], key=lambda bl: (bl["owner"], bl["x"], bl["y"]))
+            key = lambda bl: (bl["owner"], round(bl["x"], 3), round(bl["y"], 3))  # noqa: E731 (ulps apart: same order)
+            real_b, zoo_b = sorted(t["bullets"], key=key), sorted(z["bullets"], key=key)
             if len(real_b) != len(zoo_b):
                 diffs.append(f"{where}: {len(real_b)} bullets in flight in real, {len(zoo_b)} in robozoo")
             else:
