@@ -182,6 +182,14 @@ def _rounds_arg(text: str | None, replay: Replay) -> list[int] | None:
 
 
 def cmd_replay(a: argparse.Namespace) -> int:
+    import sqlite3
+    try:
+        return _cmd_replay(a)
+    except sqlite3.Error as exc:
+        raise ReplayUsageError(f"{a.db} is damaged or not a tournament database ({exc})") from None
+
+
+def _cmd_replay(a: argparse.Namespace) -> int:
     from arena import replay_html, replay_video
     from tournament.storage import Store
     err = lambda line: print(line, file=sys.stderr)  # noqa: E731
@@ -318,7 +326,7 @@ def terminal_view(replay_or_arena, g: int | None = None, cols: int = 80, rows: i
     for i, (name, v, alive) in enumerate(robots):
         e = float(v[ROBOT_FIELDS.index("energy")])
         bar = "█" * int(min(max(e, 0), 100) / 5)
-        t.append(f"{_ARROWS[0]} {name[:16]:16s} ", style=_STYLES[i % len(_STYLES)])
+        t.append(f"■ {name[:16]:16s} ", style=_STYLES[i % len(_STYLES)])
         t.append(f"{bar:20s} {e:6.1f}  " if alive else f"{'dead':20s} {'':6s}  ")
         t.append(f"score {float(v[7]):5.0f}" + (f"  total {totals[i]:6.0f}" if totals else "") + "\n")
     return t
