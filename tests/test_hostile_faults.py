@@ -25,7 +25,7 @@ def scores(result):
 
 
 def battle(cls, isolate, **kw):
-    return run_battle([spec(cls), "walls"], rounds=2, seed=SEED, isolate=isolate, hang_timeout_s=1.0, **kw)
+    return run_battle([spec(cls), "walls"], rounds=2, seed=SEED, isolate=isolate, hang_timeout_s=0.5, **kw)
 
 
 @pytest.fixture(scope="module")
