@@ -81,7 +81,8 @@ def test_compare_runs_paired_tests(tmp_path):
     assert "| dqn-fixed-retreat_fire1 |" in md and "Paired one-sided t-tests" in md
     import json
     res = json.loads(out.with_suffix(".json").read_text())
-    assert res["paired_tests"]["dqn-fixed-retreat_fire1"]["pairs"] == 4
+    test = res["paired_tests"]["dqn-fixed-strafe_cw_fire3 vs dqn-fixed-retreat_fire1"]
+    assert test["pairs"] == 4 and test["agent"] == "dqn-fixed-strafe_cw_fire3"
     assert len(res["rows"]) == 8
 
 

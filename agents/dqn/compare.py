@@ -6,8 +6,8 @@
 Every agent fights every opponent on the same battle seeds (35-round battles by default; the
 default seeds 101-103 are never used in training, whose battle seeds are derived as in
 ``agents.dqn.arenas``). For each agent: its mean score share and round-win rate per opponent, and
-a one-sided paired t-test of the first agent's score share against each other agent's, paired
-over (opponent, seed). Writes ``OUT.md`` and ``OUT.json``.
+for each trained agent (``dqn``, ``dqn@PATH``) a one-sided paired t-test of its score share against
+each other agent's, paired over (opponent, seed). Writes ``OUT.md`` and ``OUT.json``.
 """
 from __future__ import annotations
 
@@ -25,13 +25,23 @@ from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 REFERENCES = ("dqn-random",) + tuple(f"dqn-fixed-{a}" for a in TACTICS_ACTIONS)
 
 
+def is_learned(agent: str) -> bool:
+    """A trained network (``dqn`` or ``dqn@PATH``), as opposed to a reference or an opponent."""
+    return agent == "dqn" or "@" in agent
+
+
 def agent_bot(agent: str):
     """(bot, policy): a registry name, or for ``dqn`` and ``dqn@PATH`` (the ``dqn`` robot playing the
-    checkpoint at PATH) the robot with its own greedy policy, whose action counts the report shows."""
+    checkpoint at PATH; ``dqn@PATH~0.05`` acts epsilon-greedy with 0.05) the robot with its own
+    policy, whose action counts the report shows."""
     if agent != "dqn" and "@" not in agent:
         return agent, None
     from agents.dqn.bot import DQNRobot, default_policy
-    policy = default_policy(agent.split("@", 1)[1] if "@" in agent else None)
+    spec = agent.split("@", 1)[1] if "@" in agent else ""
+    path, _, eps = spec.partition("~")
+    policy = default_policy(path or None)
+    if eps:
+        policy.epsilon = float(eps)
     return type("dqn", (DQNRobot,), {"policy": policy}), policy
 
 
@@ -70,15 +80,19 @@ def compare(agents: list[str], opponents: list[str], seeds: list[int], rounds: i
     table = {a: {o: {"share": float(np.mean([cell[a, o, s]["share"] for s in seeds])),
                      "round_wins": float(np.mean([cell[a, o, s]["round_wins"] for s in seeds]))}
                  for o in opponents} for a in agents}
-    first = agents[0]
+    learned = [a for a in agents if is_learned(a)] or agents[:1]
     tests = {}
-    for a in agents[1:]:
-        d = np.array([cell[first, o, s]["share"] - cell[a, o, s]["share"] for o in opponents for s in seeds])
-        if np.allclose(d, d[0]):
-            t, p = float("nan"), (0.0 if d[0] > 0 else 1.0)
-        else:
-            t, p = stats.ttest_1samp(d, 0.0, alternative="greater")
-        tests[a] = {"mean_difference": float(d.mean()), "t": float(t), "p_one_sided": float(p), "pairs": len(d)}
+    for first in learned:
+        for a in agents:
+            if a == first or is_learned(a):
+                continue
+            d = np.array([cell[first, o, s]["share"] - cell[a, o, s]["share"] for o in opponents for s in seeds])
+            if np.allclose(d, d[0]):
+                t, p = float("nan"), (0.0 if d[0] > 0 else 1.0)
+            else:
+                t, p = stats.ttest_1samp(d, 0.0, alternative="greater")
+            tests[f"{first} vs {a}"] = {"agent": first, "against": a, "mean_difference": float(d.mean()),
+                                        "t": float(t), "p_one_sided": float(p), "pairs": len(d)}
     means = {a: float(np.mean([table[a][o]["share"] for o in opponents])) for a in agents}
     return {"agents": agents, "opponents": opponents, "seeds": seeds, "rounds": rounds, "rows": rows,
             "table": table, "mean_share": means, "paired_tests": tests}
@@ -94,10 +108,12 @@ def markdown(res: dict, command: str) -> str:
     for a in agents:
         cells = [f"{res['table'][a][o]['share']:.3f} / {100 * res['table'][a][o]['round_wins']:.0f}%" for o in opponents]
         out.append(f"| {a} | **{res['mean_share'][a]:.3f}** | " + " | ".join(cells) + " |")
-    out += ["", f"Paired one-sided t-tests, `{agents[0]}` score share minus the other agent's, over (opponent, seed):", "",
-            "| against | mean difference | t | p | pairs |", "| --- | --- | --- | --- | --- |"]
-    for a, t in res["paired_tests"].items():
-        out.append(f"| {a} | {t['mean_difference']:+.4f} | {t['t']:.2f} | {t['p_one_sided']:.2g} | {t['pairs']} |")
+    out += ["", "Paired one-sided t-tests of each trained agent's score share minus each other agent's, over "
+            "(opponent, seed):", "",
+            "| agent | against | mean difference | t | p | pairs |", "| --- | --- | --- | --- | --- | --- |"]
+    for t in res["paired_tests"].values():
+        out.append(f"| {t['agent']} | {t['against']} | {t['mean_difference']:+.4f} | {t['t']:.2f} | "
+                   f"{t['p_one_sided']:.2g} | {t['pairs']} |")
     shares = action_shares(res, agents[0])
     if shares:
         names = list(next(iter(shares.values())))
@@ -146,7 +162,9 @@ def main(argv: list[str] | None = None) -> int:
         for b in agents + opponents:
             if "@" in b:
                 from agents.dqn.bot import default_policy
-                default_policy(b.split("@", 1)[1])
+                path, _, eps = b.split("@", 1)[1].partition("~")
+                default_policy(path)
+                float(eps or 0)
             else:
                 resolve(b)
     except (ValueError, BotError, CheckpointError) as exc:
