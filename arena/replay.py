@@ -26,6 +26,7 @@ from __future__ import annotations
 import json
 import struct
 import zlib
+from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -293,61 +294,66 @@ class Recorder:
     def __init__(self, meta: dict | None = None, max_ticks: int | None = None):
         self.meta = dict(meta or {})
         self.max_ticks = max_ticks
-        self._rows: list = []
-        self._flags: list = []
-        self._counts: list[int] = []
-        self._bullets: list = []
-        self._events: list = []
+        # flat typed arrays, not lists of tuples: nothing for the garbage collector to walk
+        self._rows = array("d")
+        self._flags = array("i")
+        self._counts = array("i")
+        self._bullets = array("d")
+        self._events = array("i")
+        self._ticks = 0
         self._rounds: list[dict] = []
         self._round = None
         self._seen: set[int] = set()
         self._arena = None
 
     def __call__(self, arena) -> None:
-        if self.max_ticks is not None and len(self._rows) >= self.max_ticks:
+        if self.max_ticks is not None and self._ticks >= self.max_ticks:
             return
         if arena.round_num != self._round:
             self._round = arena.round_num
             self._arena = arena
             self._index = {b.name: b.index for b in arena.bodies}
             self._rounds.append({"round": arena.round_num, "first_turn": arena.time, "ticks": 0,
-                                 "start": len(self._rows), "result": {}, "survivors": []})
+                                 "start": self._ticks, "result": {}, "survivors": []})
             self._seen = set()
-        g = len(self._rows)
-        index, events_out = self._index, self._events
-        fired = set()
-        seen_now = set()
-        bl_rows = self._bullets
+            self._kept = []
+        g = self._ticks
+        self._ticks = g + 1
+        fired = ()
         n_b = 0
-        for bl in arena.bullets:
-            if bl.active:
-                key = id(bl)
-                seen_now.add(key)
-                if key not in self._seen:
-                    fired.add(bl.owner.index)
-                bl_rows.append((bl.x, bl.y, bl.power, bl.owner.index))
-                n_b += 1
-        self._seen = seen_now
-        self._alive_bullets = [bl for bl in arena.bullets if bl.active]   # keeps their ids unique
+        if arena.bullets:
+            seen, seen_now, fired, bl_rows = self._seen, set(), set(), self._bullets
+            for bl in arena.bullets:
+                if bl.active:
+                    key = id(bl)
+                    seen_now.add(key)
+                    if key not in seen:
+                        fired.add(bl.owner.index)
+                    bl_rows.extend((bl.x, bl.y, bl.power, bl.owner.index))
+                    n_b += 1
+            self._seen = seen_now
+            self._kept = [bl for bl in arena.bullets if bl.active]   # alive until next tick: their ids stay unique
+        elif self._seen:
+            self._seen, self._kept = set(), []
         self._counts.append(n_b)
-        row, flags = [], []
+        rows, flags = self._rows, self._flags
         for b in arena.bodies:
             f = ALIVE if b.alive else 0
-            if b.index in fired:
+            if fired and b.index in fired:
                 f |= FIRED
-            for e in b.events:
-                name = type(e).__name__
-                f |= _EVENT_FLAG.get(name, 0)
-                other = getattr(e, "name", None)
-                events_out.append((g, b.index, _EVENT_CODE.get(name, len(EVENT_TYPES) - 1),
-                                   index.get(other, -1) if isinstance(other, str) else -1))
+            if b.events:
+                index, events_out = self._index, self._events
+                for e in b.events:
+                    name = type(e).__name__
+                    f |= _EVENT_FLAG.get(name, 0)
+                    other = getattr(e, "name", None)
+                    events_out.extend((g, b.index, _EVENT_CODE.get(name, len(EVENT_TYPES) - 1),
+                                       index.get(other, -1) if isinstance(other, str) else -1))
             s = b.score
-            row.append((b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.energy, b.velocity,
-                        s.survival + s.last_survivor_bonus + s.bullet_damage + s.bullet_kill_bonus
-                        + s.ram_damage + s.ram_kill_bonus))
+            rows.extend((b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.energy, b.velocity,
+                         s.survival + s.last_survivor_bonus + s.bullet_damage + s.bullet_kill_bonus
+                         + s.ram_damage + s.ram_kill_bonus))
             flags.append(f)
-        self._rows.append(row)
-        self._flags.append(flags)
         info = self._rounds[-1]
         info["ticks"] += 1
         if arena.round_over:
@@ -360,9 +366,11 @@ class Recorder:
             raise ReplayError("nothing was recorded")
         meta = {"engine": "robozoo", "seed": None, "rounds_total": arena.config.num_rounds,
                 "gun_cooling_rate": arena.config.gun_cooling_rate, **self.meta}
+        n = len(arena.bodies)
         return Replay(names=[b.name for b in arena.bodies], width=arena.config.width, height=arena.config.height,
-                      rounds=[dict(r) for r in self._rounds], robots=np.asarray(self._rows, np.float64),
-                      flags=np.asarray(self._flags, np.int32),
-                      bullet_start=np.concatenate([[0], np.cumsum(self._counts)]).astype(np.int64),
-                      bullets=np.asarray(self._bullets, np.float64).reshape(-1, 4),
-                      events=np.asarray(self._events, np.int32).reshape(-1, 4), meta=meta)
+                      rounds=[dict(r) for r in self._rounds],
+                      robots=np.frombuffer(self._rows, np.float64).reshape(self._ticks, n, len(ROBOT_FIELDS)).copy(),
+                      flags=np.frombuffer(self._flags, np.intc).astype(np.int32).reshape(self._ticks, n),
+                      bullet_start=np.concatenate([[0], np.cumsum(np.frombuffer(self._counts, np.intc))]).astype(np.int64),
+                      bullets=np.frombuffer(self._bullets, np.float64).reshape(-1, 4).copy(),
+                      events=np.frombuffer(self._events, np.intc).astype(np.int32).reshape(-1, 4), meta=meta)
