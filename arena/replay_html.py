@@ -4,7 +4,7 @@
 ``arena/replay_viewer.html``; the page inflates them with the browser's ``DecompressionStream``
 and draws them as ``arena.replay_video`` does. Several replays play side by side, matched by
 round and turn. The page reads its URL fragment: ``#t=G`` (global tick G, paused), ``#round=R&turn=T``,
-``&play=1``, ``&scale=S``.
+``&play=1``, ``&speed=X``, ``&scale=S``.
 """
 from __future__ import annotations
 

@@ -115,16 +115,19 @@ def _chromium():
     return None
 
 
+def _chromium_cmd(profile: Path, size=(900, 420), budget_ms: int = 2000) -> list[str]:
+    """Headless Chromium, no network chatter, a fresh profile; virtual time runs the page's timers."""
+    return [_chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+            "--disable-background-networking", "--disable-component-update", "--disable-sync",
+            "--disable-extensions", "--disable-default-apps", "--hide-scrollbars", "--force-device-scale-factor=1",
+            f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={budget_ms}"]
+
+
 def screenshot(html: Path, fragment: str, out: Path, size=(900, 420)) -> np.ndarray:
     """Load the page in headless Chromium (no network, fresh profile) and return its screenshot."""
     from PIL import Image
-    exe = _chromium()
-    profile = out.parent / f"profile-{out.stem}"
-    cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-           "--disable-background-networking", "--disable-component-update", "--disable-sync",
-           "--disable-extensions", "--disable-default-apps", "--hide-scrollbars", "--force-device-scale-factor=1",
-           f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}", "--virtual-time-budget=5000",
-           f"--screenshot={out}", html.resolve().as_uri() + fragment]
+    cmd = _chromium_cmd(out.parent / f"profile-{out.stem}", size) + [f"--screenshot={out}",
+                                                                    html.resolve().as_uri() + fragment]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=90, env={**os.environ, "HOME": str(out.parent)})
     assert out.is_file(), proc.stderr[-2000:]
     return np.array(Image.open(out).convert("RGB"))
@@ -145,6 +148,11 @@ def test_html_page_draws_the_tick_in_headless_chromium(recorded, tmp_path):
         assert _robot_pixel_ok(img, x, y, replay_video.color(i), 30), (i, x, y)
         x0, y0 = _picture_xy(replay, g - 30, i, scale)
         assert not _robot_pixel_ok(img, x0, y0, replay_video.color(i), 30, radius=2), (i, x0, y0)
+    # it plays: 2 s of (virtual) time at 2x is about 120 ticks
+    dom = subprocess.run(_chromium_cmd(tmp_path / "p2") + ["--dump-dom", page.resolve().as_uri() + "#t=10&play=1&speed=2"],
+                         capture_output=True, text=True, timeout=90).stdout
+    played = int(dom.split('data-tick="', 1)[1].split('"', 1)[0])
+    assert played > 40, played
     # the page agrees with the OpenCV frame of the same tick over the arena (same drawing rules)
     ref = replay_video.frame(replay, g, scale=scale, panel=False)
     shot = img[:ref.shape[0], :ref.shape[1]].astype(int)
