@@ -95,12 +95,10 @@ def _worker(conn, index: int, seed: int, obs: str, actions: tuple[str, ...], opp
         result = run_battle([TrainingDQN, opponent], rounds=rounds, seed=(seed * 1_000_003 + index) * 100_003 + n,
                             hang_timeout_s=0)
         me, opp = result.names
-        score, opp_score = result.totals[me].total, result.totals[opp].total
         policy.info["battle"] = {
-            "opponent": opponent, "rounds": len(result.rounds),
-            "round_wins": sum(1 for r in result.rounds if r.survivors == [me]),
-            "score": score, "opponent_score": opp_score,
-            "score_share": score / (score + opp_score) if score + opp_score > 0 else 0.5,
+            "opponent": opponent, "rounds": len(result.rounds), "round_wins": result.round_wins(me),
+            "score": result.totals[me].total, "opponent_score": result.totals[opp].total,
+            "score_share": result.score_share(me),
             "actions": policy.counts.tolist(), "crashed": result.crashes[me],
         }
         n += 1

@@ -50,13 +50,28 @@ def _battle(job: tuple[str, str, int, int]) -> dict:
     agent, opponent, seed, rounds = job
     bot, policy = agent_bot(agent)
     r = run_battle([bot, opponent], rounds=rounds, seed=seed)
-    me, opp = r.names
-    s, o = r.totals[me].total, r.totals[opp].total
-    return {"agent": agent, "opponent": opponent, "seed": seed,
-            "share": s / (s + o) if s + o > 0 else 0.5,
-            "round_wins": sum(1 for x in r.rounds if x.survivors == [me]) / len(r.rounds),
+    me = r.names[0]
+    return {"agent": agent, "opponent": opponent, "seed": seed, "share": r.score_share(me),
+            "round_wins": r.round_wins(me) / len(r.rounds),
             "bullet_damage": r.totals[me].bullet_damage,
-            "actions": dict(zip(policy.actions, policy.counts.tolist())) if policy is not None else None}
+            "actions": dict(zip(policy.actions, policy.counts.tolist())) if policy is not None else None,
+            "weights": weights_hash(agent)}
+
+
+def weights_hash(agent: str) -> str | None:
+    """sha256 of a trained agent's checkpoint (None for bots without one): rows are reused only
+    while it is unchanged."""
+    if not is_learned(agent):
+        return None
+    import hashlib
+    import os
+    from agents.dqn.bot import DEFAULT_CHECKPOINT
+    path = agent.split("@", 1)[1].partition("~")[0] if "@" in agent else (
+        os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+    except OSError:
+        return "missing"
 
 
 def compare(agents: list[str], opponents: list[str], seeds: list[int], rounds: int, workers: int = 2,
@@ -64,11 +79,12 @@ def compare(agents: list[str], opponents: list[str], seeds: list[int], rounds: i
     """Run every (agent, opponent, seed) battle; returns the raw rows and the statistics.
 
     ``reuse``: rows of an earlier run with the same rounds; their battles are not played again
-    (battles are deterministic, so a row is the battle), except the trained agent's."""
+    (battles are deterministic, so a row is the battle), a trained agent's only while its
+    checkpoint file is unchanged."""
     from rich.progress import Progress
     from scipy import stats
     have = {(r["agent"], r["opponent"], r["seed"]): r for r in (reuse or [])
-            if r["agent"] != "dqn" and "@" not in r["agent"]}   # a checkpoint may have changed since
+            if r.get("weights") == weights_hash(r["agent"])}   # a checkpoint may have changed since
     rows = [have[a, o, s] for a in agents for o in opponents for s in seeds if (a, o, s) in have]
     jobs = [(a, o, s, rounds) for a in agents for o in opponents for s in seeds if (a, o, s) not in have]
     with ProcessPoolExecutor(max_workers=workers) as pool, Progress(disable=not progress) as bar:

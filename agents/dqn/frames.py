@@ -15,6 +15,8 @@ from typing import Iterable
 import cv2
 import numpy as np
 
+from arena.settings import DEFAULT
+
 SIZE = 80                 # output is SIZE x SIZE
 SELF_SHADE = 255          # grey levels: the agent, its rivals, bullets
 ENEMY_SHADE = 150
@@ -42,8 +44,8 @@ class Scene:
     me: RobotView
     enemies: list[RobotView] = field(default_factory=list)
     bullets: list[tuple[float, float]] = field(default_factory=list)
-    width: float = 800.0
-    height: float = 600.0
+    width: float = DEFAULT.width
+    height: float = DEFAULT.height
     gun_heading: float | None = None   # drawn as the aim ray when ``render(..., aim_ray=True)``
 
 
@@ -54,7 +56,7 @@ def geometry(width: float, height: float) -> tuple[float, int, int]:
     return scale, drawn_h, (SIZE - drawn_h) // 2
 
 
-def to_pixel(x: float, y: float, width: float = 800.0, height: float = 600.0) -> tuple[float, float]:
+def to_pixel(x: float, y: float, width: float = DEFAULT.width, height: float = DEFAULT.height) -> tuple[float, float]:
     """Arena point -> (column, row) in the 80x80 frame, as floats."""
     scale, _, pad = geometry(width, height)
     return x * scale, pad + (height - y) * scale
