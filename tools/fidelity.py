@@ -20,21 +20,19 @@ import math
 import os
 import re
 import shlex
-import shutil
 import statistics
 import subprocess
 import sys
 import time
 import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
 from arena import results as arena_results
 from arena.settings import DEFAULT, curated
 from bots import table
-from tournament import robocode_files
+from tournament import robocode_engine, robocode_files
 
 DEFAULT_CACHE = curated("fidelity-real.json")      # curated reports: found from the package, run anywhere
 DEFAULT_REPORT = curated("fidelity.md")
@@ -47,69 +45,18 @@ CLASS_TO_BOT = {v: k for k, v in BOTS.items()}
 PAIR_BOTS = [b for b in table.SAMPLE_BOTS if b != "target"]   # the 11 bots of the measured pairs
 MELEE_BOTS = ["corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "velocirobot", "myfirstrobot"]
 SCORE_KEYS = robocode_files.SCORE_KEYS
-ADD_OPENS = "--add-opens=java.base/sun.net.www.protocol.jar=ALL-UNNAMED"
+ADD_OPENS = robocode_engine.ADD_OPENS
 
 
-class FidelityError(Exception):
-    """A problem the user can fix; the CLI prints it as one line."""
+FidelityError = robocode_engine.EngineError   # a problem the user can fix; one line
 
 
 # ------------------------------------------------------------------------------------------------
 # The real engine: locate, prepare a working dir, write .battle files, run, parse
 # ------------------------------------------------------------------------------------------------
 
-@dataclass(frozen=True)
-class RealEngine:
-    java: str
-    jar: Path              # /usr/share/java/robocode.jar
-    data: Path             # /usr/share/games/robocode (robots/, config/, battles/)
-
-
-def find_engine(jar: str | None = None, java: str | None = None, install: bool = False) -> RealEngine:
-    """Locate Java and Debian's robocode (installing it with apt-get when ``install``)."""
-    jar_path = Path(jar or "/usr/share/java/robocode.jar")
-    data = Path("/usr/share/games/robocode")
-    java_bin = java or shutil.which("java")
-    if (not jar_path.exists() or java_bin is None) and install:
-        if shutil.which("apt-get") is None:
-            raise FidelityError("real Robocode not found and apt-get is unavailable: install Robocode 1.9.3.9 "
-                                "and pass --robocode-jar PATH")
-        print("installing Debian's robocode (apt-get install -y robocode) ...", file=sys.stderr)
-        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-        for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "robocode"]):
-            if subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL).returncode != 0:
-                raise FidelityError(f"`{' '.join(cmd)}` failed: install robocode by hand (needs root), "
-                                    "or use --robozoo-only with the cached real results")
-        java_bin = java or shutil.which("java")
-    if not jar_path.exists():
-        raise FidelityError(f"real Robocode not found ({jar_path} missing): run `apt-get install robocode` "
-                            "(or pass --install / --robocode-jar PATH), or use --robozoo-only")
-    if java_bin is None:
-        raise FidelityError("java not found on PATH: `apt-get install default-jre-headless`, or pass --java PATH")
-    if not (data / "robots" / "sample").is_dir():
-        raise FidelityError(f"Robocode's sample robots not found under {data}/robots: reinstall the robocode package")
-    return RealEngine(java=java_bin, jar=jar_path, data=data)
-
-
-# Per-turn CPU budget written into the working dir's config. Robocode measures ~4 ms on this machine;
-# under load a robot thread that is merely not scheduled in time then skips turns and acts on stale
-# state, which made same-seed runs differ. 1 s is never reached by the sample robots, so every run is
-# the unloaded-machine battle (the engine does not wait longer than a robot actually takes).
-CPU_CONSTANT_NS = 1_000_000_000
-
-
-def prepare_workdir(engine: RealEngine, wd: Path, cpu_constant_ns: int = CPU_CONSTANT_NS) -> Path:
-    """A writable Robocode working dir (robots, config, battles copied once; CPU budget pinned)."""
-    wd.mkdir(parents=True, exist_ok=True)
-    for sub in ("robots", "config", "battles"):
-        if not (wd / sub).exists():
-            shutil.copytree(engine.data / sub, wd / sub)
-    props = wd / "config" / "robocode.properties"
-    lines = [ln for ln in (props.read_text().splitlines() if props.exists() else [])
-             if not ln.startswith(("robocode.cpu.constant=", "robocode.options.battle.desiredTPS="))]
-    lines += [f"robocode.cpu.constant={cpu_constant_ns}", "robocode.options.battle.desiredTPS=10000"]
-    props.write_text("\n".join(lines) + "\n")
-    return wd
+RealEngine, find_engine, prepare_workdir = robocode_engine.RealEngine, robocode_engine.find_engine, robocode_engine.prepare_workdir
+CPU_CONSTANT_NS = robocode_engine.CPU_CONSTANT_NS
 
 
 def battle_file_text(classes: Sequence[str], rounds: int, width: int = DEFAULT.width, height: int = DEFAULT.height,
@@ -120,15 +67,7 @@ def battle_file_text(classes: Sequence[str], rounds: int, width: int = DEFAULT.w
                                       positions, comment="Battle Properties (written by tools.fidelity)")
 
 
-def java_command(engine: RealEngine, wd: Path, battle: Path, results: Path, seed: int,
-                 record_xml: Path | None = None) -> list[str]:
-    """The headless command line (section 1 of robocode-rules.md)."""
-    cmd = [engine.java, "-Xmx512M", "-Djava.awt.headless=true", ADD_OPENS,
-           f"-DWORKINGDIRECTORY={wd}", f"-DRANDOMSEED={seed}", "-cp", str(engine.jar), "robocode.Robocode",
-           "-battle", str(battle), "-nodisplay", "-nosound", "-tps", "10000", "-results", str(results)]
-    if record_xml is not None:
-        cmd += ["-recordXML", str(record_xml)]
-    return cmd
+java_command = robocode_engine.java_command   # the headless command line (robocode-rules.md section 1)
 
 
 def parse_results(text: str) -> list[dict]:

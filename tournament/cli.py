@@ -82,7 +82,7 @@ def _bot_list(text: str) -> list[str]:
 def build_parser() -> Parser:
     p = Parser(prog="tournament", description="Robocode-style tournaments of robozoo bots: "
                "Robocode results tables, RoboRumble rankings, ratings and the paper's t-test.")
-    sub = p.add_subparsers(dest="command", metavar="{run,bots,show,replay,watch,ttest,train}", parser_class=Parser)
+    sub = p.add_subparsers(dest="command", metavar="{run,bots,show,replay,watch,ttest,robocode,train}", parser_class=Parser)
 
     r = sub.add_parser("run", help="play a tournament and show its leaderboard",
                        description="Play a tournament (resuming one stopped midway) and show its leaderboard.")
@@ -168,6 +168,8 @@ def build_parser() -> Parser:
 
     from tournament import replay as _replay
     _replay.add_parsers(sub, DEFAULT_DB)
+    from tournament import robocode_bridge as _robocode
+    _robocode.add_parser(sub, POSITIVE_INT, SEED)
 
     tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
                         description="Pass the remaining arguments to the bot's training script.")
@@ -435,6 +437,9 @@ def main(argv: list[str] | None = None) -> int:
             return cmd_show(a)
         if a.command == "ttest":
             return cmd_ttest(a)
+        if a.command == "robocode":
+            from tournament import robocode_bridge
+            return robocode_bridge.cmd_robocode(a, argv, UsageError)
         if a.command in ("replay", "watch"):
             from tournament import replay
             return (replay.cmd_replay(a) if a.command == "replay"

@@ -1,0 +1,69 @@
+"""The bridge to the real Robocode engine (`tournament robocode`).
+
+The real-engine battle runs when Debian's `robocode` is installed (`apt-get install -y robocode`;
+`.ci/run` installs it) and is skipped with the reason otherwise. The rest needs no Java.
+"""
+import json
+from pathlib import Path
+
+import pytest
+
+from bots import protocol
+from tournament import cli, robocode_bridge as rb
+from tournament.robocode_engine import EngineError, find_engine
+
+
+def _engine():
+    try:
+        engine = find_engine()
+    except EngineError as exc:
+        pytest.skip(f"real Robocode is not installed ({exc})")
+    if engine.javac is None:
+        pytest.skip("javac is not installed (apt-get install -y default-jdk-headless)")
+    return engine
+
+
+def test_the_server_speaks_the_bot_protocol_to_the_bridge():
+    """What the Java robot sends (status, Robocode names) reaches the bot as arena objects."""
+    import socket
+    server = rb.DecisionServer("sittingduck", "sittingduck", {"sample.Walls": "walls"})
+    try:
+        with socket.create_connection(("127.0.0.1", server.port), timeout=10) as s:
+            f = s.makefile("rwb", buffering=0)
+            assert protocol.check_hello(protocol.loads(f.readline()))[0] == "sittingduck"
+            status = {k: 0 for k in protocol.STATUS_FIELDS} | {"name": "robozoo.RobozooBasicBridge*", "energy": 100.0,
+                                                              "alive": True, "num_rounds": 1}
+            f.write(protocol.dumps({"type": "round", "rtt_ns": 0, "skipped": 0, "status": status}))
+            assert protocol.loads(f.readline())["type"] == "intent"
+            scan = {"type": "ScannedRobotEvent", "time": 1, "name": "sample.Walls", "bearing": 10.0,
+                    "distance": 200.0, "energy": 100.0, "heading": 0.0, "velocity": 8.0}
+            f.write(protocol.dumps({"type": "tick", "rtt_ns": 1000, "skipped": 2, "status": status | {"time": 1},
+                                    "events": [scan]}))
+            assert protocol.loads(f.readline())["type"] == "intent"
+            f.write(protocol.dumps({"type": "bye"}))
+    finally:
+        server.close()
+    assert server.stats.turns == 2 and server.stats.rtt_ns == [1000] and server.stats.skipped_turns == 2
+    assert server._name("sample.Walls (1)") == "walls (1)"
+
+
+def test_unknown_opponent_is_one_line(capsys):
+    assert cli.main(["robocode", "--bot", "walls", "--opponents", "nosuchbot"]) == 2
+    assert "unknown Robocode sample bot" in capsys.readouterr().err
+
+
+def test_a_short_real_engine_battle(tmp_path, capsys):
+    """dqn through the bridge vs real sample.SittingDuck: it plays, scores, skips no turn."""
+    _engine()
+    out = tmp_path / "r.json"
+    code = cli.main(["robocode", "--bot", "dqn", "--opponents", "sittingduck", "--rounds", "2", "--seed", "1",
+                     "--json", str(out), "--workdir", str(tmp_path / "wd")])
+    assert code == 0, capsys.readouterr().err
+    doc = json.loads(out.read_text())
+    bots = {b["name"]: b for b in doc["bots"]}
+    assert set(bots) == {"dqn", "sittingduck"} and doc["rounds"] == 2
+    assert bots["dqn"]["bullet_damage"] > 0 and bots["dqn"]["firsts"] == 2
+    bridge = doc["robocode"][0]["bridge"]
+    assert bridge["turns"] > 100 and bridge["rounds"] == 2 and not bridge["errors"]
+    assert bridge["skipped_turns"] == 0 and bots["dqn"]["skipped_turns"] == 0
+    assert not list(Path(rb.SOURCE_DIR).glob("*.class"))      # compiled into the working folder only

@@ -1,0 +1,386 @@
+"""robozoo bots inside the real Robocode engine: the bridge robot, its decision server, battles.
+
+``bridge/java/robozoo/`` is a Robocode robot (``RobozooBasicBridge`` for basic robozoo bots,
+``RobozooBridge``, an AdvancedRobot, for ``advanced = True`` ones) that speaks the engine side of
+the bot protocol (``bots.protocol``) over a localhost TCP socket. ``DecisionServer`` is the bot side:
+it hosts any robozoo bot with the ordinary in-process ``bots.driver.BotDriver``, so the bot gets
+exactly the status, events and protocol decoding it gets in the arena. ``build_bridge`` compiles
+the Java source with the machine's ``javac`` against Debian's ``robocode.jar`` into a private
+working folder; ``play`` runs one battle headless (``-DNOSECURITY=true``: Robocode's security
+manager blocks sockets) and reads Robocode's own results file back as a ``BattleResult``.
+"""
+from __future__ import annotations
+
+import hashlib
+import re
+import shutil
+import socket
+import subprocess
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Sequence
+
+from arena.events import BulletInfo, RoundEndedEvent
+from arena.results import BattleResult, RoundResult
+from arena.scoring import Score
+from arena.settings import DEFAULT
+from bots import protocol, table
+from tournament import robocode_files
+from tournament.robocode_engine import EngineError, RealEngine, java_command, prepare_workdir
+
+SOURCE_DIR = Path(__file__).resolve().parent.parent / "bridge" / "java" / "robozoo"
+PACKAGE = "robozoo"
+CLASSES = {False: "RobozooBasicBridge", True: "RobozooBridge"}   # by the bot's ``advanced``
+SAMPLE_CLASSES = {r.name: r.robocode for r in table.BOTS if r.robocode}
+CLASS_TO_BOT = {v: k for k, v in SAMPLE_CLASSES.items()}
+BUILD_TAG = b"properties-2"     # change to force a rebuild when the generated files change
+
+
+# -- building the bridge robot ---------------------------------------------------------------------
+def build_bridge(engine: RealEngine, wd: Path) -> None:
+    """Compile the bridge into ``wd/robots/robozoo`` (again only when its source changed)."""
+    sources = sorted(SOURCE_DIR.glob("*.java"))
+    digest = hashlib.sha256(b"".join(p.read_bytes() for p in sources) + BUILD_TAG).hexdigest()
+    out = wd / "robots" / PACKAGE
+    stamp = out / ".source-sha256"
+    if stamp.exists() and stamp.read_text() == digest and all((out / f"{c}.class").exists() for c in CLASSES.values()):
+        return
+    javac = engine.javac
+    if javac is None:
+        raise EngineError("javac not found: the bridge robot is compiled at set-up; "
+                          "`apt-get install -y default-jdk-headless` (Debian's robocode package pulls it in)")
+    shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
+    run = subprocess.run([javac, "-nowarn", "-encoding", "UTF-8", "-cp", str(engine.jar), "-d", str(wd / "robots"),
+                          *map(str, sources)], capture_output=True, text=True)
+    if run.returncode != 0:
+        raise EngineError(f"javac failed on the bridge robot: {run.stderr.strip()[:400]}")
+    for cls in CLASSES.values():
+        (out / f"{cls}.properties").write_text(
+            f"robot.classname={PACKAGE}.{cls}\nrobot.name={cls}\n"
+            "robot.description=a robozoo bot, played through the robozoo bot protocol\n"
+            "robot.java.source.included=false\nrobocode.version=1.9.3.9\n")
+    (wd / "robots" / "robot.database").unlink(missing_ok=True)    # rescan: the robot is new
+    stamp.write_text(digest)
+
+
+# -- the decision server -----------------------------------------------------------------------------
+@dataclass
+class BridgeStats:
+    """What the bridge measured in one battle."""
+
+    turns: int = 0                                      # exchanges (round + tick messages)
+    rtt_ns: list[int] = field(default_factory=list)     # round trip per turn, as the Java robot saw it
+    decide_ns: list[int] = field(default_factory=list)  # the bot's own time per turn (server side)
+    skipped_turns: int = 0                              # turns the robot never saw (gaps in its time)
+    skipped_events: int = 0                             # SkippedTurnEvents delivered (AdvancedRobot only)
+    rounds_seen: int = 0
+    errors: list[str] = field(default_factory=list)
+
+    def summary(self) -> dict:
+        def pct(xs, q):
+            if not xs:
+                return None
+            s = sorted(xs)
+            return round(s[min(len(s) - 1, int(q * len(s)))] / 1000, 1)
+        return {"turns": self.turns, "rounds": self.rounds_seen,
+                "rtt_us_mean": round(sum(self.rtt_ns) / len(self.rtt_ns) / 1000, 1) if self.rtt_ns else None,
+                "rtt_us_p50": pct(self.rtt_ns, 0.5), "rtt_us_p99": pct(self.rtt_ns, 0.99),
+                "rtt_us_max": round(max(self.rtt_ns) / 1000, 1) if self.rtt_ns else None,
+                "decide_us_mean": (round(sum(self.decide_ns) / len(self.decide_ns) / 1000, 1)
+                                   if self.decide_ns else None),
+                "skipped_turns": self.skipped_turns, "skipped_turn_events": self.skipped_events,
+                "errors": self.errors[:5]}
+
+
+class DecisionServer:
+    """Hosts one robozoo bot behind the bot protocol for one bridge robot (one TCP connection)."""
+
+    def __init__(self, spec: str, name: str, names: dict[str, str]):
+        from bots.driver import BotDriver
+        from bots.registry import resolve
+        self.cls = resolve(spec)
+        self.name = name
+        self.names = names                     # Robocode robot name -> robozoo name (events, bullets)
+        self.advanced = bool(getattr(self.cls, "advanced", False))
+        self.driver = BotDriver(self.cls, name)
+        self.stats = BridgeStats()
+        self.trace: list[bytes] | None = None     # every line in and out, when a list is given
+        self._listener = socket.create_server(("127.0.0.1", 0))
+        self._listener.settimeout(1.0)
+        self.port = self._listener.getsockname()[1]
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._serve, name=f"robozoo-bridge-{name}", daemon=True)
+        self._thread.start()
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5)
+        self._listener.close()
+
+    # names ------------------------------------------------------------------------------------------
+    def _name(self, robocode_name):
+        if robocode_name is None:
+            return None
+        m = re.match(r"^(\S+?)\*?(\s+\(\d+\))?$", robocode_name)
+        base = m.group(1) if m else robocode_name
+        if base in self.names:
+            return self.names[base] + ((m.group(2) or "") if m else "")
+        return robocode_name
+
+    def _event(self, d: dict):
+        e = protocol.decode_event(d)
+        if hasattr(e, "name"):
+            e.name = self._name(e.name)
+        for f in ("bullet", "hit_bullet"):
+            b = getattr(e, f, None)
+            if isinstance(b, BulletInfo):
+                b.owner, b.victim = self._name(b.owner), self._name(b.victim)
+        return e
+
+    def _status(self, d: dict):
+        s = protocol.decode_status(d)
+        s.name = self.name
+        return s
+
+    # the protocol loop --------------------------------------------------------------------------------
+    def _serve(self) -> None:
+        conn = None
+        while not self._stop.is_set():
+            try:
+                conn, _ = self._listener.accept()
+                break
+            except socket.timeout:
+                continue
+        if conn is None:
+            return
+        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        conn.settimeout(1.0)
+        rfile, wfile = conn.makefile("rb"), conn.makefile("wb", buffering=0)
+        try:
+            self._loop(rfile, wfile)
+        except (OSError, protocol.ProtocolError) as exc:
+            self.stats.errors.append(f"{type(exc).__name__}: {exc}")
+        finally:
+            conn.close()
+
+    def _readline(self, rfile) -> bytes:
+        while not self._stop.is_set():
+            try:
+                return rfile.readline()
+            except socket.timeout:
+                continue
+        return b""
+
+    def _loop(self, rfile, wfile) -> None:
+        st, drv = self.stats, self.driver
+        wfile.write(protocol.dumps(protocol.hello(self.name, advanced=self.advanced)))
+        in_round = False
+        skipped: dict[int, int] = {}
+        while True:
+            line = self._readline(rfile)
+            if not line:
+                break
+            if self.trace is not None:
+                self.trace.append(line)
+            msg = protocol.loads(line)
+            kind = msg["type"]
+            if kind == "bye":
+                break
+            if msg.get("rtt_ns") and kind in ("tick", "death", "round_end"):
+                st.rtt_ns.append(int(msg["rtt_ns"]))
+            if "skipped" in msg:      # the robot's count for this round so far
+                skipped[st.rounds_seen + (kind == "round")] = int(msg["skipped"])
+                st.skipped_turns = sum(skipped.values())
+            t0 = time.perf_counter_ns()
+            if kind == "round":
+                if in_round:     # the robot died and Robocode sent it no RoundEndedEvent: end it here
+                    drv.end_round(RoundEndedEvent(round=st.rounds_seen - 1))
+                in_round = True
+                st.rounds_seen += 1
+                intent = drv.start_round(self._status(msg["status"]))
+            elif kind == "tick":
+                events = [self._event(e) for e in msg.get("events", [])]
+                st.skipped_events += sum(1 for e in events if type(e).__name__ == "SkippedTurnEvent")
+                intent = drv.step(self._status(msg["status"]), events)
+            elif kind == "death":
+                drv.died(self._status(msg["status"]), [self._event(e) for e in msg.get("events", [])])
+                continue
+            elif kind == "round_end":
+                drv.end_round(self._event(msg["event"]))
+                in_round = False
+                continue
+            else:
+                continue
+            st.decide_ns.append(time.perf_counter_ns() - t0)
+            st.turns += 1
+            reply = protocol.dumps(protocol.encode_intent(intent, drv.error if drv.crashed else None))
+            if self.trace is not None:
+                self.trace.append(reply)
+            wfile.write(reply)
+        if in_round:
+            drv.end_round(RoundEndedEvent(round=st.rounds_seen - 1))
+
+
+# -- one battle ---------------------------------------------------------------------------------------
+@dataclass
+class RealBattle:
+    result: BattleResult
+    stats: dict
+    results_text: str
+    wall_s: float
+
+
+def opponent_label(opponent: str, bot_name: str) -> str:
+    return opponent if opponent != bot_name else f"{opponent} (sample)"
+
+
+def play(engine: RealEngine, wd: Path, bot: str, opponent: str, rounds: int, seed: int,
+         width: int = DEFAULT.width, height: int = DEFAULT.height, timeout_s: float = 1800) -> RealBattle:
+    """One battle in real Robocode: robozoo ``bot`` (through the bridge) vs the sample ``opponent``."""
+    from bots.registry import bot_name
+    if opponent not in SAMPLE_CLASSES:
+        raise EngineError(f"'{opponent}' is not a Robocode sample bot; choose from: {', '.join(SAMPLE_CLASSES)}")
+    prepare_workdir(engine, wd)
+    build_bridge(engine, wd)
+    name = bot_name(bot)
+    other = opponent_label(opponent, name)
+    server = DecisionServer(bot, name, {f"{PACKAGE}.{c}": name for c in CLASSES.values()}
+                            | {SAMPLE_CLASSES[opponent]: other})
+    bridge_cls = f"{PACKAGE}.{CLASSES[server.advanced]}*"
+    tag = f"{name}-vs-{opponent}-r{rounds}-s{seed}"
+    battle, results, log = wd / f"{tag}.battle", wd / f"{tag}.results", wd / f"{tag}.log"
+    battle.write_text(robocode_files.battle_text([bridge_cls, SAMPLE_CLASSES[opponent]], rounds, width, height,
+                                                 comment="Battle Properties (written by tournament robocode)"))
+    results.unlink(missing_ok=True)
+    cmd = java_command(engine, wd, battle, results, seed,
+                       jvm_args=["-DNOSECURITY=true", f"-Drobozoo.bridge.port={server.port}"])
+    t0 = time.perf_counter()
+    try:
+        with open(log, "w") as lf:
+            subprocess.run(cmd, stdout=lf, stderr=subprocess.STDOUT, timeout=timeout_s, check=False)
+    except subprocess.TimeoutExpired:
+        raise EngineError(f"real Robocode battle {tag} ran over {timeout_s:.0f} s (log: {log})") from None
+    finally:
+        server.close()
+    wall = time.perf_counter() - t0
+    if not results.exists():
+        tail = log.read_text(errors="replace").strip().splitlines()[-3:]
+        raise EngineError(f"real Robocode wrote no results for {tag} (log {log}: {' | '.join(tail)})")
+    text = results.read_text()
+    rows = robocode_files.parse_results(text)
+    labels = {server._name(r["name"]): r for r in rows}
+    if set(labels) != {name, other}:
+        raise EngineError(f"unexpected robots in {results}: {sorted(labels)}")
+    stats = server.stats.summary()
+    if server.stats.turns == 0:
+        raise EngineError(f"the bridge robot never reached the decision server (log: {log})")
+    return RealBattle(result=to_battle_result([name, other], [bot, opponent], seed, rounds, labels,
+                                              stats["skipped_turns"], name),
+                      stats=stats, results_text=text, wall_s=round(wall, 2))
+
+
+def to_battle_result(names: Sequence[str], bots: Sequence[str], seed: int, rounds: int, rows: dict[str, dict],
+                     skipped: int, bridged: str) -> BattleResult:
+    """Robocode's totals (integers, as its results file rounds them) as a ``BattleResult``.
+
+    The file has battle totals only, so the first of the ``rounds`` RoundResults carries them and
+    the others are empty (round count, totals, firsts and shares are right; per-round figures are not).
+    """
+    first = {}
+    for n in names:
+        r = rows[n]
+        first[n] = Score(**{k: r[k] for k in robocode_files.SCORE_KEYS})
+    rr = [RoundResult(scores=first, ticks=0, survivors=[])]
+    rr += [RoundResult(scores={n: Score() for n in names}, ticks=0, survivors=[]) for _ in range(rounds - 1)]
+    return BattleResult(names=list(names), bots=list(bots), seed=seed, rounds=rr,
+                        skipped_turns={bridged: skipped})
+
+
+# -- `tournament robocode` ------------------------------------------------------------------------------
+DEFAULT_WORKDIR_NAME = "robocode-bridge"
+
+
+def add_parser(sub, positive_int, seed_type) -> None:
+    r = sub.add_parser("robocode", help="play a robozoo bot inside the real Robocode engine",
+                       description="Play a robozoo bot in Debian's real Robocode 1.9.3.9 (headless, through the "
+                       "bridge robot and the bot protocol) against Robocode's own sample bots; the tables and "
+                       "--json document are those of `tournament run`.")
+    r.add_argument("--bot", required=True, help="the robozoo bot to bridge (a registry name or path/file.py:Class)")
+    r.add_argument("--opponents", required=True, metavar="A,B", help="Robocode sample bots (robozoo names: "
+                   "corners,walls,...); each gets one battle against --bot")
+    r.add_argument("--rounds", type=positive_int, default=DEFAULT.rounds, metavar="N",
+                   help=f"rounds per battle (default {DEFAULT.rounds})")
+    r.add_argument("--seed", type=seed_type, default=0, metavar="S",
+                   help="Robocode's -DRANDOMSEED for every battle (default 0)")
+    r.add_argument("--json", metavar="PATH", help="also write the leaderboard as one JSON document (schema in the "
+                   "README), with the bridge's measurements under \"robocode\"")
+    r.add_argument("--results", metavar="FILE", help="also write Robocode's own results files (one block per battle)")
+    r.add_argument("--workdir", metavar="DIR", default=None, help="Robocode working folder (default "
+                   f"runs/{DEFAULT_WORKDIR_NAME}/); the bridge robot is compiled into it")
+    r.add_argument("--robocode-jar", metavar="PATH", default=None, help="robocode.jar (default Debian's "
+                   "/usr/share/java/robocode.jar)")
+    r.add_argument("--install", action="store_true", help="apt-get install robocode if it is missing (needs root)")
+
+
+def cmd_robocode(a, argv: list[str], usage_error) -> int:
+    import shlex
+
+    from rich.console import Console
+
+    from arena import settings as _settings
+    from bots.registry import BotError, bot_name
+    from tournament import schedule, session, tables, views
+    from tournament.robocode_engine import find_engine
+
+    err = Console(stderr=True)
+    opponents = [x.strip() for x in a.opponents.split(",") if x.strip()]
+    bad = [o for o in opponents if o not in SAMPLE_CLASSES]
+    if not opponents or bad:
+        raise usage_error(f"unknown Robocode sample bot(s) {', '.join(bad) or '(none given)'}; choose from: "
+                          f"{', '.join(SAMPLE_CLASSES)}")
+    try:
+        from bots.registry import resolve
+        resolve(a.bot)
+    except BotError as exc:
+        raise usage_error(str(exc)) from None
+    try:
+        engine = find_engine(a.robocode_jar, install=a.install)
+    except EngineError as exc:
+        raise usage_error(str(exc).replace(", or use --robozoo-only", "")) from None
+    wd = Path(a.workdir) if a.workdir else _settings.runs_dir(DEFAULT_WORKDIR_NAME)
+    name = bot_name(a.bot)
+    results, per_battle = [], []
+    for k, opp in enumerate(opponents):
+        err.print(f"real Robocode: {name} vs {SAMPLE_CLASSES[opp]}, {a.rounds} rounds ...", markup=False,
+                  highlight=False)
+        try:
+            rb = play(engine, wd, a.bot, opp, a.rounds, a.seed)
+        except EngineError as exc:
+            raise usage_error(str(exc)) from None
+        labels = tuple(rb.result.names)
+        spec = schedule.BattleSpec(index=k, pairing=labels, group="+".join(labels), labels=labels,
+                                   bots=(a.bot, opp), rep=0, seed=a.seed)
+        results.append((spec, rb.result))
+        per_battle.append({"bots": list(labels), "wall_s": rb.wall_s, "bridge": rb.stats,
+                           "results_text": rb.results_text})
+        s = rb.stats
+        err.print(f"  {rb.wall_s:.1f} s, {s['turns']} turns, round trip mean {s['rtt_us_mean']} us "
+                  f"(p99 {s['rtt_us_p99']} us), skipped turns {s['skipped_turns']}", markup=False, highlight=False)
+    names = [name] + [n for _s, r in results for n in r.names if n != name]
+    lb = tables.build("round-robin", a.rounds, a.seed, list(dict.fromkeys(names)), results)
+    lb.mode = "robocode"
+    lb.extra = {"command": "tournament " + " ".join(shlex.quote(x) for x in argv),
+                "engine": "Robocode 1.9.3.9 (Debian package robocode), headless, -DNOSECURITY=true, "
+                          "robocode.cpu.constant=1 s",
+                "robocode": per_battle}
+    views.show(lb)
+    try:
+        written = session.write_outputs(lb, json_path=a.json, results_path=a.results, battles=results)
+    except OSError as exc:
+        raise usage_error(f"cannot write {exc.filename or 'the outputs'}: {exc.strerror}") from None
+    for p in written:
+        err.print(f"wrote {p}", markup=False, highlight=False)
+    return 0
