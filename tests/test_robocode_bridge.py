@@ -4,6 +4,7 @@ The real-engine battle runs when Debian's `robocode` is installed (`apt-get inst
 `.ci/run` installs it) and is skipped with the reason otherwise. The rest needs no Java.
 """
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -35,6 +36,7 @@ def test_the_server_speaks_the_bot_protocol_to_the_bridge():
                                                               "alive": True, "num_rounds": 1}
             f.write(protocol.dumps({"type": "round", "rtt_ns": 0, "skipped": 0, "status": status}))
             assert protocol.loads(f.readline())["type"] == "intent"
+            time.sleep(1.2)     # a dead robot is silent until the next round: no read timeout may end the server
             scan = {"type": "ScannedRobotEvent", "time": 1, "name": "sample.Walls", "bearing": 10.0,
                     "distance": 200.0, "energy": 100.0, "heading": 0.0, "velocity": 8.0}
             f.write(protocol.dumps({"type": "tick", "rtt_ns": 1000, "skipped": 2, "status": status | {"time": 1},
@@ -44,6 +46,7 @@ def test_the_server_speaks_the_bot_protocol_to_the_bridge():
     finally:
         server.close()
     assert server.stats.turns == 2 and server.stats.rtt_ns == [1000] and server.stats.skipped_turns == 2
+    assert not server.stats.errors
     assert server._name("sample.Walls (1)") == "walls (1)"
 
 

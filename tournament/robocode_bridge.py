@@ -112,11 +112,17 @@ class DecisionServer:
         self._listener.settimeout(1.0)
         self.port = self._listener.getsockname()[1]
         self._stop = threading.Event()
+        self._conn: socket.socket | None = None
         self._thread = threading.Thread(target=self._serve, name=f"robozoo-bridge-{name}", daemon=True)
         self._thread.start()
 
     def close(self) -> None:
         self._stop.set()
+        if self._conn is not None:
+            try:
+                self._conn.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
         self._thread.join(timeout=5)
         self._listener.close()
 
@@ -157,7 +163,10 @@ class DecisionServer:
         if conn is None:
             return
         conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-        conn.settimeout(1.0)
+        # blocking reads: a dead robot is silent until the next round (seconds); a read timeout would
+        # leave the buffered file unusable ("cannot read from timed out object"). close() shuts it down.
+        conn.settimeout(None)
+        self._conn = conn
         rfile, wfile = conn.makefile("rb"), conn.makefile("wb", buffering=0)
         try:
             self._loop(rfile, wfile)
@@ -167,12 +176,7 @@ class DecisionServer:
             conn.close()
 
     def _readline(self, rfile) -> bytes:
-        while not self._stop.is_set():
-            try:
-                return rfile.readline()
-            except socket.timeout:
-                continue
-        return b""
+        return b"" if self._stop.is_set() else rfile.readline()
 
     def _loop(self, rfile, wfile) -> None:
         st, drv = self.stats, self.driver
