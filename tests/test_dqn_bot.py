@@ -117,3 +117,16 @@ def test_shipped_checkpoint_is_the_default_dqn_bot(monkeypatch):
     assert resolve("dqn").__name__ == "DQNRobot"
     result = run_battle(["dqn", "sittingduck"], rounds=1, seed=1)
     assert result.crashes["dqn"] == 0 and result.rounds[0].ticks > 0
+
+
+def test_shipped_network_beats_its_own_constant_and_random_choices(monkeypatch):
+    """What the learning carries: the same robot and macros, chosen by the shipped network, by a
+    constant (the best one against most sample bots) and at random, against Bl4ck, which aims well."""
+    monkeypatch.delenv("ROBOZOO_DQN_CHECKPOINT", raising=False)
+    shares = {}
+    for agent in ("dqn", "dqn-fixed-strafe_cw_fire3", "dqn-random"):
+        result = run_battle([agent, "bl4ck"], rounds=4, seed=201)
+        shares[agent] = result.score_share(agent)
+    assert shares["dqn"] > 0.6, shares                                   # measured: 0.695
+    assert shares["dqn"] > shares["dqn-fixed-strafe_cw_fire3"] + 0.3, shares   # 0.051
+    assert shares["dqn"] > shares["dqn-random"] + 0.15, shares               # 0.360

@@ -166,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rounds", type=int, default=35, help="rounds per battle")
     p.add_argument("--workers", type=int, default=2, help="battles in parallel")
     p.add_argument("--out", default="runs/compare/compare", help="write OUT.md and OUT.json")
-    p.add_argument("--reuse", default=None, help="an earlier OUT.json with the same --rounds: its battles are not replayed")
+    p.add_argument("--reuse", default=None,
+                   help="earlier OUT.json files (comma-separated) with the same --rounds: their battles are not replayed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
     from agents.dqn.learner import CheckpointError
@@ -186,19 +187,19 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, BotError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    reuse = None
-    if a.reuse:
+    reuse = []
+    for path in filter(None, (a.reuse or "").split(",")):
         try:
-            old = json.loads(Path(a.reuse).read_text())
+            old = json.loads(Path(path).read_text())
         except (OSError, ValueError) as exc:
-            print(f"error: cannot read --reuse {a.reuse} ({type(exc).__name__}): give an OUT.json of this tool",
+            print(f"error: cannot read --reuse {path} ({type(exc).__name__}): give an OUT.json of this tool",
                   file=sys.stderr)
             return 2
         if old.get("rounds") != a.rounds:
-            print(f"error: --reuse {a.reuse} has {old.get('rounds')}-round battles, not {a.rounds}: drop --reuse",
+            print(f"error: --reuse {path} has {old.get('rounds')}-round battles, not {a.rounds}: drop it from --reuse",
                   file=sys.stderr)
             return 2
-        reuse = old["rows"]
+        reuse += old["rows"]
     res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress, reuse)
     cmd = "python -m agents.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
     md = markdown(res, cmd.strip())
