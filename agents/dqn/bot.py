@@ -35,7 +35,7 @@ from agents.dqn import tactics
 from agents.dqn.tactics import TACTICS_ACTIONS
 
 CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
-DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 1 (leaderboards/dqn/results.md)
+DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 2 (leaderboards/dqn/results.md)
 AIM_CHECKPOINT = CHECKPOINTS / "dqn-aim.pt"          # the paper's 5 actions + face_enemy, after stage 1
 PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
 # the extended set adds gun turns; with it the gun and radar turn independently of the body
