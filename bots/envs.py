@@ -55,21 +55,15 @@ from gymnasium import spaces
 from arena import pettingzoo_env as _pz
 from arena import rules
 from arena.commands import Intent
+from bots.actions import (LEAD, MACRO_TICKS, PAPER_ACTIONS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS,
+                          paper_action)
 from bots.api import _Peer
 from bots.community.common import CommunityBot
 from bots.driver import BotDriver
 from bots.registry import bot_name, resolve
 
 ENV_ID = "robozoo/Arena-v0"
-PAPER_ACTIONS = _pz.PAPER_ACTIONS
 # the DQN's tactics (agents/dqn/tactics.py), built here on the community bots' helpers
-MOVES = ("strafe_cw", "strafe_ccw", "advance", "retreat")
-POWERS = (1, 3)
-TACTICS_ACTIONS = tuple(f"{m}_fire{p}" for p in POWERS for m in MOVES)
-MACRO_TICKS = 8
-STRAFE_DISTANCE = 300.0
-STRAFE_GAIN = 0.15
-LEAD = 1.0
 ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
 
 
@@ -127,18 +121,7 @@ class _Learner(CommunityBot):
             yield from self._do(self.actions[action])
 
     def _do(self, name: str):
-        if name == "turn_right_10":
-            yield from self.turn_right(10)
-        elif name == "turn_left_10":
-            yield from self.turn_left(10)
-        elif name == "ahead_5":
-            yield from self.ahead(5)
-        elif name == "back_5":
-            yield from self.back(5)
-        elif name == "fire_1":
-            yield from self.fire(1)
-        else:
-            yield from self._tactic(name)
+        yield from paper_action(self, name) or self._tactic(name)
 
     def _tactic(self, name: str):
         move, _, fire = name.rpartition("_fire")

@@ -27,6 +27,7 @@ from typing import Protocol
 import numpy as np
 
 from arena import rules
+from bots.actions import PAPER_ACTIONS, paper_action
 from bots.api import Robot
 from agents.dqn.frames import FrameStack, render
 from agents.dqn.knowledge import Knowledge
@@ -37,7 +38,6 @@ from agents.dqn.tactics import TACTICS_ACTIONS
 CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
 DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 2 (leaderboards/dqn/results.md)
 AIM_CHECKPOINT = CHECKPOINTS / "dqn-aim.pt"          # the paper's 5 actions + face_enemy, after stage 1
-PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
 # the extended set adds gun turns; with it the gun and radar turn independently of the body
 GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
 # the aim set adds one macro action: turn the body (and so gun and radar) to face the last
@@ -157,16 +157,9 @@ class DQNRobot(Robot):
             yield from self.do_nothing()
 
     def _do(self, name: str):
-        if name == "turn_right_10":
-            yield from self.turn_right(10)
-        elif name == "turn_left_10":
-            yield from self.turn_left(10)
-        elif name == "ahead_5":
-            yield from self.ahead(5)
-        elif name == "back_5":
-            yield from self.back(5)
-        elif name == "fire_1":
-            yield from self.fire(1)
+        call = paper_action(self, name)
+        if call is not None:
+            yield from call
         elif name == "face_enemy":
             bearing = self.knowledge.bearing_to_nearest(self._status)
             if bearing is None:

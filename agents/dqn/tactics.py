@@ -29,16 +29,9 @@ helpers (``bots.community.common.CommunityBot``), reused here on a small adapter
 from __future__ import annotations
 
 from arena import rules
+from bots.actions import LEAD, MACRO_TICKS, MOVES, POWERS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS  # noqa: F401
 from bots.api import AdvancedRobot
 from bots.community.common import CommunityBot, Enemy
-
-MOVES = ("strafe_cw", "strafe_ccw", "advance", "retreat")
-POWERS = (1, 3)
-TACTICS_ACTIONS = tuple(f"{m}_fire{p}" for p in POWERS for m in MOVES)
-MACRO_TICKS = 8          # ticks per decision
-STRAFE_DISTANCE = 300.0  # strafing steers gently toward this distance from the rival
-STRAFE_GAIN = 0.15
-LEAD = 1.0               # full linear lead
 
 
 class Tactician:
