@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from arena.settings import runs_dir
+
 from agents.dqn.tactics import TACTICS_ACTIONS
 from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 
@@ -165,7 +167,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", default="101,102,103", help="battle seeds (never used in training)")
     p.add_argument("--rounds", type=int, default=35, help="rounds per battle")
     p.add_argument("--workers", type=int, default=2, help="battles in parallel")
-    p.add_argument("--out", default="runs/compare/compare", help="write OUT.md and OUT.json")
+    p.add_argument("--out", default=str(runs_dir("compare", "compare")), help="write OUT.md and OUT.json")
     p.add_argument("--reuse", default=None,
                    help="earlier OUT.json files (comma-separated) with the same --rounds: their battles are not replayed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

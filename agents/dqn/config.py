@@ -11,6 +11,8 @@ import argparse
 import dataclasses
 from dataclasses import dataclass, field, fields
 
+from arena.settings import runs_dir
+
 
 def _f(default, help: str, **kw):
     return field(default=default, metadata={"help": help, **kw})
@@ -42,7 +44,7 @@ class Config:
     warmup_epsilon: float = _f(1.0, "epsilon while replay fills up to --learning-starts")
     bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m agents.dqn.bench`)")
     threads: int = _f(1, "torch threads of the learner (the arenas are separate processes)")
-    out: str = _f("runs/dqn", "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
+    out: str = _f(str(runs_dir("dqn")), "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
     checkpoint_every: int = _f(100, "battles between checkpoints (and Q-vs-return checks)")
     max_seconds: float = _f(0.0, "stop after this many seconds of training (0: no limit), e.g. for a timing run")
     resume: bool = _f(False, "continue from OUT/dqn.pt (weights, optimizer, counters, stage, and the replay when it was small enough to save)")

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from arena.settings import runs_dir
+
 from agents.dqn.bot import PAPER_ACTIONS, DQNRobot
 from agents.dqn.frames import FrameStack, render
 from bots.table import SAMPLE_BOTS
@@ -137,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--epochs", type=int, default=8, help="training epochs of each probe")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--threads", type=int, default=1, help="torch threads")
-    p.add_argument("--out", default="runs/probe/probe", help="write OUT.json and OUT.png")
+    p.add_argument("--out", default=str(runs_dir("probe", "probe")), help="write OUT.json and OUT.png")
     a = p.parse_args(argv)
     import torch
     torch.set_num_threads(a.threads)
