@@ -127,6 +127,6 @@ def test_shipped_network_beats_its_own_constant_and_random_choices(monkeypatch):
     for agent in ("dqn", "dqn-fixed-strafe_cw_fire3", "dqn-random"):
         result = run_battle([agent, "bl4ck"], rounds=4, seed=201)
         shares[agent] = result.score_share(agent)
-    assert shares["dqn"] > 0.6, shares                                   # measured: 0.695
+    assert shares["dqn"] > 0.6, shares                                   # measured: 0.741
     assert shares["dqn"] > shares["dqn-fixed-strafe_cw_fire3"] + 0.3, shares   # 0.051
     assert shares["dqn"] > shares["dqn-random"] + 0.15, shares               # 0.360
