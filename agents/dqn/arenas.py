@@ -46,6 +46,7 @@ class RemotePolicy:
         self.info: dict = {}
         self.counts = np.zeros(len(actions), dtype=np.int64)
         self.in_round = False
+        self.opponents: list[str] = []       # the pool the next battle's opponent is drawn from
 
     def begin_round(self, seed: int) -> None:
         if self.in_round and self.terminal is None:   # a round that ended without a finish (a crash)
@@ -70,7 +71,7 @@ class RemotePolicy:
             os._exit(0)
         action, pool = msg
         if pool is not None:
-            self.info_pool = pool
+            self.opponents = pool
         self.counts[action] += 1
         return action
 
@@ -84,12 +85,12 @@ def _worker(conn, index: int, seed: int, obs: str, actions: tuple[str, ...], opp
     from bots.battle import run_battle
 
     policy = RemotePolicy(conn, obs, actions)
-    policy.info_pool = list(opponents)
+    policy.opponents = list(opponents)
     TrainingDQN.policy = policy
     rng = random.Random(seed * 7919 + index)
     n = 0
     while True:
-        opponent = rng.choice(policy.info_pool)
+        opponent = rng.choice(policy.opponents)
         policy.counts[:] = 0
         # no per-tick alarm: the robot waits on the learner, which may be busy saving or evaluating
         result = run_battle([TrainingDQN, opponent], rounds=rounds, seed=(seed * 1_000_003 + index) * 100_003 + n,
