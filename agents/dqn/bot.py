@@ -114,10 +114,11 @@ def default_policy(path: str | Path | None = None) -> GreedyPolicy:
         state = read_checkpoint(path)
         net = load_policy_net(path, state)
         extra = state.get("extra", {})
+        # checkpoints of the earlier loop predate "eval_epsilon" and were evaluated at 0.02
         _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)),
-                              state["config"].get("obs", "frames"))
-    net, actions, obs = _POLICY_CACHE[key]
-    return GreedyPolicy(net, actions, obs=obs)
+                              state["config"].get("obs", "frames"), float(extra.get("eval_epsilon", 0.02)))
+    net, actions, obs, epsilon = _POLICY_CACHE[key]
+    return GreedyPolicy(net, actions, epsilon=epsilon, obs=obs)
 
 
 class DQNRobot(Robot):

@@ -64,12 +64,12 @@ PRESET_REASONS: list[tuple[str, str, str, str]] = [
     # (setting, paper, best, why) -- the evidence is in leaderboards/dqn/diagnosis.md
     ("obs", "frames", "vector", "the frame probe: own heading and the rival's bearing are barely legible in 80x80 frames; the MLP control learns the same task far faster"),
     ("actions", "paper", "tactics", "5 px steps and 10 deg turns cannot dodge or lead a mover: even the best hand-written policy on the paper's actions loses to the movers"),
-    ("curriculum", "sittingduck -> corners -> standard", "all 15 opponents mixed", "staged training forgets the earlier opponents (the forgetting experiment)"),
+    ("curriculum", "sittingduck -> corners -> standard", "all 15 opponents mixed", "the staged agent never learns the opponents it never meets (0% of rounds against Bl4ck) and loses a little after each stage (the forgetting experiment)"),
     ("gamma", "0.99 per decision", "0.95 per decision", "a decision is an 8-tick macro: 0.99 per macro is a 800-tick horizon, longer than a round"),
-    ("n_step", "1", "3", "a hit pays 2-6 decisions after the shot: n-step returns carry it back faster"),
-    ("double", "off", "on", "plain DQN's Q-values run above the Monte-Carlo returns"),
-    ("lr / batch", "2.5e-4 / 32", "5e-4 / 64", "the MLP is small and the vector input is normalised"),
-    ("target_update", "1000", "500", "fewer updates per battle with the short macros"),
+    ("n_step", "1", "3", "a hit pays 2-6 decisions after the shot: n-step returns carry it back faster (reasoned, not separately measured)"),
+    ("double", "off", "on", "the usual guard against the max-operator's overestimation; with it Q still runs 10-35% above the Monte-Carlo returns (not separately measured without it)"),
+    ("lr / batch", "2.5e-4 / 32", "5e-4 / 64", "chosen for the small MLP on normalised inputs; not separately measured"),
+    ("target_update", "1000", "500", "fewer updates per battle with the 8-tick macros; not separately measured"),
 ]
 
 

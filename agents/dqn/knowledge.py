@@ -93,10 +93,10 @@ class Knowledge:
         rad = math.radians(status.heading + e.bearing)
         x, y = status.x + e.distance * math.sin(rad), status.y + e.distance * math.cos(rad)
         old = self.enemies.get(e.name)
-        if old is not None and old.alive and old.seen and 0.09 < old.energy - e.energy <= 3.01:
+        fired = old is not None and old.alive and old.seen and 0.09 < old.energy - e.energy <= 3.01
+        if fired:
             self.last_shot = (old.energy - e.energy, status.time)
-        if (self.infer_bullets and old is not None and old.alive and old.seen
-                and 0.09 < old.energy - e.energy <= 3.01):
+        if fired and self.infer_bullets:
             dx, dy = status.x - x, status.y - y
             dist = math.hypot(dx, dy) or 1.0
             field = math.hypot(status.battlefield_width, status.battlefield_height)

@@ -62,7 +62,7 @@ def vector_observation(status, knowledge, move_dir: int = 0) -> np.ndarray:
         out[10] = min(en.energy / rules.START_ENERGY, 1.0)
         rh = math.radians(en.heading) - absb
         out[11], out[12] = math.sin(rh), math.cos(rh)
-        out[13] = max(-1.0, min(1.0, getattr(en, "velocity", 0.0) / rules.MAX_VELOCITY))
+        out[13] = max(-1.0, min(1.0, en.velocity / rules.MAX_VELOCITY))
         out[14] = min((status.time - en.time) / 16.0, 1.0)
     else:
         rival_energy = knowledge.rival_energy(status.others)
