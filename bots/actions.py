@@ -1,6 +1,6 @@
 """The DQN's action vocabularies, shared by the ``dqn`` bot (``agents/dqn``) and the Gymnasium env
 (``bots.envs``): the paper's five one-command actions and the names and constants of the tactics
-macros (8-tick strafe/advance/retreat with lead-aimed fire; ``agents.dqn.tactics`` runs them).
+macros (8-tick strafe/advance/retreat with lead-aimed fire; ``bots.tactics`` runs them).
 """
 from __future__ import annotations
 

@@ -53,17 +53,14 @@ import numpy as np
 from gymnasium import spaces
 
 from arena import pettingzoo_env as _pz
-from arena import rules
 from arena.commands import Intent
-from bots.actions import (LEAD, MACRO_TICKS, PAPER_ACTIONS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS,
-                          paper_action)
-from bots.api import _Peer
-from bots.community.common import CommunityBot
+from bots import tactics
+from bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
+from bots.api import AdvancedRobot, _Peer
 from bots.driver import BotDriver
 from bots.registry import bot_name, resolve
 
 ENV_ID = "robozoo/Arena-v0"
-# the DQN's tactics (agents/dqn/tactics.py), built here on the community bots' helpers
 ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
 
 
@@ -107,51 +104,18 @@ def env(opponents: Sequence = (), **kwargs):
 DECIDE = object()       # what the learner's program yields when it wants the next action
 
 
-class _Learner(CommunityBot):
-    """The learner's robot: each decision runs one action, a blocking call or a macro."""
+class _Learner(AdvancedRobot):
+    """The learner's robot: each decision runs one action, a blocking call or a tactics macro
+    (``bots.tactics``, the same macros the ``dqn`` bot plays)."""
 
     actions: tuple[str, ...] = PAPER_ACTIONS
 
     def run(self):
         if any(a in TACTICS_ACTIONS for a in self.actions):
-            self.set_adjust_gun_for_robot_turn(True)
-            self.set_adjust_radar_for_gun_turn(True)
+            tactics.setup(self)
         while True:
             action = yield DECIDE
-            yield from self._do(self.actions[action])
-
-    def _do(self, name: str):
-        yield from paper_action(self, name) or self._tactic(name)
-
-    def _tactic(self, name: str):
-        move, _, fire = name.rpartition("_fire")
-        power = float(fire)
-        if move == "strafe_cw":
-            self.move_dir = 1
-        elif move == "strafe_ccw":
-            self.move_dir = -1
-        for _ in range(MACRO_TICKS):
-            if self._lock_radar():
-                if move == "advance":
-                    self.advance()
-                elif move == "retreat":
-                    self.retreat()
-                else:
-                    self.orbit(STRAFE_DISTANCE, STRAFE_GAIN)
-                if not power:
-                    self.aim_gun(1.0, LEAD)
-                elif self.aim_and_fire(power, LEAD):
-                    power = 0.0
-            yield from self.execute()
-
-    def _lock_radar(self) -> bool:
-        en = self.enemy
-        if en.time < 0 or self.time - en.time > 2:
-            self.set_turn_radar_right(360.0)
-            return False
-        turn = rules.normalize(en.abs_bearing - self.radar_heading)
-        self.set_turn_radar_right(turn * 2.0 if turn else 1.0)
-        return True
+            yield from paper_action(self, self.actions[action]) or tactics.do(self, self.actions[action])
 
 
 class _LearnerProgram:

@@ -39,7 +39,7 @@ def test_stream_replay_save_and_load_round_trip(tmp_path):
 
 def test_arenas_autoreset_report_round_ends_and_battles():
     from agents.dqn.arenas import ArenaVecEnv
-    from agents.dqn.tactics import TACTICS_ACTIONS
+    from bots.actions import TACTICS_ACTIONS
     envs = ArenaVecEnv(2, ["sittingduck"], "vector", TACTICS_ACTIONS, rounds=2, seed=3)
     try:
         obs = envs.reset()
@@ -101,7 +101,7 @@ def test_arenas_exit_when_the_learner_is_killed():
     import subprocess
     import sys
     import time
-    code = ("from agents.dqn.arenas import ArenaVecEnv; from agents.dqn.tactics import TACTICS_ACTIONS; "
+    code = ("from agents.dqn.arenas import ArenaVecEnv; from bots.actions import TACTICS_ACTIONS; "
             "import os, numpy as np; e = ArenaVecEnv(2, ['walls'], 'vector', TACTICS_ACTIONS); e.reset(); "
             "print(' '.join(str(p.pid) for p in e.procs), flush=True); e.step(np.zeros(2)); os.kill(os.getpid(), 9)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)

@@ -2,7 +2,7 @@
 import pytest
 
 from agents.dqn.bot import ACTION_SETS, DQNRobot
-from agents.dqn.tactics import MACRO_TICKS, TACTICS_ACTIONS
+from bots.actions import MACRO_TICKS, TACTICS_ACTIONS
 from bots.battle import run_battle
 
 

@@ -6,7 +6,7 @@ import pytest
 from agents.dqn import train
 from agents.dqn.config import PRESETS, Config, parse
 from agents.dqn.learner import Learner
-from agents.dqn.tactics import TACTICS_ACTIONS
+from bots.actions import TACTICS_ACTIONS
 
 TINY = ["--n-envs", "2", "--learning-starts", "64", "--batch-size", "16", "--buffer-size", "4000",
         "--checkpoint-every", "2", "--no-progress"]
@@ -78,3 +78,17 @@ def test_help_lists_every_hyperparameter(capsys):
     out = capsys.readouterr().out
     for name in Config.__dataclass_fields__:
         assert "--" + name.replace("_", "-") in out
+
+
+def test_same_seed_same_network_although_learning_overlaps_the_arenas(tmp_path):
+    """The learner updates while the arena processes play the step (step_async / step_wait);
+    nothing may depend on which side finishes first, so two runs give the same weights."""
+    import torch
+    runs = []
+    for name in ("a", "b"):
+        out = tmp_path / name
+        assert train.main(["--curriculum", "sittingduck:8@0.5", "--out", str(out), "--no-plots", *TINY]) == 0
+        runs.append(Learner.load(out / "dqn.pt"))
+    assert runs[0].counters.updates == runs[1].counters.updates > 0
+    for k, v in runs[0].q.state_dict().items():
+        assert torch.equal(v, runs[1].q.state_dict()[k]), k

@@ -11,6 +11,9 @@ decision over a pipe and waits for the action (as the paper's robot asked its ou
     obs = envs.reset()                     # (n_envs, *obs_shape)
     obs, rewards, dones, infos = envs.step(actions)
 
+    envs.step_async(actions)               # or: the arenas play the step while this process learns
+    obs, rewards, dones, infos = envs.step_wait()
+
 A round is an episode. When ``dones[i]`` is true, ``rewards[i]`` closes the round and ``obs[i]``
 is already the first observation of the next one; ``infos[i]["battle"]``, when present, sums up
 a battle that just ended (opponent, round wins, score share, action counts). The workers hold no
@@ -147,11 +150,19 @@ class ArenaVecEnv:
     def reset(self) -> np.ndarray:
         return self._recv()[0]
 
-    def step(self, actions: np.ndarray):
+    def step_async(self, actions: np.ndarray) -> None:
+        """Send every arena its action; the arenas play on while the caller does other work."""
         pool, self._pool = self._pool, None
         for c, a in zip(self.conns, actions):
             c.send((int(a), pool))
+
+    def step_wait(self):
+        """The arenas' answers to the last ``step_async``: (obs, rewards, dones, infos)."""
         return self._recv()
+
+    def step(self, actions: np.ndarray):
+        self.step_async(actions)
+        return self.step_wait()
 
     def close(self) -> None:
         for c in self.conns:

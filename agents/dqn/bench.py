@@ -4,7 +4,9 @@
     python -m agents.dqn.bench --loop-seconds 60     # and the training loops beside it, in one run
 
 This is the ceiling the training loop is measured against: the same network, batch, loss and
-optimizer as ``agents.dqn.learner.Learner``, without replay sampling or battles.
+optimizer as ``agents.dqn.learner.Learner``, without replay sampling or battles. It prints the
+CPU's vector extensions first, because bf16 autocast and the channels-last format pay only on
+some CPUs (AVX-512 / AMX), and reports every speed-up as a ratio measured in the same run.
 """
 from __future__ import annotations
 
@@ -16,17 +18,17 @@ import torch.nn.functional as F
 
 from pathlib import Path
 
-from agents.dqn.network import N_ACTIONS, QNetwork
+from agents.dqn.network import CHANNELS_LAST, N_ACTIONS, QNetwork
 
 OLD_LOOP_COMMIT = "4ef70cc"   # the callback-driven loop that issue 9 measured (34 updates/s, 139 decisions/s)
 
 
 def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool = False,
                      double: bool = False, lr: float = 1e-4, n_actions: int = N_ACTIONS,
-                     warmup: int = 5, bf16: bool = False) -> float:
+                     warmup: int = 5, bf16: bool = False, channels_last: bool | None = None) -> float:
     """Updates per second of a plain DQN update loop on random uint8 inputs."""
-    q = QNetwork(n_actions, dueling=dueling)
-    target = QNetwork(n_actions, dueling=dueling)
+    q = QNetwork(n_actions, dueling=dueling, channels_last=channels_last)
+    target = QNetwork(n_actions, dueling=dueling, channels_last=channels_last)
     target.load_state_dict(q.state_dict())
     opt = torch.optim.Adam(q.parameters(), lr=lr)
     obs = torch.randint(0, 256, (batch_size, 4, 80, 80), dtype=torch.uint8)
@@ -58,7 +60,23 @@ def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool =
     return n / (time.perf_counter() - t0)
 
 
-def loop_rate(seconds: float, bf16: bool, n_envs: int, seed: int = 0) -> tuple[float, float]:
+def cpu_summary() -> str:
+    """The CPU model and the extensions that decide bf16 and memory-format speed."""
+    model, flags = "unknown CPU", set()
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name") and model == "unknown CPU":
+                model = line.split(":", 1)[1].strip()
+            elif line.startswith("flags"):
+                flags = set(line.split(":", 1)[1].split())
+    except OSError:
+        pass
+    wanted = [f for f in ("avx2", "avx512f", "avx512_bf16", "amx_bf16") if f in flags]
+    return (f"{model}; torch CPU capability {torch.backends.cpu.get_cpu_capability()}; "
+            f"flags {' '.join(wanted) or 'none of avx2/avx512/amx'}")
+
+
+def loop_rate(seconds: float, bf16: bool, n_envs: int, seed: int = 0, threads: int = 1) -> tuple[float, float]:
     """(decisions/s, updates/s) of the real training loop (``--preset paper`` against SittingDuck,
     frames and the paper's CNN, one update per 4 decisions) over ``seconds``."""
     import tempfile
@@ -69,7 +87,8 @@ def loop_rate(seconds: float, bf16: bool, n_envs: int, seed: int = 0) -> tuple[f
     with tempfile.TemporaryDirectory() as tmp:
         cfg = parse(["--preset", "paper", "--curriculum", "sittingduck:100000@0.1", "--learning-starts", "500",
                      "--n-envs", str(n_envs), "--max-seconds", str(seconds), "--checkpoint-every", "1000000",
-                     "--out", tmp, "--no-plots", "--no-progress", "--seed", str(seed)] + (["--bf16"] if bf16 else []))
+                     "--out", tmp, "--no-plots", "--no-progress", "--seed", str(seed), "--threads", str(threads)]
+                    + (["--bf16"] if bf16 else []))
         t0 = time.perf_counter()
         import contextlib, io
         with contextlib.redirect_stdout(io.StringIO()):
@@ -110,29 +129,43 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--loop-seconds", type=float, default=0.0,
                    help="also time the training loop this long (new loop fp32 and bf16, and the old loop)")
     p.add_argument("--n-envs", type=int, default=4, help="arenas of the new loop")
-    p.add_argument("--dueling", action="store_true")
-    p.add_argument("--double", action="store_true")
+    p.add_argument("--dueling", action="store_true", help="time the dueling head")
+    p.add_argument("--double", action="store_true", help="time Double DQN targets (one more forward pass)")
+    p.add_argument("--formats", action="store_true", help="also time the other memory format (NCHW / channels-last)")
     a = p.parse_args(argv)
+    print(f"CPU: {cpu_summary()}", flush=True)
     torch.set_num_threads(a.threads)
     fp32 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)
     bf16 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, bf16=True)
-    print(f"bare torch DQN update, batch {a.batch_size}, {a.threads} thread(s): fp32 {fp32:.1f} updates/s, "
+    fmt = "channels-last" if CHANNELS_LAST else "NCHW"
+    print(f"bare torch DQN update, batch {a.batch_size}, {a.threads} thread(s), {fmt}: fp32 {fp32:.1f} updates/s, "
           f"bf16 autocast {bf16:.1f} updates/s ({bf16 / fp32:.2f}x)", flush=True)
+    if a.formats:
+        other = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, channels_last=not CHANNELS_LAST)
+        print(f"  the other format ({'NCHW' if CHANNELS_LAST else 'channels-last'}): fp32 {other:.1f} updates/s "
+              f"({other / fp32:.2f}x of {fmt})", flush=True)
     if a.loop_seconds > 0:
+        torch.set_num_threads(2)
+        fp32_2 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)
+        torch.set_num_threads(a.threads)
+        print(f"bare fp32 with 2 threads: {fp32_2:.1f} updates/s ({fp32_2 / fp32:.2f}x of 1 thread)", flush=True)
         old = old_loop_rate(a.loop_seconds)
-        new32 = loop_rate(a.loop_seconds, False, a.n_envs)
-        new16 = loop_rate(a.loop_seconds, True, a.n_envs)
-        print("\n| loop | decisions/s | updates/s | updates vs bare (same precision) |")
+        rows = [(f"new loop, {a.n_envs} arenas, fp32, 1 learner thread", loop_rate(a.loop_seconds, False, a.n_envs), fp32),
+                (f"new loop, {a.n_envs} arenas, fp32, 2 learner threads", loop_rate(a.loop_seconds, False, a.n_envs, threads=2), fp32),
+                (f"new loop, {a.n_envs} arenas, bf16, 1 learner thread", loop_rate(a.loop_seconds, True, a.n_envs), bf16)]
+        print("\n| loop | decisions/s | updates/s | updates vs bare (1 thread, same precision) |")
         print("| --- | --- | --- | --- |")
         if isinstance(old, str):
             print(f"| old loop ({OLD_LOOP_COMMIT}) | {old} | | |")
         else:
             print(f"| old loop ({OLD_LOOP_COMMIT}), fp32 | {old[0]:.0f} | {old[1]:.1f} | {100 * old[1] / fp32:.0f}% |")
-        print(f"| new loop, {a.n_envs} arenas, fp32 | {new32[0]:.0f} | {new32[1]:.1f} | {100 * new32[1] / fp32:.0f}% |")
-        print(f"| new loop, {a.n_envs} arenas, bf16 | {new16[0]:.0f} | {new16[1]:.1f} | {100 * new16[1] / bf16:.0f}% |")
+        for name, (dec, upd), bare in rows:
+            print(f"| {name} | {dec:.0f} | {upd:.1f} | {100 * upd / bare:.0f}% |")
+        best = max(r[1] for r in rows)
+        print(f"\nceiling at one update per 4 decisions: 4 x bare = {4 * fp32:.0f} decisions/s on 1 thread, "
+              f"{4 * fp32_2:.0f} on 2")
         if not isinstance(old, str):
-            best = max(new32, new16)
-            print(f"\nnew / old decisions per second: {best[0] / old[0]:.2f}x (same replay ratio, one update per 4)")
+            print(f"new / old decisions per second: {best[0] / old[0]:.2f}x (same replay ratio, one update per 4)")
     return 0
 
 

@@ -27,13 +27,12 @@ from typing import Protocol
 import numpy as np
 
 from arena import rules
-from bots.actions import PAPER_ACTIONS, paper_action
+from bots import tactics
+from bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
 from bots.api import Robot
 from agents.dqn.frames import FrameStack, render
 from agents.dqn.knowledge import Knowledge
 from agents.dqn.observation import vector_observation
-from agents.dqn import tactics
-from agents.dqn.tactics import TACTICS_ACTIONS
 
 CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
 DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 2 (leaderboards/dqn/results.md)
@@ -44,7 +43,7 @@ GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
 # scanned rival; the turn re-scans it on the way, so "face_enemy" then "fire_1" is head-on aim
 AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
 ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS,
-               "tactics": TACTICS_ACTIONS}   # macro tactics, see agents.dqn.tactics
+               "tactics": TACTICS_ACTIONS}   # macro tactics, see bots.tactics
 
 
 def energy_reward(agent_prev: float, agent_now: float, rivals_prev: float, rivals_now: float) -> float:

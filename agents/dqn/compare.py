@@ -21,7 +21,7 @@ import numpy as np
 
 from arena.settings import runs_dir
 
-from agents.dqn.tactics import TACTICS_ACTIONS
+from bots.actions import TACTICS_ACTIONS
 from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 
 REFERENCES = ("dqn-random",) + tuple(f"dqn-fixed-{a}" for a in TACTICS_ACTIONS)

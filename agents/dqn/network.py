@@ -14,6 +14,9 @@ FRAME_SIZE = 80
 STACK = 4
 N_ACTIONS = 5
 FLATTEN = 32 * 8 * 8   # 2048 for 80x80 input
+# Channels-last minibatches measured 1.6x faster with oneDNN on an AVX-512 CPU, but 0.88x on an
+# AVX2-only one (AMD EPYC, `python -m agents.dqn.bench --formats`), so the format follows the CPU.
+CHANNELS_LAST = torch.backends.cpu.get_cpu_capability().startswith("AVX512")
 
 
 class QNetwork(nn.Module):
@@ -23,10 +26,12 @@ class QNetwork(nn.Module):
     (each fc256 then linear), combined as V + A - mean(A) (Wang et al. 2016).
     """
 
-    def __init__(self, n_actions: int = N_ACTIONS, stack: int = STACK, dueling: bool = False) -> None:
+    def __init__(self, n_actions: int = N_ACTIONS, stack: int = STACK, dueling: bool = False,
+                 channels_last: bool | None = None) -> None:
         super().__init__()
         self.n_actions = n_actions
         self.dueling = dueling
+        self.channels_last = CHANNELS_LAST if channels_last is None else channels_last
         self.features = nn.Sequential(
             nn.Conv2d(stack, 16, kernel_size=8, stride=4), nn.ReLU(),
             nn.Conv2d(16, 32, kernel_size=4, stride=2), nn.ReLU(),
@@ -37,14 +42,14 @@ class QNetwork(nn.Module):
             self.advantage = nn.Sequential(nn.Linear(FLATTEN, 256), nn.ReLU(), nn.Linear(256, n_actions))
         else:
             self.head = nn.Sequential(nn.Linear(FLATTEN, 256), nn.ReLU(), nn.Linear(256, n_actions))
-        # channels-last convolutions are ~1.6x faster on CPU (oneDNN) for this network
-        self.features.to(memory_format=torch.channels_last)
+        if self.channels_last:
+            self.features.to(memory_format=torch.channels_last)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """Q-values (B, n_actions) for frames (B, stack, 80, 80), uint8 in 0..255 or float in 0..1."""
         if x.dtype == torch.uint8:
             x = x.float().mul_(1.0 / 255.0)
-        if x.shape[0] >= 8:   # channels-last pays for minibatches; single states run faster as NCHW
+        if self.channels_last and x.shape[0] >= 8:   # it pays for minibatches; single states run faster as NCHW
             x = x.contiguous(memory_format=torch.channels_last)
         h = self.features(x)
         if self.dueling:

@@ -10,9 +10,34 @@ score is the network's choice of actions and nothing else.
 from __future__ import annotations
 
 from agents.dqn.bot import CHECKPOINTS, DQNRobot
-from agents.dqn.tactics import TACTICS_ACTIONS, FixedTactics
+from bots.actions import TACTICS_ACTIONS
 
 PAPER_CHECKPOINT = CHECKPOINTS / "dqn-paper.pt"
+
+
+class FixedTactics:
+    """Reference policy without a network: a uniform random action each decision, or always one.
+
+    The random draws are seeded from each round's start, so a battle replays exactly."""
+
+    obs = "vector"   # ignored; the cheapest observation
+
+    def __init__(self, choice: str = "random", actions: tuple[str, ...] = TACTICS_ACTIONS) -> None:
+        import numpy as np
+        self.actions = actions
+        self.choice = None if choice == "random" else actions.index(choice)
+        self._np = np
+        self.rng = np.random.default_rng(0)
+        self.epsilon = 0.0
+
+    def begin_round(self, seed: int) -> None:
+        self.rng = self._np.random.default_rng(seed)
+
+    def observe(self, frame, reward: float) -> int:
+        return int(self.rng.integers(len(self.actions))) if self.choice is None else self.choice
+
+    def finish(self, reward: float, done: bool, won: bool) -> None:
+        pass
 
 
 class DQNRandom(DQNRobot):

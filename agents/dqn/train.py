@@ -7,7 +7,7 @@
 Every hyperparameter is a field of ``agents.dqn.config.Config`` and a flag (``--help``). The
 arenas are worker processes (``agents.dqn.arenas``) that play ordinary battles through
 ``bots.battle.run_battle``; this process holds the network, acts for all arenas in one forward
-pass, stores transitions and learns. Outputs in ``--out``: ``dqn.pt`` (atomic, every
+pass, learns while the arenas play the step it chose (both cores busy), and stores the step. Outputs in ``--out``: ``dqn.pt`` (atomic, every
 ``--checkpoint-every`` battles and at the end; ``--resume`` continues from it, with ``replay.npz``
 when the replay is small enough to save), a copy per
 finished stage, ``battles.csv`` (one row per battle), ``diagnostics.csv`` (Q-values against
@@ -180,13 +180,9 @@ def train(cfg: Config) -> Path:
                 if len(replay) < cfg.learning_starts:
                     eps = cfg.warmup_epsilon
                 act = learner.act(obs, eps)
-                # 2. step the arenas; store the transitions
-                next_obs, rewards, dones, infos = envs.step(act)
-                replay.add(obs, act, rewards, dones)
-                obs = next_obs
-                learner.counters.env_steps += cfg.n_envs
-                d_window += cfg.n_envs
-                # 3. learn: replay_ratio updates per decision
+                # 2. the arenas play the step in their processes ...
+                envs.step_async(act)
+                # 3. ... while this process learns: replay_ratio updates per decision
                 if len(replay) >= cfg.learning_starts:
                     updates_due += cfg.n_envs * cfg.replay_ratio
                     t0 = time.perf_counter()
@@ -196,7 +192,13 @@ def train(cfg: Config) -> Path:
                         updates_due -= 1.0
                         u_window += 1
                     learn_s += time.perf_counter() - t0
-                # 4. log finished battles; advance the curriculum
+                # 4. store the step's transitions
+                next_obs, rewards, dones, infos = envs.step_wait()
+                replay.add(obs, act, rewards, dones)
+                obs = next_obs
+                learner.counters.env_steps += cfg.n_envs
+                d_window += cfg.n_envs
+                # 5. log finished battles; advance the curriculum
                 for info in infos:
                     b = info.get("battle")
                     if b is None:
@@ -221,7 +223,7 @@ def train(cfg: Config) -> Path:
                     progress_state.update(stage=progress_state["stage"] + 1, stage_battles=0, streak=0)
                     if progress_state["stage"] < len(stages):
                         envs.set_opponents(stages[progress_state["stage"]].opponents)
-                # 5. checkpoint, with the Q-vs-return check and throughput
+                # 6. checkpoint, with the Q-vs-return check and throughput
                 out_of_time = cfg.max_seconds > 0 and time.perf_counter() - t_start > cfg.max_seconds
                 if out_of_time or progress_state["battles"] >= next_ckpt or progress_state["stage"] >= len(stages):
                     next_ckpt = progress_state["battles"] + cfg.checkpoint_every

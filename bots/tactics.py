@@ -1,8 +1,11 @@
-"""The ``tactics`` action set: each DQN action is a short blocking macro of Robocode commands.
+"""The ``tactics`` action set: each action is a short blocking macro of Robocode commands.
+
+It is played by the ``dqn`` bot (``agents.dqn.bot``) and by the Gymnasium env's learner
+(``bots.envs``), so it lives here, below both.
 
 Beyond the paper. The paper's 5 actions (10 deg turns, 5 px steps, fire 1) cannot dodge or lead a
 moving robot, so even a perfect policy on them loses to Walls, Tracker, SpinBot and RamFire (see
-``leaderboards/paper-reproduction.md``). Here the network and its input stay the same (4 stacked
+``leaderboards/dqn/diagnosis.md``). Here the network and its input stay the same (4 stacked
 80x80 frames of the agent's knowledge), but each decision picks one of ``TACTICS_ACTIONS``, which
 runs for ``MACRO_TICKS`` ticks and completes before the next decision:
 
@@ -23,13 +26,13 @@ short budget, to retreat without firing and lost to Corners (see ``leaderboards/
 On every tick of every action the radar holds the rival (narrow lock, a full sweep when it is
 lost) and the gun, free of the body, tracks the lead point, so scans stay fresh and even a random
 choice among the tactics moves and shoots sensibly. The movement and aim are the community bots'
-helpers (``bots.community.common.CommunityBot``), reused here on a small adapter because the
-``dqn`` bot is a plain ``Robot``.
+helpers (``bots.community.common.CommunityBot``), reused here on a small adapter
+(``Tactician``) because the robots that play the tactics are plain robots.
 """
 from __future__ import annotations
 
 from arena import rules
-from bots.actions import LEAD, MACRO_TICKS, MOVES, POWERS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS  # noqa: F401
+from bots.actions import LEAD, MACRO_TICKS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS
 from bots.api import AdvancedRobot
 from bots.community.common import CommunityBot, Enemy
 
@@ -93,10 +96,11 @@ def setup(robot) -> None:
     robot.set_adjust_radar_for_gun_turn(True)
     tact = Tactician(robot)
     robot._tactician = tact
-    know = robot.on_scanned_robot                  # the agent's knowledge (what its frames show)
+    know = getattr(robot, "on_scanned_robot", None)   # e.g. the dqn bot's knowledge (what its frames show)
 
     def on_scanned_robot(e) -> None:
-        know(e)
+        if know is not None:
+            know(e)
         tact.track(e)
 
     def on_hit_wall(e) -> None:
@@ -132,28 +136,3 @@ def do(robot, name: str):
         yield from robot.execute()
         if getattr(robot, "finished", False):
             return
-
-
-class FixedTactics:
-    """Reference policy without a network: a uniform random action each decision, or always one.
-
-    The random draws are seeded from each round's start, so a battle replays exactly."""
-
-    obs = "vector"   # ignored; the cheapest observation
-
-    def __init__(self, choice: str = "random", actions: tuple[str, ...] = TACTICS_ACTIONS) -> None:
-        import numpy as np
-        self.actions = actions
-        self.choice = None if choice == "random" else actions.index(choice)
-        self._np = np
-        self.rng = np.random.default_rng(0)
-        self.epsilon = 0.0
-
-    def begin_round(self, seed: int) -> None:
-        self.rng = self._np.random.default_rng(seed)
-
-    def observe(self, frame, reward: float) -> int:
-        return int(self.rng.integers(len(self.actions))) if self.choice is None else self.choice
-
-    def finish(self, reward: float, done: bool, won: bool) -> None:
-        pass
