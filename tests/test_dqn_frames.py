@@ -64,3 +64,57 @@ def test_pettingzoo_wrapper_gives_knowledge_stacks_and_paper_reward():
         obs, rewards, terms, truncs, infos = env.step({a: spin for a in env.agents})
     assert all((o[-1] == ENEMY_SHADE).any() for o in obs.values())  # each has scanned the other
     assert all("energy_reward" in infos[a] for a in infos)
+
+
+def _enemy_centre(img):
+    rows, cols = np.nonzero(img == ENEMY_SHADE)
+    return rows.mean(), cols.mean()
+
+
+def test_egocentric_frame_puts_the_gun_up_and_the_aim_on_the_centre_column():
+    from agents.dqn.frames import EGO_SCALE, WALL_SHADE, render_egocentric
+    # gun east, rival 300 px east: straight above the agent, 300 * 0.08 = 24 px up
+    img = render_egocentric(Scene(RobotView(300.0, 300.0, 90.0), [RobotView(600.0, 300.0, 0.0)], gun_heading=90.0))
+    r, c = _enemy_centre(img)
+    assert abs(c - 40) < 1.0 and abs(r - (40 - 300 * EGO_SCALE)) < 1.5
+    assert img[40, 40] == SELF_SHADE
+    # the same rival with the gun turned 10 degrees left of it: right of the centre column
+    left = render_egocentric(Scene(RobotView(300.0, 300.0, 80.0), [RobotView(600.0, 300.0, 0.0)], gun_heading=80.0))
+    r2, c2 = _enemy_centre(left)
+    assert c2 - 40 > 3.0 and abs(r2 - r) < 1.5
+    # a rival beyond the frame's reach is drawn on its edge, in its true direction
+    far = render_egocentric(Scene(RobotView(50.0, 300.0, 90.0), [RobotView(750.0, 300.0, 0.0)], gun_heading=90.0))
+    rf, cf = _enemy_centre(far)
+    assert rf < 5 and abs(cf - 40) < 1.0
+    # beyond the walls the ground is grey: an agent near the west wall facing north has it on its left
+    wall = render_egocentric(Scene(RobotView(100.0, 300.0, 0.0), gun_heading=0.0))
+    assert wall[40, 5] == WALL_SHADE and wall[40, 75] == 0
+
+
+def test_every_frame_kind_plays_a_battle(tmp_path):
+    from agents.dqn.observation import OBS_KINDS
+    from agents.dqn.bot import DQNRobot
+    from bots.battle import run_battle
+
+    class Seen:
+        actions = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
+
+        def __init__(self, kind):
+            self.obs, self.frames = kind, []
+
+        def begin_round(self, seed):
+            pass
+
+        def observe(self, frame, reward):
+            self.frames.append(frame)
+            return 0 if len(self.frames) % 5 else 4   # turn right (the radar sweeps), fire now and then
+
+        def finish(self, reward, done, won):
+            pass
+
+    for kind in (k for k in OBS_KINDS if k.startswith("frames")):
+        policy = Seen(kind)
+        bot = type("Probe", (DQNRobot,), {"policy": policy})
+        run_battle([bot, "sittingduck"], rounds=1, seed=3)
+        assert policy.frames and all(f.shape == (80, 80) and f.dtype == np.uint8 for f in policy.frames)
+        assert any((f == ENEMY_SHADE).any() for f in policy.frames), kind   # the rival was scanned and drawn

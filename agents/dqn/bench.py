@@ -25,12 +25,15 @@ OLD_LOOP_COMMIT = "4ef70cc"   # the callback-driven loop that issue 9 measured (
 
 def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool = False,
                      double: bool = False, lr: float = 1e-4, n_actions: int = N_ACTIONS,
-                     warmup: int = 5, bf16: bool = False, channels_last: bool | None = None) -> float:
+                     warmup: int = 5, bf16: bool = False, channels_last: bool | None = None,
+                     compiled: bool = False, fused_adam: bool = False) -> float:
     """Updates per second of a plain DQN update loop on random uint8 inputs."""
     q = QNetwork(n_actions, dueling=dueling, channels_last=channels_last)
     target = QNetwork(n_actions, dueling=dueling, channels_last=channels_last)
     target.load_state_dict(q.state_dict())
-    opt = torch.optim.Adam(q.parameters(), lr=lr)
+    opt = torch.optim.Adam(q.parameters(), lr=lr, **({"fused": True} if fused_adam else {}))
+    if compiled:
+        q, target = torch.compile(q), torch.compile(target)
     obs = torch.randint(0, 256, (batch_size, 4, 80, 80), dtype=torch.uint8)
     nxt = torch.randint(0, 256, (batch_size, 4, 80, 80), dtype=torch.uint8)
     act = torch.randint(0, n_actions, (batch_size,))
@@ -132,6 +135,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--dueling", action="store_true", help="time the dueling head")
     p.add_argument("--double", action="store_true", help="time Double DQN targets (one more forward pass)")
     p.add_argument("--formats", action="store_true", help="also time the other memory format (NCHW / channels-last)")
+    p.add_argument("--alternatives", action="store_true",
+                   help="also time torch.compile, fused Adam, oneDNN off and batches 64/128 (samples/s)")
     a = p.parse_args(argv)
     print(f"CPU: {cpu_summary()}", flush=True)
     torch.set_num_threads(a.threads)
@@ -144,6 +149,16 @@ def main(argv: list[str] | None = None) -> int:
         other = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, channels_last=not CHANNELS_LAST)
         print(f"  the other format ({'NCHW' if CHANNELS_LAST else 'channels-last'}): fp32 {other:.1f} updates/s "
               f"({other / fp32:.2f}x of {fmt})", flush=True)
+    if a.alternatives:
+        def show(name: str, rate: float, batch: int = a.batch_size) -> None:
+            print(f"  {name}: {rate:.1f} updates/s, {rate * batch:.0f} samples/s "
+                  f"({rate * batch / (fp32 * a.batch_size):.2f}x the samples/s of eager fp32)", flush=True)
+        show("torch.compile", bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, compiled=True))
+        show("fused Adam", bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, fused_adam=True))
+        with torch.backends.mkldnn.flags(enabled=False):
+            show("oneDNN off", bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double))
+        for b in (64, 128):
+            show(f"batch {b}", bare_update_rate(b, a.seconds, a.dueling, a.double), b)
     if a.loop_seconds > 0:
         torch.set_num_threads(2)
         fp32_2 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)

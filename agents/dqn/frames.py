@@ -2,7 +2,10 @@
 
 The 800x600 battlefield is drawn at a scale of 0.1 into an 80x60 grey-scale image with OpenCV,
 robots as filled triangles pointing along their heading and bullets as dots, and padded with
-black rows (10 above, 10 below) to 80x80. ``FrameStack`` keeps the last 4 frames of one round;
+black rows (10 above, 10 below) to 80x80. Two variants draw the same knowledge differently:
+``aim_ray`` adds the gun's line of fire; ``egocentric`` (``render_egocentric``) centres the
+agent and turns the picture so that its gun points up, at a scale of 0.08, with the ground
+beyond the walls grey; there "the gun is on the rival" is "the rival is on the centre column". ``FrameStack`` keeps the last 4 frames of one round;
 a new round (a new bot instance) starts with its first frame repeated 4 times, so a stack never
 spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
 """
@@ -22,6 +25,8 @@ SELF_SHADE = 255          # grey levels: the agent, its rivals, bullets
 ENEMY_SHADE = 150
 BULLET_SHADE = 90
 RAY_SHADE = 60            # the aim ray: the line of fire from the agent's gun to the field's edge
+WALL_SHADE = 40           # egocentric frames: the ground beyond the battlefield's walls
+EGO_SCALE = 0.08          # egocentric frames: pixels per arena px (the frame spans 1000 px)
 ROBOT_LENGTH = 40.0       # triangle tip-to-base, arena px (a robot is 36 px wide)
 ROBOT_WIDTH = 32.0
 _SHIFT = 4                # fixed-point bits for sub-pixel polygon vertices
@@ -93,6 +98,48 @@ def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
     cv2.fillPoly(img, [_triangle(scene.me, w, h)], SELF_SHADE, cv2.LINE_AA, _SHIFT)
     for bx, by in scene.bullets:
         c, r = to_pixel(bx, by, w, h)
+        cv2.circle(img, (round(c * _ONE), round(r * _ONE)), _ONE, BULLET_SHADE, -1, cv2.LINE_AA, _SHIFT)
+    return img
+
+
+def render_egocentric(scene: Scene) -> np.ndarray:
+    """Draw one 80x80 uint8 frame centred on the agent, turned so that its gun points up.
+
+    A rival farther than the frame's edge is drawn on the edge in its true direction."""
+    me = scene.me
+    g = math.radians(me.heading if scene.gun_heading is None else scene.gun_heading)
+    sg, cg = math.sin(g), math.cos(g)
+    half = SIZE / 2
+
+    def px(x: float, y: float) -> tuple[float, float]:
+        dx, dy = x - me.x, y - me.y
+        ahead, right = dx * sg + dy * cg, dx * cg - dy * sg    # along the gun / to its right
+        return half + right * EGO_SCALE, half - ahead * EGO_SCALE
+
+    def fixed(points) -> np.ndarray:
+        return np.array([[round(c * _ONE), round(r * _ONE)] for c, r in points], dtype=np.int32)
+
+    def triangle(robot: RobotView, cx: float, cy: float) -> np.ndarray:
+        h = math.radians(robot.heading) - g                     # heading relative to the gun
+        fx, fy = math.sin(h), -math.cos(h)                       # forward in (column, row)
+        rx, ry = -fy, fx
+        half_len, half_w = ROBOT_LENGTH / 2 * EGO_SCALE, ROBOT_WIDTH / 2 * EGO_SCALE
+        return fixed([(cx + fx * half_len, cy + fy * half_len),
+                      (cx - fx * half_len + rx * half_w, cy - fy * half_len + ry * half_w),
+                      (cx - fx * half_len - rx * half_w, cy - fy * half_len - ry * half_w)])
+
+    img = np.full((SIZE, SIZE), WALL_SHADE, dtype=np.uint8)
+    w, h = scene.width, scene.height
+    cv2.fillPoly(img, [fixed([px(0, 0), px(w, 0), px(w, h), px(0, h)])], 0, cv2.LINE_AA, _SHIFT)
+    for enemy in scene.enemies:
+        c, r = px(enemy.x, enemy.y)
+        edge = max(abs(c - half), abs(r - half)) / (half - 2)
+        if edge > 1.0:                                           # off the frame: pull onto its edge
+            c, r = half + (c - half) / edge, half + (r - half) / edge
+        cv2.fillPoly(img, [triangle(enemy, c, r)], ENEMY_SHADE, cv2.LINE_AA, _SHIFT)
+    cv2.fillPoly(img, [triangle(me, half, half)], SELF_SHADE, cv2.LINE_AA, _SHIFT)
+    for bx, by in scene.bullets:
+        c, r = px(bx, by)
         cv2.circle(img, (round(c * _ONE), round(r * _ONE)), _ONE, BULLET_SHADE, -1, cv2.LINE_AA, _SHIFT)
     return img
 

@@ -14,8 +14,9 @@ FRAME_SIZE = 80
 STACK = 4
 N_ACTIONS = 5
 FLATTEN = 32 * 8 * 8   # 2048 for 80x80 input
-# Channels-last minibatches measured 1.6x faster with oneDNN on an AVX-512 CPU, but 0.88x on an
-# AVX2-only one (AMD EPYC, `python -m agents.dqn.bench --formats`), so the format follows the CPU.
+# Channels-last minibatches measured 1.6x faster with oneDNN on an AVX-512 CPU. On an AVX2-only
+# one (AMD EPYC) the two formats were within noise (0.88x and 1.08x in two runs of
+# `python -m agents.dqn.bench --formats`), so channels-last is used only where it was measured to pay.
 CHANNELS_LAST = torch.backends.cpu.get_cpu_capability().startswith("AVX512")
 
 
@@ -92,7 +93,7 @@ class VectorQNetwork(nn.Module):
 
 def make_network(obs: str, n_actions: int, dueling: bool = False) -> nn.Module:
     """The Q-network for an observation kind: ``frames`` (the paper's CNN) or ``vector`` (MLP)."""
-    if obs in ("frames", "frames-aim"):
+    if obs in ("frames", "frames-aim", "frames-ego"):
         return QNetwork(n_actions, dueling=dueling)
     if obs == "vector":
         from agents.dqn.observation import VECTOR_FEATURES

@@ -35,7 +35,7 @@ import numpy as np
 from arena import rules
 
 VECTOR_FEATURES = 19
-OBS_KINDS = ("frames", "frames-aim", "vector")   # frames-aim: the frames with the gun's aim ray drawn
+OBS_KINDS = ("frames", "frames-aim", "frames-ego", "vector")   # frames-aim: with the aim ray; frames-ego: gun-up view
 
 
 def vector_observation(status, knowledge, move_dir: int = 0) -> np.ndarray:

@@ -7,7 +7,8 @@ against a random sample bot). The paper's CNN trunk, with a linear head, is trai
 regression to read from a 4-frame stack (a) the agent's own heading and (b) the bearing from the
 gun to the rival (both as sin, cos), and (c) the rival's distance. The test error in degrees is
 what the frames make legible; predicting the mean gives about 90 degrees. The same probe runs on
-the paper's frames and on the frames with the aim ray (``frames-aim``).
+the paper's frames, on the frames with the aim ray (``frames-aim``) and on the gun-up view
+around the agent (``frames-ego``).
 
 What a shot needs: a 36 px robot at 300 px subtends about 7 degrees, so the gun must point
 within about +-3.4 degrees to hit it.
@@ -26,19 +27,23 @@ import numpy as np
 from arena.settings import runs_dir
 
 from agents.dqn.bot import PAPER_ACTIONS, DQNRobot
-from agents.dqn.frames import FrameStack, render
+from agents.dqn.frames import FrameStack, render, render_egocentric
 from bots.table import SAMPLE_BOTS
 
 
+# each frame style of the probe, drawn from the same scene
+STYLES = {"frames": render, "frames-aim": lambda scene: render(scene, aim_ray=True), "frames-ego": render_egocentric}
+
+
 class _Recorder:
-    """Random paper actions; at each decision store both frame styles and the true labels."""
+    """Random paper actions; at each decision store every frame style and the true labels."""
 
     obs = "frames"
 
     def __init__(self, rng: random.Random, store: list, every: int) -> None:
         self.actions = PAPER_ACTIONS
         self.rng, self.store, self.every = rng, store, every
-        self.stacks = {False: FrameStack(), True: FrameStack()}
+        self.stacks = {style: FrameStack() for style in STYLES}
         self.robot = None
         self.n = 0
 
@@ -49,8 +54,7 @@ class _Recorder:
     def observe(self, frame, reward) -> int:
         bot = self.robot
         scene = bot.scene()
-        plain = self.stacks[False].push(render(scene))
-        aim = self.stacks[True].push(render(scene, aim_ray=True))
+        stacks = tuple(self.stacks[style].push(draw(scene)) for style, draw in STYLES.items())
         self.n += 1
         if scene.enemies and self.n % self.every == 0:
             en = scene.enemies[0]
@@ -59,8 +63,8 @@ class _Recorder:
             rel = absb - math.radians(bot.gun_heading)
             hd = math.radians(me.heading)
             dist = math.hypot(en.x - me.x, en.y - me.y)
-            self.store.append((plain, aim, np.array([math.sin(hd), math.cos(hd), math.sin(rel), math.cos(rel),
-                                                     dist / 1000.0], dtype=np.float32)))
+            self.store.append(stacks + (np.array([math.sin(hd), math.cos(hd), math.sin(rel), math.cos(rel),
+                                                  dist / 1000.0], dtype=np.float32),))
         return self.rng.randrange(len(self.actions))
 
     def finish(self, reward, done, won) -> None:
@@ -74,7 +78,7 @@ class _ProbeRobot(DQNRobot):
 
 
 def collect(n_samples: int, seed: int = 0, every: int = 3) -> list:
-    """(paper stack, aim-ray stack, labels) from real battles, about ``n_samples`` of them."""
+    """(one stack per style of ``STYLES``, labels) from real battles, about ``n_samples`` of them."""
     from bots.battle import run_battle
     rng = random.Random(seed)
     store: list = []
@@ -146,9 +150,9 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     data = collect(a.samples, a.seed)
     print(f"collected {len(data)} stacks in {time.perf_counter() - t0:.0f} s")
-    y = np.stack([d[2] for d in data])
+    y = np.stack([d[-1] for d in data])
     results, curves = {}, {}
-    for style, k in (("frames", 0), ("frames-aim", 1)):
+    for k, style in enumerate(STYLES):
         print(f"probe on {style}:")
         x = np.stack([d[k] for d in data])
         results[style], curves[style] = fit(x, y, a.epochs, a.seed)
