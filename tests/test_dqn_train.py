@@ -51,6 +51,15 @@ def test_presets_and_flags():
     assert set(PRESETS["paper"]) <= set(Config.__dataclass_fields__)
 
 
+def test_paper_fixed_preset_lists_a_reason_for_each_difference_from_the_paper():
+    from agents.dqn.config import PAPER_FIXED_REASONS
+    fixed = parse(["--preset", "paper-fixed"])
+    assert (fixed.actions, fixed.gamma, fixed.lr, fixed.obs) == ("paper", 0.99, 2.5e-4, "frames-ego")
+    paper = parse(["--preset", "paper"])
+    changed = {k for k in Config.__dataclass_fields__ if getattr(paper, k) != getattr(fixed, k)}
+    assert changed == {setting for setting, *_ in PAPER_FIXED_REASONS}
+
+
 @pytest.mark.parametrize("spec, fragment", [("walls", "bad --curriculum"), ("nobody:3", "unknown opponent"),
                                             ("walls:0", "at least 1 battle")])
 def test_bad_curriculum_is_one_line(tmp_path, capsys, spec, fragment):
@@ -92,3 +101,17 @@ def test_same_seed_same_network_although_learning_overlaps_the_arenas(tmp_path):
     assert runs[0].counters.updates == runs[1].counters.updates > 0
     for k, v in runs[0].q.state_dict().items():
         assert torch.equal(v, runs[1].q.state_dict()[k]), k
+
+
+def test_compare_runs_plot_draws_each_run_and_rejects_a_missing_log(tmp_path, capsys):
+    from agents.dqn import plots
+    paths = {}
+    for label, wins in (("a", [0, 0, 1, 1]), ("b", [1, 1, 1, 1])):
+        path = tmp_path / f"{label}.csv"
+        path.write_text("battle,round_wins,rounds\n" + "".join(f"{i + 1},{w},1\n" for i, w in enumerate(wins)))
+        paths[label] = path
+    out = plots.compare_runs(paths, tmp_path / "cmp.png", window=2)
+    assert out.stat().st_size > 1000
+    with pytest.raises(SystemExit):
+        plots.main(["--compare", f"a={tmp_path / 'nothing.csv'}", "--out", str(tmp_path / "x.png")])
+    assert "no battles.csv" in capsys.readouterr().err

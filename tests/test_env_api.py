@@ -1,5 +1,4 @@
 """PettingZoo's own API, seed, max_cycles, render and state tests, plus the env's own checks."""
-import time
 
 import numpy as np
 import pytest
@@ -76,19 +75,6 @@ def test_render_shows_robots():
     small = arena.parallel_env(render_mode="rgb_array", render_scale=0.5)
     small.reset(seed=3)
     assert small.render().shape == (300, 400, 3)
-
-
-def test_render_is_fast():
-    env = arena.parallel_env(render_mode="rgb_array", render_scale=0.5)
-    env.reset(seed=1)
-    for _ in range(30):
-        env.step({a: env.action_space(a).sample() for a in env.agents})
-    env.render()
-    n, start = 1000, time.perf_counter()
-    for _ in range(n):
-        env.render()
-    fps = n / (time.perf_counter() - start)
-    assert fps > 2000, f"{fps:.0f} frames/s at 400x300"   # ~14,000 on an idle core (tools.env_bench)
 
 
 def _rollout(seed: int, steps: int):

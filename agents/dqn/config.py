@@ -2,8 +2,11 @@
 
 ``--preset paper`` is the paper's agent (section 3.3-4): its 5 actions, CNN, frames, reward,
 discount, replay and three-stage curriculum. ``--preset best`` is what the evidence in
-``leaderboards/dqn/diagnosis.md`` points to. Every field of ``Config`` is a flag; a flag given on
-the command line overrides the preset. ``PRESET_REASONS`` lists every difference with its reason.
+``leaderboards/dqn/diagnosis.md`` points to. ``--preset paper-fixed`` keeps the paper's actions,
+CNN and reward and fixes what kept it from learning (the ``dqn-paper`` bot's recipe). Every field
+of ``Config`` is a flag; a flag given on the command line overrides the preset.
+``PRESET_REASONS`` lists every difference between ``paper`` and ``best`` with its reason, and
+``PAPER_FIXED_REASONS`` every difference between ``paper`` and ``paper-fixed``.
 """
 from __future__ import annotations
 
@@ -59,6 +62,19 @@ PRESETS: dict[str, dict] = {
                   gamma=0.99, n_step=1, lr=2.5e-4, batch_size=32, buffer_size=100_000,
                   learning_starts=2_000, replay_ratio=0.25, target_update=1_000, double=False),
 }
+PRESETS["paper-fixed"] = {**PRESETS["paper"], "obs": "frames-ego", "n_step": 16, "double": True,
+                          "curriculum": "sittingduck:500@1.0-0.05/0.1", "threads": 2}
+
+PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
+    # (setting, paper, paper-fixed, why) -- diagnosis.md sections 2, 3 and 8
+    ("obs", "frames (world view)", "frames-ego (the same knowledge, drawn around the agent with its gun up)",
+     "the frame probe and the training runs: in the world view the aim is barely legible, and even with the aim ray the CNN won 4 of 125 battles; in the gun-up view 'aimed' is 'the rival is on the centre column'"),
+    ("n_step", "1", "16", "a power-1 bullet reaches a rival 300 px away 18 ticks (decisions) after the shot; 16-step returns carry the hit back to the shot in one update"),
+    ("double", "off", "on", "the usual guard against the max-operator's overestimation (not separately measured)"),
+    ("curriculum", "sittingduck until 10 wins in a row, then corners and the standard bots at eps 0.1", "sittingduck, 500 battles, eps 1.0 -> 0.05 over the first 50",
+     "the goal is SittingDuck within 500 battles; a constant eps 0.1 on an untrained network explores little, so it starts at 1.0 as the paper's own later runs did (section 4.1)"),
+    ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (agents.dqn.bench)"),
+]
 
 PRESET_REASONS: list[tuple[str, str, str, str]] = [
     # (setting, paper, best, why) -- the evidence is in leaderboards/dqn/diagnosis.md

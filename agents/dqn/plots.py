@@ -6,6 +6,10 @@
 * ``actions.png``: the share of each action per quarter of training (Figs. 7-8);
 * ``actions_per_opponent.png``: action shares against each opponent over the last quarter;
 * ``q_vs_returns.png``: mean Q(s, a) against the Monte-Carlo return of the same steps.
+
+    python -m agents.dqn.plots --compare aim=runs/a/battles.csv ego=runs/b/battles.csv --out PNG
+
+draws the round-win rate per training battle of several runs on one set of axes.
 """
 from __future__ import annotations
 
@@ -105,11 +109,49 @@ def make_plots(run_dir: str | Path, out_dir: str | Path | None = None) -> list[P
     return written
 
 
+def compare_runs(runs: dict[str, str | Path], out: str | Path, window: int = 25,
+                 title: str = "Rounds won per training battle") -> Path:
+    """One curve per run: the share of rounds won, a trailing mean over ``window`` battles."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for label, path in runs.items():
+        rows = read_log(path)
+        x = [int(r["battle"]) for r in rows]
+        won = np.array([int(r["round_wins"]) / max(int(r["rounds"]), 1) for r in rows])
+        ax.plot(x, moving_average(won, window), label=f"{label} ({len(rows)} battles)")
+    ax.set(xlabel="training battle", ylabel=f"rounds won (mean of the last {window} battles)", ylim=(0, 1.02),
+           title=title)
+    ax.legend(fontsize=8)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m agents.dqn.plots", description=__doc__.split("\n\n")[0])
-    p.add_argument("run_dir", help="a training run's --out folder (battles.csv, diagnostics.csv)")
+    p.add_argument("run_dir", nargs="?", help="a training run's --out folder (battles.csv, diagnostics.csv)")
     p.add_argument("--out-dir", default=None, help="where to write the PNGs (default: the run folder)")
+    p.add_argument("--compare", nargs="+", metavar="LABEL=BATTLES_CSV",
+                   help="draw the round-win rate of these runs together instead (writes --out)")
+    p.add_argument("--out", default="runs/compare-runs.png", help="the PNG of --compare")
+    p.add_argument("--window", type=int, default=25, help="battles in the moving average of --compare")
     a = p.parse_args(argv)
+    if a.compare:
+        try:
+            runs = dict(item.split("=", 1) for item in a.compare)
+        except ValueError:
+            p.error("--compare takes LABEL=PATH pairs, e.g. ego=runs/paper-ego/battles.csv")
+        missing = [path for path in runs.values() if not Path(path).is_file()]
+        if missing:
+            p.error(f"no battles.csv at {missing[0]}: give the battles.csv of a training run")
+        print(f"wrote {compare_runs(runs, a.out, a.window)}")
+        return 0
+    if not a.run_dir:
+        p.error("give a run folder, or --compare LABEL=PATH ...")
     for path in make_plots(a.run_dir, a.out_dir):
         print(f"wrote {path}")
     return 0

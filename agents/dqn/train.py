@@ -6,12 +6,12 @@
 
 Every hyperparameter is a field of ``agents.dqn.config.Config`` and a flag (``--help``). The
 arenas are worker processes (``agents.dqn.arenas``) that play ordinary battles through
-``bots.battle.run_battle``; this process holds the network, acts for all arenas in one forward
-pass, learns while the arenas play the step it chose (both cores busy), and stores the step. Outputs in ``--out``: ``dqn.pt`` (atomic, every
-``--checkpoint-every`` battles and at the end; ``--resume`` continues from it, with ``replay.npz``
-when the replay is small enough to save), a copy per
-finished stage, ``battles.csv`` (one row per battle), ``diagnostics.csv`` (Q-values against
-Monte-Carlo returns, loss, throughput) and the plots.
+``bots.battle.run_battle``. This process holds the network, acts for all arenas in one forward
+pass, learns while the arenas play the step it chose (so both cores are busy), and then stores
+the step. Outputs in ``--out``: ``dqn.pt`` (atomic, every ``--checkpoint-every`` battles and at
+the end; ``--resume`` continues from it, with ``replay.npz`` when the replay is small enough to
+save), a copy per finished stage, ``battles.csv`` (one row per battle), ``diagnostics.csv``
+(Q-values against Monte-Carlo returns, loss, throughput) and the plots.
 """
 from __future__ import annotations
 
