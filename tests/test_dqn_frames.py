@@ -118,3 +118,32 @@ def test_every_frame_kind_plays_a_battle(tmp_path):
         run_battle([bot, "sittingduck"], rounds=1, seed=3)
         assert policy.frames and all(f.shape == (80, 80) and f.dtype == np.uint8 for f in policy.frames)
         assert any((f == ENEMY_SHADE).any() for f in policy.frames), kind   # the rival was scanned and drawn
+
+
+def test_opening_scan_shows_the_rival_in_the_first_frame():
+    from agents.dqn.bot import DQNRobot
+    from bots.battle import run_battle
+
+    class FirstFrames:
+        actions = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
+        obs = "frames-ego"
+
+        def __init__(self, opening_scan):
+            self.opening_scan, self.frames = opening_scan, []
+
+        def begin_round(self, seed):
+            pass
+
+        def observe(self, frame, reward):
+            self.frames.append(frame)
+            return 2 if len(self.frames) % 2 else 3    # ahead, back: the body (and radar) never turns
+
+        def finish(self, reward, done, won):
+            pass
+
+    seen = {}
+    for scan in (False, True):
+        policy = FirstFrames(scan)
+        run_battle([type("Probe", (DQNRobot,), {"policy": policy}), "sittingduck"], rounds=1, seed=5)
+        seen[scan] = (policy.frames[0] == ENEMY_SHADE).any()
+    assert seen == {False: False, True: True}

@@ -40,10 +40,11 @@ class TrainingDQN(DQNRobot):
 class RemotePolicy:
     """The worker's policy: observations out over the pipe, actions back."""
 
-    def __init__(self, conn, obs: str, actions: tuple[str, ...]) -> None:
+    def __init__(self, conn, obs: str, actions: tuple[str, ...], opening_scan: bool = False) -> None:
         self.conn = conn
         self.obs = obs
         self.actions = actions
+        self.opening_scan = opening_scan
         self.stack = FrameStack()
         self.terminal: tuple[float, bool] | None = None   # (reward, won) of a round not yet reported
         self.info: dict = {}
@@ -84,10 +85,10 @@ class RemotePolicy:
 
 
 def _worker(conn, index: int, seed: int, obs: str, actions: tuple[str, ...], opponents: list[str],
-            rounds: int) -> None:
+            rounds: int, opening_scan: bool) -> None:
     from bots.battle import run_battle
 
-    policy = RemotePolicy(conn, obs, actions)
+    policy = RemotePolicy(conn, obs, actions, opening_scan)
     policy.opponents = list(opponents)
     TrainingDQN.policy = policy
     rng = random.Random(seed * 7919 + index)
@@ -112,7 +113,7 @@ class ArenaVecEnv:
     """``n_envs`` worker processes, each one arena; stepped in lockstep (see the module docstring)."""
 
     def __init__(self, n_envs: int, opponents: Sequence[str], obs: str, actions: tuple[str, ...],
-                 rounds: int = 1, seed: int = 0) -> None:
+                 rounds: int = 1, seed: int = 0, opening_scan: bool = False) -> None:
         self.n_envs = n_envs
         self.obs_kind = obs
         self.obs_shape = (VECTOR_FEATURES,) if obs == "vector" else (4, 80, 80)
@@ -121,7 +122,7 @@ class ArenaVecEnv:
         self.conns, self.procs = [], []
         for i in range(n_envs):
             parent, child = ctx.Pipe()
-            p = ctx.Process(target=_worker, args=(child, i, seed, obs, tuple(actions), list(opponents), rounds),
+            p = ctx.Process(target=_worker, args=(child, i, seed, obs, tuple(actions), list(opponents), rounds, opening_scan),
                             daemon=True)
             p.start()
             child.close()

@@ -68,13 +68,14 @@ class GreedyPolicy:
     """Acts with a trained network; epsilon keeps a greedy policy from freezing in a loop."""
 
     def __init__(self, net, actions: tuple[str, ...] = PAPER_ACTIONS, epsilon: float = 0.0,
-                 seed: int | None = None, obs: str = "frames") -> None:
+                 seed: int | None = None, obs: str = "frames", opening_scan: bool = False) -> None:
         import torch   # only the bot's policy needs torch; the registry imports this module lazily
         self._torch = torch
         self.net = net
         self.actions = actions
         self.obs = obs
         self.epsilon = epsilon
+        self.opening_scan = opening_scan       # as the network was trained (its checkpoint's config)
         self.stack = FrameStack()
         self.seed = seed
         self.rng = np.random.default_rng(seed)
@@ -115,9 +116,10 @@ def default_policy(path: str | Path | None = None) -> GreedyPolicy:
         extra = state.get("extra", {})
         # checkpoints of the earlier loop predate "eval_epsilon" and were evaluated at 0.02
         _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)),
-                              state["config"].get("obs", "frames"), float(extra.get("eval_epsilon", 0.02)))
-    net, actions, obs, epsilon = _POLICY_CACHE[key]
-    return GreedyPolicy(net, actions, epsilon=epsilon, obs=obs)
+                              state["config"].get("obs", "frames"), float(extra.get("eval_epsilon", 0.02)),
+                              bool(extra.get("config", {}).get("opening_scan", False)))
+    net, actions, obs, epsilon, opening_scan = _POLICY_CACHE[key]
+    return GreedyPolicy(net, actions, epsilon=epsilon, obs=obs, opening_scan=opening_scan)
 
 
 class DQNRobot(Robot):
@@ -148,6 +150,8 @@ class DQNRobot(Robot):
             tactics.setup(self)
         policy.begin_round(hash((round(self.x, 6), round(self.y, 6), round(self.heading, 6),
                                  self.round_num)) & 0x7FFFFFFF)
+        if getattr(policy, "opening_scan", False):   # one radar sweep: the rival is known from the start
+            yield from self.turn_radar_right(360)
         self._last_rivals = self._rival_energy()
         kind = getattr(policy, "obs", "frames")
         while not self.finished:

@@ -30,6 +30,7 @@ class Config:
     actions: str = _f("tactics", "paper (the 5 actions), aim (+face_enemy), gun (+gun turns) or tactics (8 strafe/advance/retreat macros with lead-aimed fire)", choices=("paper", "aim", "gun", "tactics"))
     curriculum: str = _f("all:6000@1.0-0.05/0.4", "stages 'OPPONENTS:BATTLES[@EPS[-EPS_END[/FRACTION]]][!WINS]', comma-separated; OPPONENTS is a bot or a group (standard, community, all; '+' joins); EPS decays linearly to EPS_END over FRACTION of the stage; !WINS ends the stage after WINS battles won in a row")
     rounds: int = _f(1, "rounds per training battle (the paper counts one-round battles)")
+    opening_scan: bool = _f(False, "sweep the radar once around (8 ticks) at the start of each round, before the first decision, so the rival is known from the start (with the paper's actions the radar otherwise turns only with the body)")
     n_envs: int = _f(4, "arenas (worker processes) stepped together; acting is one batched forward pass")
     gamma: float = _f(0.95, "discount per decision (one decision = one action, 8 ticks for the tactics macros)")
     n_step: int = _f(3, "n-step returns")
@@ -63,7 +64,7 @@ PRESETS: dict[str, dict] = {
                   learning_starts=2_000, replay_ratio=0.25, target_update=1_000, double=False),
 }
 PRESETS["paper-fixed"] = {**PRESETS["paper"], "obs": "frames-ego", "n_step": 16, "double": True,
-                          "curriculum": "sittingduck:500@1.0-0.05/0.1", "threads": 2}
+                          "curriculum": "sittingduck:500@1.0-0.05/0.1", "threads": 2, "opening_scan": True}
 
 PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     # (setting, paper, paper-fixed, why) -- diagnosis.md sections 2, 3 and 8
@@ -73,6 +74,8 @@ PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     ("double", "off", "on", "the usual guard against the max-operator's overestimation (not separately measured)"),
     ("curriculum", "sittingduck until 10 wins in a row, then corners and the standard bots at eps 0.1", "sittingduck, 500 battles, eps 1.0 -> 0.05 over the first 50",
      "the goal is SittingDuck within 500 battles; a constant eps 0.1 on an untrained network explores little, so it starts at 1.0 as the paper's own later runs did (section 4.1)"),
+    ("opening_scan", "off", "on",
+     "the agent without it spent whole rounds firing at a rival it had never scanned: its radar turns only with the body, and in 5 of 16 evaluation rounds of the battle-225 network the rival was first seen after 600 decisions or never (diagnosis.md section 8)"),
     ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (agents.dqn.bench)"),
 ]
 

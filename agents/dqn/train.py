@@ -148,7 +148,8 @@ def train(cfg: Config) -> Path:
 
     # -- arenas and replay ------------------------------------------------------------------
     envs = ArenaVecEnv(cfg.n_envs, stages[progress_state["stage"]].opponents if progress_state["stage"] < len(stages)
-                       else stages[-1].opponents, cfg.obs, actions, cfg.rounds, seed=cfg.seed + 7 * progress_state["battles"])
+                       else stages[-1].opponents, cfg.obs, actions, cfg.rounds, seed=cfg.seed + 7 * progress_state["battles"],
+                       opening_scan=cfg.opening_scan)
     replay = StreamReplay(cfg.buffer_size, cfg.n_envs, envs.obs_shape, envs.obs_dtype, cfg.n_step, cfg.gamma, cfg.seed)
     if cfg.resume and (out / "replay.npz").exists():
         replay.load(out / "replay.npz")
