@@ -75,7 +75,7 @@ PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     ("curriculum", "sittingduck until 10 wins in a row, then corners and the standard bots at eps 0.1", "sittingduck, 500 battles, eps 1.0 -> 0.05 over the first 50",
      "the goal is SittingDuck within 500 battles; a constant eps 0.1 on an untrained network explores little, so it starts at 1.0 as the paper's own later runs did (section 4.1)"),
     ("opening_scan", "off", "on",
-     "the agent without it spent whole rounds firing at a rival it had never scanned: its radar turns only with the body, and in 5 of 16 evaluation rounds of the battle-225 network the rival was first seen after 600 decisions or never (diagnosis.md section 8)"),
+     "without it the agent spent whole rounds firing at a rival it had never scanned, because its radar turns only with the body: in 8 of 16 rounds of the battle-225 network the rival was first seen after decision 600 or never, and 1,310 of its 2,138 shots were fired blind (python -m agents.dqn.first_scan, diagnosis.md section 8)"),
     ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (agents.dqn.bench)"),
 ]
 

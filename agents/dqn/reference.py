@@ -2,7 +2,8 @@
 
 * ``dqn-random``: a uniform random choice among the shipped ``dqn``'s actions each decision;
 * ``dqn-fixed-<action>``: always that action (the constant policy), one bot per action;
-* ``dqn-paper``: the paper-exact agent (5 actions, CNN on frames) with its shipped checkpoint.
+* ``dqn-paper``: the paper's agent (its 5 actions, CNN, 80x80 frames and reward) trained with
+  ``--preset paper-fixed`` (the gun-up view, the opening radar sweep), with its shipped checkpoint.
 
 They are the same ``DQNRobot`` as ``dqn`` (same macros, radar lock and aim), so a difference in
 score is the network's choice of actions and nothing else.
@@ -58,7 +59,7 @@ globals().update({cls.__name__: cls for cls in FIXED.values()})
 
 
 class DQNPaperRobot(DQNRobot):
-    """The paper-exact agent with its shipped checkpoint (``dqn-paper``)."""
+    """The paper's agent with its shipped checkpoint (``dqn-paper``, ``--preset paper-fixed``)."""
 
     checkpoint = PAPER_CHECKPOINT
 
