@@ -46,6 +46,7 @@ class Config:
     loss: str = _f("huber", "huber or mse", choices=("huber", "mse"))
     grad_clip: float = _f(10.0, "max gradient norm (0: off)")
     warmup_epsilon: float = _f(1.0, "epsilon while replay fills up to --learning-starts")
+    eval_epsilon: float = _f(0.0, "epsilon the trained bot plays with in battles and tournaments (stored in the checkpoint)")
     bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m agents.dqn.bench`)")
     threads: int = _f(1, "torch threads of the learner (the arenas are separate processes)")
     out: str = _f(str(runs_dir("dqn")), "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
@@ -64,7 +65,8 @@ PRESETS: dict[str, dict] = {
                   learning_starts=2_000, replay_ratio=0.25, target_update=1_000, double=False),
 }
 PRESETS["paper-fixed"] = {**PRESETS["paper"], "obs": "frames-ego", "n_step": 16, "double": True,
-                          "curriculum": "sittingduck:500@1.0-0.05/0.1", "threads": 2, "opening_scan": True}
+                          "curriculum": "sittingduck:500@1.0-0.05/0.1", "threads": 2, "opening_scan": True,
+                          "eval_epsilon": 0.05}
 
 PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     # (setting, paper, paper-fixed, why) -- diagnosis.md sections 2, 3 and 8
@@ -76,6 +78,8 @@ PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
      "the goal is SittingDuck within 500 battles; a constant eps 0.1 on an untrained network explores little, so it starts at 1.0 as the paper's own later runs did (section 4.1)"),
     ("opening_scan", "off", "on",
      "without it the agent spent whole rounds firing at a rival it had never scanned, because its radar turns only with the body: in 8 of 16 rounds of the battle-225 network the rival was first seen after decision 600 or never, and 1,310 of its 2,138 shots were fired blind (python -m agents.dqn.first_scan, diagnosis.md section 8)"),
+    ("eval_epsilon", "0", "0.05",
+     "one-command actions let a greedy network freeze in a loop (turn left, turn right); 0.05 is the epsilon it trained at"),
     ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (agents.dqn.bench)"),
 ]
 

@@ -139,7 +139,7 @@ def train(cfg: Config) -> Path:
         progress_state.update(learner.extra.get("progress", {}))
     else:
         learner = Learner(lcfg, seed=cfg.seed)
-    extra = {"actions": list(actions), "config": dataclasses.asdict(cfg), "eval_epsilon": 0.0}
+    extra = {"actions": list(actions), "config": dataclasses.asdict(cfg), "eval_epsilon": cfg.eval_epsilon}
 
     def save(path: Path = ckpt) -> None:
         learner.save(path, {**extra, "progress": dict(progress_state)})
