@@ -130,3 +130,35 @@ def test_shipped_network_beats_its_own_constant_and_random_choices(monkeypatch):
     assert shares["dqn"] > 0.6, shares                                   # measured: 0.741
     assert shares["dqn"] > shares["dqn-fixed-strafe_cw_fire3"] + 0.3, shares   # 0.051
     assert shares["dqn"] > shares["dqn-random"] + 0.15, shares               # 0.360
+
+
+def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
+    """dqn-paper (the paper's 5 actions, CNN and reward; --preset paper-fixed) against SittingDuck,
+    beside the same robot choosing the same actions uniformly at random."""
+    from agents.dqn.bot import PAPER_ACTIONS, DQNRobot
+    from agents.dqn.learner import read_checkpoint
+    from agents.dqn.reference import PAPER_CHECKPOINT, FixedTactics
+    extra = read_checkpoint(PAPER_CHECKPOINT)["extra"]
+    assert extra["actions"] == list(PAPER_ACTIONS) and extra["config"]["obs"] == "frames-ego"
+    assert extra["config"]["opening_scan"] and extra["progress"]["battles"] <= 500
+    # measured over battle seeds 201-214 (3 rounds each): 29 of 42 rounds won; this seed: 3 of 3
+    paper = run_battle(["dqn-paper", "sittingduck"], rounds=3, seed=202)
+    rand = run_battle([type("PaperRandom", (DQNRobot,), {"policy": FixedTactics("random", PAPER_ACTIONS)}),
+                       "sittingduck"], rounds=3, seed=202)
+    assert paper.round_wins(paper.names[0]) == 3, [r.survivors for r in paper.rounds]
+    assert rand.round_wins(rand.names[0]) == 0
+    assert paper.score_share(paper.names[0]) > rand.score_share(rand.names[0]) + 0.5
+
+
+def test_first_scan_check_reports_when_the_paper_agent_sees_its_rival(capsys):
+    from agents.dqn import first_scan
+    from agents.dqn.reference import PAPER_CHECKPOINT
+    rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=2, seed=202)
+    assert all(r["first_seen"] == 0 and r["blind_shots"] == 0 for r in rows)   # the opening sweep found it
+    # measured: 202 lost, firing from 529 px on average (10-degree turns cannot aim there); 203 won from 91 px
+    assert [r["won"] for r in rows] == [False, True], rows
+    assert rows[0]["mean_shot_distance"] > 400 > 200 > rows[1]["mean_shot_distance"]
+    assert rows[1]["shots"] >= 25                                               # 25 power-1 hits kill SittingDuck
+    with pytest.raises(SystemExit) as exc:
+        first_scan.main(["no-such.pt"])
+    assert exc.value.code == 2 and "not found" in capsys.readouterr().err
