@@ -91,59 +91,45 @@ def test_egocentric_frame_puts_the_gun_up_and_the_aim_on_the_centre_column():
     assert wall[40, 5] == WALL_SHADE and wall[40, 75] == 0
 
 
-def test_every_frame_kind_plays_a_battle(tmp_path):
-    from agents.dqn.observation import OBS_KINDS
+class _FrameRecorder:
+    """A scripted policy on the paper's actions that keeps every frame the ``dqn`` robot draws."""
+
+    actions = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
+
+    def __init__(self, kind, choose, opening_scan=False):
+        self.obs, self.choose, self.opening_scan, self.frames = kind, choose, opening_scan, []
+
+    def begin_round(self, seed):
+        pass
+
+    def observe(self, frame, reward):
+        self.frames.append(frame)
+        return self.choose(len(self.frames))
+
+    def finish(self, reward, done, won):
+        pass
+
+
+def _record(policy, seed):
     from agents.dqn.bot import DQNRobot
     from bots.battle import run_battle
+    run_battle([type("Probe", (DQNRobot,), {"policy": policy}), "sittingduck"], rounds=1, seed=seed)
+    return policy.frames
 
-    class Seen:
-        actions = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
 
-        def __init__(self, kind):
-            self.obs, self.frames = kind, []
-
-        def begin_round(self, seed):
-            pass
-
-        def observe(self, frame, reward):
-            self.frames.append(frame)
-            return 0 if len(self.frames) % 5 else 4   # turn right (the radar sweeps), fire now and then
-
-        def finish(self, reward, done, won):
-            pass
-
+def test_every_frame_kind_plays_a_battle():
+    from agents.dqn.observation import OBS_KINDS
     for kind in (k for k in OBS_KINDS if k.startswith("frames")):
-        policy = Seen(kind)
-        bot = type("Probe", (DQNRobot,), {"policy": policy})
-        run_battle([bot, "sittingduck"], rounds=1, seed=3)
-        assert policy.frames and all(f.shape == (80, 80) and f.dtype == np.uint8 for f in policy.frames)
-        assert any((f == ENEMY_SHADE).any() for f in policy.frames), kind   # the rival was scanned and drawn
+        # turn right (the radar sweeps), fire now and then
+        frames = _record(_FrameRecorder(kind, lambda n: 0 if n % 5 else 4), seed=3)
+        assert frames and all(f.shape == (80, 80) and f.dtype == np.uint8 for f in frames)
+        assert any((f == ENEMY_SHADE).any() for f in frames), kind   # the rival was scanned and drawn
 
 
 def test_opening_scan_shows_the_rival_in_the_first_frame():
-    from agents.dqn.bot import DQNRobot
-    from bots.battle import run_battle
-
-    class FirstFrames:
-        actions = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
-        obs = "frames-ego"
-
-        def __init__(self, opening_scan):
-            self.opening_scan, self.frames = opening_scan, []
-
-        def begin_round(self, seed):
-            pass
-
-        def observe(self, frame, reward):
-            self.frames.append(frame)
-            return 2 if len(self.frames) % 2 else 3    # ahead, back: the body (and radar) never turns
-
-        def finish(self, reward, done, won):
-            pass
-
     seen = {}
     for scan in (False, True):
-        policy = FirstFrames(scan)
-        run_battle([type("Probe", (DQNRobot,), {"policy": policy}), "sittingduck"], rounds=1, seed=5)
-        seen[scan] = (policy.frames[0] == ENEMY_SHADE).any()
+        # ahead, back: the body (and so the radar) never turns
+        frames = _record(_FrameRecorder("frames-ego", lambda n: 2 if n % 2 else 3, opening_scan=scan), seed=5)
+        seen[scan] = (frames[0] == ENEMY_SHADE).any()
     assert seen == {False: False, True: True}

@@ -18,14 +18,14 @@ import torch.nn.functional as F
 
 from pathlib import Path
 
-from agents.dqn.network import CHANNELS_LAST, N_ACTIONS, QNetwork
+from agents.dqn.network import N_ACTIONS, QNetwork
 
 OLD_LOOP_COMMIT = "4ef70cc"   # the callback-driven loop that issue 9 measured (34 updates/s, 139 decisions/s)
 
 
 def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool = False,
                      double: bool = False, lr: float = 1e-4, n_actions: int = N_ACTIONS,
-                     warmup: int = 5, bf16: bool = False, channels_last: bool | None = None,
+                     warmup: int = 5, bf16: bool = False, channels_last: bool = True,
                      compiled: bool = False, fused_adam: bool = False) -> float:
     """Updates per second of a plain DQN update loop on random uint8 inputs."""
     q = QNetwork(n_actions, dueling=dueling, channels_last=channels_last)
@@ -134,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--n-envs", type=int, default=4, help="arenas of the new loop")
     p.add_argument("--dueling", action="store_true", help="time the dueling head")
     p.add_argument("--double", action="store_true", help="time Double DQN targets (one more forward pass)")
-    p.add_argument("--formats", action="store_true", help="also time the other memory format (NCHW / channels-last)")
+    p.add_argument("--formats", action="store_true", help="also time the NCHW memory format (the network uses channels-last)")
     p.add_argument("--alternatives", action="store_true",
                    help="also time torch.compile, fused Adam, oneDNN off and batches 64/128 (samples/s)")
     a = p.parse_args(argv)
@@ -142,13 +142,11 @@ def main(argv: list[str] | None = None) -> int:
     torch.set_num_threads(a.threads)
     fp32 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)
     bf16 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, bf16=True)
-    fmt = "channels-last" if CHANNELS_LAST else "NCHW"
-    print(f"bare torch DQN update, batch {a.batch_size}, {a.threads} thread(s), {fmt}: fp32 {fp32:.1f} updates/s, "
+    print(f"bare torch DQN update, batch {a.batch_size}, {a.threads} thread(s), channels-last: fp32 {fp32:.1f} updates/s, "
           f"bf16 autocast {bf16:.1f} updates/s ({bf16 / fp32:.2f}x)", flush=True)
     if a.formats:
-        other = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, channels_last=not CHANNELS_LAST)
-        print(f"  the other format ({'NCHW' if CHANNELS_LAST else 'channels-last'}): fp32 {other:.1f} updates/s "
-              f"({other / fp32:.2f}x of {fmt})", flush=True)
+        nchw = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double, channels_last=False)
+        print(f"  NCHW instead: fp32 {nchw:.1f} updates/s ({fp32 / nchw:.2f}x for channels-last)", flush=True)
     if a.alternatives:
         def show(name: str, rate: float, batch: int = a.batch_size) -> None:
             print(f"  {name}: {rate:.1f} updates/s, {rate * batch:.0f} samples/s "

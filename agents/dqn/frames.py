@@ -3,10 +3,10 @@
 The 800x600 battlefield is drawn at a scale of 0.1 into an 80x60 grey-scale image with OpenCV,
 robots as filled triangles pointing along their heading and bullets as dots, and padded with
 black rows (10 above, 10 below) to 80x80. Two variants draw the same knowledge differently:
-``aim_ray`` adds the gun's line of fire; ``egocentric`` (``render_egocentric``) centres the
-agent and turns the picture so that its gun points up, at a scale of 0.08, with the ground
-beyond the walls grey; there "the gun is on the rival" is "the rival is on the centre column". ``FrameStack`` keeps the last 4 frames of one round;
-a new round (a new bot instance) starts with its first frame repeated 4 times, so a stack never
+``aim_ray`` adds the gun's line of fire; ``render_egocentric`` centres the agent and turns the
+picture so that its gun points up, at a scale of 0.08, with the ground beyond the walls grey;
+there "the gun is on the rival" is "the rival is on the centre column". ``FrameStack`` keeps the
+last 4 frames of one round; a new round (a new bot instance) starts with its first frame repeated 4 times, so a stack never
 spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
 """
 from __future__ import annotations
@@ -67,6 +67,11 @@ def to_pixel(x: float, y: float, width: float = DEFAULT.width, height: float = D
     return x * scale, pad + (height - y) * scale
 
 
+def _fixed(points) -> np.ndarray:
+    """(column, row) float points -> OpenCV's fixed-point int32 vertices (``_SHIFT`` bits)."""
+    return np.array([[round(c * _ONE), round(r * _ONE)] for c, r in points], dtype=np.int32)
+
+
 def _triangle(robot: RobotView, width: float, height: float) -> np.ndarray:
     h = math.radians(robot.heading)
     fx, fy = math.sin(h), math.cos(h)          # forward, arena coordinates
@@ -75,8 +80,7 @@ def _triangle(robot: RobotView, width: float, height: float) -> np.ndarray:
     pts = [(robot.x + fx * half, robot.y + fy * half),
            (robot.x - fx * half + px * ROBOT_WIDTH / 2, robot.y - fy * half + py * ROBOT_WIDTH / 2),
            (robot.x - fx * half - px * ROBOT_WIDTH / 2, robot.y - fy * half - py * ROBOT_WIDTH / 2)]
-    pix = [to_pixel(x, y, width, height) for x, y in pts]
-    return np.array([[round(c * _ONE), round(r * _ONE)] for c, r in pix], dtype=np.int32)
+    return _fixed(to_pixel(x, y, width, height) for x, y in pts)
 
 
 def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
@@ -116,21 +120,18 @@ def render_egocentric(scene: Scene) -> np.ndarray:
         ahead, right = dx * sg + dy * cg, dx * cg - dy * sg    # along the gun / to its right
         return half + right * EGO_SCALE, half - ahead * EGO_SCALE
 
-    def fixed(points) -> np.ndarray:
-        return np.array([[round(c * _ONE), round(r * _ONE)] for c, r in points], dtype=np.int32)
-
     def triangle(robot: RobotView, cx: float, cy: float) -> np.ndarray:
         h = math.radians(robot.heading) - g                     # heading relative to the gun
         fx, fy = math.sin(h), -math.cos(h)                       # forward in (column, row)
         rx, ry = -fy, fx
         half_len, half_w = ROBOT_LENGTH / 2 * EGO_SCALE, ROBOT_WIDTH / 2 * EGO_SCALE
-        return fixed([(cx + fx * half_len, cy + fy * half_len),
+        return _fixed([(cx + fx * half_len, cy + fy * half_len),
                       (cx - fx * half_len + rx * half_w, cy - fy * half_len + ry * half_w),
                       (cx - fx * half_len - rx * half_w, cy - fy * half_len - ry * half_w)])
 
     img = np.full((SIZE, SIZE), WALL_SHADE, dtype=np.uint8)
     w, h = scene.width, scene.height
-    cv2.fillPoly(img, [fixed([px(0, 0), px(w, 0), px(w, h), px(0, h)])], 0, cv2.LINE_AA, _SHIFT)
+    cv2.fillPoly(img, [_fixed([px(0, 0), px(w, 0), px(w, h), px(0, h)])], 0, cv2.LINE_AA, _SHIFT)
     for enemy in scene.enemies:
         c, r = px(enemy.x, enemy.y)
         edge = max(abs(c - half), abs(r - half)) / (half - 2)

@@ -14,9 +14,6 @@ FRAME_SIZE = 80
 STACK = 4
 N_ACTIONS = 5
 FLATTEN = 32 * 8 * 8   # 2048 for 80x80 input
-# Channels-last minibatches measured 1.6x faster than NCHW with oneDNN on an AVX-512 CPU, and
-# 1.06x and 1.08x on an AVX2-only AMD EPYC (`python -m agents.dqn.bench --formats`).
-CHANNELS_LAST = True
 
 
 class QNetwork(nn.Module):
@@ -27,11 +24,13 @@ class QNetwork(nn.Module):
     """
 
     def __init__(self, n_actions: int = N_ACTIONS, stack: int = STACK, dueling: bool = False,
-                 channels_last: bool | None = None) -> None:
+                 channels_last: bool = True) -> None:
         super().__init__()
         self.n_actions = n_actions
         self.dueling = dueling
-        self.channels_last = CHANNELS_LAST if channels_last is None else channels_last
+        # channels-last minibatches measured 1.6x faster than NCHW with oneDNN on an AVX-512 CPU, and
+        # 1.06x and 1.08x on an AVX2-only AMD EPYC (`python -m agents.dqn.bench --formats`)
+        self.channels_last = channels_last
         self.features = nn.Sequential(
             nn.Conv2d(stack, 16, kernel_size=8, stride=4), nn.ReLU(),
             nn.Conv2d(16, 32, kernel_size=4, stride=2), nn.ReLU(),
