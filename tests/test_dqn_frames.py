@@ -91,6 +91,21 @@ def test_egocentric_frame_puts_the_gun_up_and_the_aim_on_the_centre_column():
     assert wall[40, 5] == WALL_SHADE and wall[40, 75] == 0
 
 
+def test_fitted_egocentric_frame_keeps_every_distance_legible():
+    from agents.dqn.frames import FIT_EDGE, FIT_HALFWAY, WALL_SHADE, render_egocentric
+    def up(me_x: float, rival_x: float) -> float:   # gun east, rival due east: px above the centre
+        img = render_egocentric(Scene(RobotView(me_x, 300.0, 90.0), [RobotView(rival_x, 300.0, 0.0)], gun_heading=90.0), fit=True)
+        r, c = _enemy_centre(img)
+        assert abs(c - 40) < 1.0                     # aimed is still the centre column
+        return 40 - r
+    assert abs(up(300.0, 300.0 + FIT_HALFWAY) - FIT_EDGE / 2) < 1.0    # halfway to the edge
+    near, mid, far = up(300.0, 400.0), up(300.0, 600.0), up(50.0, 750.0)
+    assert near < mid < far < FIT_EDGE and far - mid > 4.0             # 700 px is not pinned to the edge
+    # from a corner facing the field, the ground 820 px ahead is still drawn black; beyond FIT_EDGE and behind, grey
+    corner = render_egocentric(Scene(RobotView(20.0, 20.0, 45.0), gun_heading=45.0), fit=True)
+    assert corner[40 - 25, 40] == 0 and corner[1, 40] == WALL_SHADE and corner[40 + 10, 40] == WALL_SHADE
+
+
 class _FrameRecorder:
     """A scripted policy on the paper's actions that keeps every frame the ``dqn`` robot draws."""
 

@@ -30,7 +30,7 @@ from arena import rules
 from bots import tactics
 from bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
 from bots.api import Robot
-from agents.dqn.frames import FrameStack, render, render_egocentric
+from agents.dqn.frames import FRAME_STYLES, FrameStack, render
 from agents.dqn.knowledge import Knowledge
 from agents.dqn.observation import vector_observation
 
@@ -198,14 +198,13 @@ class DQNRobot(Robot):
 
     def observation(self, kind: str = "frames") -> np.ndarray:
         """This decision's input: an 80x80 frame (the policy stacks 4; ``frames-aim`` draws the
-        gun's aim ray, ``frames-ego`` the gun-up view around the agent) or the knowledge vector
+        gun's aim ray, ``frames-ego`` the gun-up view around the agent, ``frames-ego-fit`` the same with
+        the whole field fitted in; ``agents.dqn.frames.FRAME_STYLES``) or the knowledge vector
         (``vector``)."""
         if kind == "vector":
             tact = getattr(self, "_tactician", None)
             return vector_observation(self._status, self.knowledge, tact.move_dir if tact else 0)
-        if kind == "frames-ego":
-            return render_egocentric(self.scene())
-        return self.frame(aim_ray=kind == "frames-aim")
+        return FRAME_STYLES[kind](self.scene())
 
     # ---------------------------------------------------------------- events
     def _know(self, e) -> None:

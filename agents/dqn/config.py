@@ -16,6 +16,8 @@ from dataclasses import dataclass, field, fields
 
 from arena.settings import runs_dir
 
+from agents.dqn.observation import OBS_KINDS
+
 
 def _f(default, help: str, **kw):
     return field(default=default, metadata={"help": help, **kw})
@@ -26,7 +28,7 @@ class Config:
     """Every hyperparameter of a training run (defaults: ``--preset best``)."""
 
     seed: int = _f(1, "seed of the networks, exploration and the battles")
-    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN), frames-aim (the same with the gun's aim ray drawn), frames-ego (the same knowledge drawn centred on the agent with its gun pointing up) or vector (the same knowledge as 19 numbers, an MLP)", choices=("frames", "frames-aim", "frames-ego", "vector"))
+    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN), frames-aim (the same with the gun's aim ray drawn), frames-ego (the same knowledge drawn centred on the agent with its gun pointing up), frames-ego-fit (the same with distances compressed so the whole field fits) or vector (the same knowledge as 19 numbers, an MLP)", choices=OBS_KINDS)
     actions: str = _f("tactics", "paper (the 5 actions), aim (+face_enemy), gun (+gun turns) or tactics (8 strafe/advance/retreat macros with lead-aimed fire)", choices=("paper", "aim", "gun", "tactics"))
     curriculum: str = _f("all:6000@1.0-0.05/0.4", "stages 'OPPONENTS:BATTLES[@EPS[-EPS_END[/FRACTION]]][!WINS]', comma-separated; OPPONENTS is a bot or a group (standard, community, all; '+' joins); EPS decays linearly to EPS_END over FRACTION of the stage; !WINS ends the stage after WINS battles won in a row")
     rounds: int = _f(1, "rounds per training battle (the paper counts one-round battles)")

@@ -5,7 +5,10 @@ robots as filled triangles pointing along their heading and bullets as dots, and
 black rows (10 above, 10 below) to 80x80. Two variants draw the same knowledge differently:
 ``aim_ray`` adds the gun's line of fire; ``render_egocentric`` centres the agent and turns the
 picture so that its gun points up, at a scale of 0.08, with the ground beyond the walls grey;
-there "the gun is on the rival" is "the rival is on the centre column". ``FrameStack`` keeps the
+there "the gun is on the rival" is "the rival is on the centre column". ``render_egocentric(...,
+fit=True)`` draws the same picture with distances compressed, d -> 38 d / (d + 300) pixels, so
+that the whole battlefield fits and a far rival's distance stays legible (the linear view pins
+every rival beyond about 475 px to its edge). ``FrameStack`` keeps the
 last 4 frames of one round; a new round (a new bot instance) starts with its first frame repeated 4 times, so a stack never
 spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
 """
@@ -13,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Iterable
+from typing import Callable, Iterable
 
 import cv2
 import numpy as np
@@ -27,6 +30,8 @@ BULLET_SHADE = 90
 RAY_SHADE = 60            # the aim ray: the line of fire from the agent's gun to the field's edge
 WALL_SHADE = 40           # egocentric frames: the ground beyond the battlefield's walls
 EGO_SCALE = 0.08          # egocentric frames: pixels per arena px (the frame spans 1000 px)
+FIT_EDGE = 38.0           # fitted egocentric frames: the radius (px) that infinitely far points approach
+FIT_HALFWAY = 300.0       # fitted egocentric frames: a point this far (arena px) is drawn halfway to FIT_EDGE
 ROBOT_LENGTH = 40.0       # triangle tip-to-base, arena px (a robot is 36 px wide)
 ROBOT_WIDTH = 32.0
 _SHIFT = 4                # fixed-point bits for sub-pixel polygon vertices
@@ -106,32 +111,45 @@ def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
     return img
 
 
-def render_egocentric(scene: Scene) -> np.ndarray:
+def render_egocentric(scene: Scene, fit: bool = False) -> np.ndarray:
     """Draw one 80x80 uint8 frame centred on the agent, turned so that its gun points up.
 
-    A rival farther than the frame's edge is drawn on the edge in its true direction."""
+    Linear (``fit=False``): 0.08 px per arena px, and a rival farther than the frame's edge is
+    drawn on the edge in its true direction. Fitted (``fit=True``): a point d arena px away is
+    drawn ``FIT_EDGE * d / (d + FIT_HALFWAY)`` px from the centre in its true direction, so every
+    distance on the field is legible; robots are drawn at the scale near the centre."""
     me = scene.me
     g = math.radians(me.heading if scene.gun_heading is None else scene.gun_heading)
     sg, cg = math.sin(g), math.cos(g)
     half = SIZE / 2
+    icon_scale = FIT_EDGE / FIT_HALFWAY if fit else EGO_SCALE
 
     def px(x: float, y: float) -> tuple[float, float]:
         dx, dy = x - me.x, y - me.y
         ahead, right = dx * sg + dy * cg, dx * cg - dy * sg    # along the gun / to its right
-        return half + right * EGO_SCALE, half - ahead * EGO_SCALE
+        if fit:
+            d = math.hypot(ahead, right)
+            k = FIT_EDGE / (d + FIT_HALFWAY)                     # px per arena px at this distance
+        else:
+            k = EGO_SCALE
+        return half + right * k, half - ahead * k
 
     def triangle(robot: RobotView, cx: float, cy: float) -> np.ndarray:
         h = math.radians(robot.heading) - g                     # heading relative to the gun
         fx, fy = math.sin(h), -math.cos(h)                       # forward in (column, row)
         rx, ry = -fy, fx
-        half_len, half_w = ROBOT_LENGTH / 2 * EGO_SCALE, ROBOT_WIDTH / 2 * EGO_SCALE
+        half_len, half_w = ROBOT_LENGTH / 2 * icon_scale, ROBOT_WIDTH / 2 * icon_scale
         return _fixed([(cx + fx * half_len, cy + fy * half_len),
                       (cx - fx * half_len + rx * half_w, cy - fy * half_len + ry * half_w),
                       (cx - fx * half_len - rx * half_w, cy - fy * half_len - ry * half_w)])
 
     img = np.full((SIZE, SIZE), WALL_SHADE, dtype=np.uint8)
     w, h = scene.width, scene.height
-    cv2.fillPoly(img, [_fixed([px(0, 0), px(w, 0), px(w, h), px(0, h)])], 0, cv2.LINE_AA, _SHIFT)
+    corners = [(0, 0), (w, 0), (w, h), (0, h)]
+    steps = 32 if fit else 1                                     # fitted walls are curves: draw them as many segments
+    outline = [(x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * i / steps)
+             for (x0, y0), (x1, y1) in zip(corners, corners[1:] + corners[:1]) for i in range(steps)]
+    cv2.fillPoly(img, [_fixed([px(x, y) for x, y in outline])], 0, cv2.LINE_AA, _SHIFT)
     for enemy in scene.enemies:
         c, r = px(enemy.x, enemy.y)
         edge = max(abs(c - half), abs(r - half)) / (half - 2)
@@ -143,6 +161,15 @@ def render_egocentric(scene: Scene) -> np.ndarray:
         c, r = px(bx, by)
         cv2.circle(img, (round(c * _ONE), round(r * _ONE)), _ONE, BULLET_SHADE, -1, cv2.LINE_AA, _SHIFT)
     return img
+
+
+# every frame kind of ``--obs``, by name: each draws one 80x80 frame of a scene
+FRAME_STYLES: dict[str, Callable[[Scene], np.ndarray]] = {
+    "frames": render,
+    "frames-aim": lambda scene: render(scene, aim_ray=True),
+    "frames-ego": render_egocentric,
+    "frames-ego-fit": lambda scene: render_egocentric(scene, fit=True),
+}
 
 
 class FrameStack:

@@ -91,7 +91,8 @@ class VectorQNetwork(nn.Module):
 
 def make_network(obs: str, n_actions: int, dueling: bool = False) -> nn.Module:
     """The Q-network for an observation kind: ``frames`` (the paper's CNN) or ``vector`` (MLP)."""
-    if obs in ("frames", "frames-aim", "frames-ego"):
+    from agents.dqn.frames import FRAME_STYLES
+    if obs in FRAME_STYLES:
         return QNetwork(n_actions, dueling=dueling)
     if obs == "vector":
         from agents.dqn.observation import VECTOR_FEATURES

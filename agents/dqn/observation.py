@@ -34,8 +34,10 @@ import numpy as np
 
 from arena import rules
 
+from agents.dqn.frames import FRAME_STYLES
+
 VECTOR_FEATURES = 19
-OBS_KINDS = ("frames", "frames-aim", "frames-ego", "vector")   # frames-aim: with the aim ray; frames-ego: gun-up view
+OBS_KINDS = (*FRAME_STYLES, "vector")   # every frame style (agents.dqn.frames) and the knowledge vector
 
 
 def vector_observation(status, knowledge, move_dir: int = 0) -> np.ndarray:

@@ -27,12 +27,12 @@ import numpy as np
 from arena.settings import runs_dir
 
 from agents.dqn.bot import PAPER_ACTIONS, DQNRobot
-from agents.dqn.frames import FrameStack, render, render_egocentric
+from agents.dqn.frames import FRAME_STYLES, FrameStack
 from bots.table import SAMPLE_BOTS
 
 
 # each frame style of the probe, drawn from the same scene
-STYLES = {"frames": render, "frames-aim": lambda scene: render(scene, aim_ray=True), "frames-ego": render_egocentric}
+STYLES = FRAME_STYLES
 
 
 class _Recorder:
