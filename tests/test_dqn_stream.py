@@ -89,10 +89,10 @@ def test_compare_runs_paired_tests(tmp_path):
 def test_frames_probe_collects_labelled_stacks():
     from agents.dqn.probe import collect
     data = collect(20, seed=1)
-    plain, aim, ego, y = data[0]
-    assert plain.shape == aim.shape == ego.shape == (4, 80, 80) and y.shape == (5,)
+    plain, aim, ego, fit, y = data[0]                   # one stack per agents.dqn.frames.FRAME_STYLES
+    assert plain.shape == aim.shape == ego.shape == fit.shape == (4, 80, 80) and y.shape == (5,)
     assert (aim > 0).sum() > (plain > 0).sum()          # the aim ray adds pixels
-    assert ego[-1, 40, 40] == 255                       # the gun-up view has the agent at its centre
+    assert ego[-1, 40, 40] == fit[-1, 40, 40] == 255    # the gun-up views have the agent at their centre
     assert np.allclose(y[0] ** 2 + y[1] ** 2, 1, atol=1e-5)
 
 
@@ -120,3 +120,16 @@ def _alive(pid: int) -> bool:
             return fh.read().split()[2] != "Z"
     except FileNotFoundError:
         return False
+
+def test_compare_reuses_a_network_s_rows_only_while_its_checkpoint_is_unchanged(tmp_path):
+    """A registered network (dqn-paper) is keyed by its checkpoint's hash, as dqn@PATH is; bots
+    without a network have none, so their rows are always reusable."""
+    import shutil
+    from agents.dqn import compare
+    from agents.dqn.reference import PAPER_CHECKPOINT
+    copy = tmp_path / "paper.pt"
+    shutil.copy(PAPER_CHECKPOINT, copy)
+    assert compare.weights_hash("dqn-paper") == compare.weights_hash(f"dqn@{copy}~0.2") is not None
+    assert compare.weights_hash("dqn-paper-scripted") is None and compare.weights_hash("sittingduck") is None
+    copy.write_bytes(copy.read_bytes() + b"\0")
+    assert compare.weights_hash(f"dqn@{copy}") != compare.weights_hash("dqn-paper")

@@ -54,7 +54,7 @@ def test_presets_and_flags():
 def test_paper_fixed_preset_lists_a_reason_for_each_difference_from_the_paper():
     from agents.dqn.config import PAPER_FIXED_REASONS
     fixed = parse(["--preset", "paper-fixed"])
-    assert (fixed.actions, fixed.gamma, fixed.lr, fixed.obs) == ("paper", 0.99, 2.5e-4, "frames-ego")
+    assert (fixed.actions, fixed.gamma, fixed.lr, fixed.obs) == ("paper", 0.99, 2.5e-4, "frames-ego-fit")
     paper = parse(["--preset", "paper"])
     changed = {k for k in Config.__dataclass_fields__ if getattr(paper, k) != getattr(fixed, k)}
     assert changed == {setting for setting, *_ in PAPER_FIXED_REASONS}

@@ -61,15 +61,24 @@ def _battle(job: tuple[str, str, int, int]) -> dict:
 
 
 def weights_hash(agent: str) -> str | None:
-    """sha256 of a trained agent's checkpoint (None for bots without one): rows are reused only
-    while it is unchanged."""
-    if not is_learned(agent):
-        return None
+    """sha256 of the checkpoint an agent plays (None for bots without one): rows are reused only
+    while it is unchanged. Covers ``dqn``, ``dqn@PATH`` and registered networks such as ``dqn-paper``."""
     import hashlib
     import os
-    from agents.dqn.bot import DEFAULT_CHECKPOINT
-    path = agent.split("@", 1)[1].partition("~")[0] if "@" in agent else (
-        os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+    from agents.dqn.bot import DEFAULT_CHECKPOINT, DQNRobot
+    if "@" in agent:
+        path = agent.split("@", 1)[1].partition("~")[0]
+    elif agent == "dqn":
+        path = os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT
+    else:
+        from bots.registry import BotError, resolve
+        try:
+            robot = resolve(agent)
+        except BotError:
+            return None
+        path = getattr(robot, "checkpoint", None) if isinstance(robot, type) and issubclass(robot, DQNRobot) else None
+        if path is None:
+            return None
     try:
         return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
     except OSError:
