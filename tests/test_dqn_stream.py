@@ -121,6 +121,7 @@ def _alive(pid: int) -> bool:
     except FileNotFoundError:
         return False
 
+
 def test_compare_reuses_a_network_s_rows_only_while_its_checkpoint_is_unchanged(tmp_path):
     """A registered network (dqn-paper) is keyed by its checkpoint's hash, as dqn@PATH is; bots
     without a network have none, so their rows are always reusable."""

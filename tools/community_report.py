@@ -77,8 +77,8 @@ def wilson95(k: int, n: int) -> tuple[float, float]:
 
 def dqn_checkpoint() -> Path | None:
     """The checkpoint the dqn bot would load, or None when there is none (or no dqn bot)."""
-    from agents.dqn.bot import DEFAULT_CHECKPOINT
-    path = Path(os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+    from agents.dqn.bot import checkpoint_path
+    path = checkpoint_path()
     return path if path.is_file() else None
 
 

@@ -103,11 +103,16 @@ class GreedyPolicy:
 _POLICY_CACHE: dict[str, tuple] = {}
 
 
+def checkpoint_path(path: str | Path | None = None) -> Path:
+    """The checkpoint a ``dqn`` robot loads: ``path``, else ``$ROBOZOO_DQN_CHECKPOINT``, else the shipped dqn.pt."""
+    return Path(path or os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+
+
 def default_policy(path: str | Path | None = None) -> GreedyPolicy:
     """A greedy policy on the shipped (or given) checkpoint; raises CheckpointError (one line)."""
     from agents.dqn.learner import load_policy_net, read_checkpoint
     import torch
-    path = Path(path or os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT)
+    path = checkpoint_path(path)
     key = str(path.resolve())
     if key not in _POLICY_CACHE:
         torch.set_num_threads(1)

@@ -61,26 +61,23 @@ def _battle(job: tuple[str, str, int, int]) -> dict:
 
 
 def weights_hash(agent: str) -> str | None:
-    """sha256 of the checkpoint an agent plays (None for bots without one): rows are reused only
-    while it is unchanged. Covers ``dqn``, ``dqn@PATH`` and registered networks such as ``dqn-paper``."""
+    """sha256 of the checkpoint an agent plays (None for bots without a network): rows are reused
+    only while it is unchanged. Covers ``dqn@PATH`` and every registered network (``dqn``, ``dqn-paper``)."""
     import hashlib
-    import os
-    from agents.dqn.bot import DEFAULT_CHECKPOINT, DQNRobot
+    from agents.dqn.bot import DQNRobot, checkpoint_path
     if "@" in agent:
-        path = agent.split("@", 1)[1].partition("~")[0]
-    elif agent == "dqn":
-        path = os.environ.get("ROBOZOO_DQN_CHECKPOINT") or DEFAULT_CHECKPOINT
+        path = checkpoint_path(agent.split("@", 1)[1].partition("~")[0])
     else:
         from bots.registry import BotError, resolve
         try:
             robot = resolve(agent)
         except BotError:
             return None
-        path = getattr(robot, "checkpoint", None) if isinstance(robot, type) and issubclass(robot, DQNRobot) else None
-        if path is None:
-            return None
+        if not (isinstance(robot, type) and issubclass(robot, DQNRobot)) or robot.policy is not None:
+            return None                       # not a network: a sample bot, or a reference policy
+        path = checkpoint_path(robot.checkpoint)
     try:
-        return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+        return hashlib.sha256(path.read_bytes()).hexdigest()[:16]
     except OSError:
         return "missing"
 

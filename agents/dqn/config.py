@@ -73,7 +73,7 @@ PRESETS["paper-fixed"] = {**PRESETS["paper"], "obs": "frames-ego-fit", "n_step":
 PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     # (setting, paper, paper-fixed, why) -- diagnosis.md sections 2, 3 and 8
     ("obs", "frames (world view)", "frames-ego-fit (the same knowledge, drawn around the agent with its gun up and the whole field fitted in)",
-     "the training runs: in the world view the aim is barely legible, and even with the aim ray the CNN won 4 of 125 battles; in the gun-up view 'aimed' is 'the rival is on the centre column' (88% of battles 101-500 won), and fitting the whole field in, so that a far rival's distance shows, raised that to 98% (seed 1)"),
+     "the training runs: in the world view the aim is barely legible, and even with the aim ray the CNN won 4 of 125 battles; in the gun-up view 'aimed' is 'the rival is on the centre column' (88% of battles 101-500 won), and fitting the whole field in, so that a far rival's distance shows, raised that to 97.5% over three seeds (diagnosis.md section 8.1)"),
     ("n_step", "1", "16", "a power-1 bullet reaches a rival 300 px away 18 ticks (decisions) after the shot; 16-step returns carry the hit back to the shot in one update"),
     ("double", "off", "on", "the usual guard against the max-operator's overestimation (not separately measured)"),
     ("curriculum", "sittingduck until 10 wins in a row, then corners and the standard bots at eps 0.1", "sittingduck, 500 battles, eps 1.0 -> 0.05 over the first 50",
@@ -81,7 +81,7 @@ PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     ("opening_scan", "off", "on",
      "without it the agent spent whole rounds firing at a rival it had never scanned, because its radar turns only with the body: in 8 of 16 rounds of the battle-225 network the rival was first seen after decision 600 or never, and 1,310 of its 2,138 shots were fired blind (python -m agents.dqn.first_scan, diagnosis.md section 8)"),
     ("eval_epsilon", "0", "0.2",
-     "one-command actions let a frozen network dither in a loop (turn left, turn right) that the training's ongoing updates break; chosen on battle seeds 101-103 among 0.05, 0.1 and 0.2 (diagnosis.md section 8)"),
+     "a frozen network on one-command actions dithers (turn left, turn right) and wins 74-85% of held-out rounds at 0.05 against 93-97% of its last training battles; 0.2 and 0.3 tied best (88%) among 0.05, 0.1, 0.2 and 0.3 on battle seeds 101-103 (diagnosis.md section 8.1)"),
     ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (agents.dqn.bench)"),
 ]
 

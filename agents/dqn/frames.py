@@ -8,9 +8,9 @@ picture so that its gun points up, at a scale of 0.08, with the ground beyond th
 there "the gun is on the rival" is "the rival is on the centre column". ``render_egocentric(...,
 fit=True)`` draws the same picture with distances compressed, d -> 38 d / (d + 300) pixels, so
 that the whole battlefield fits and a far rival's distance stays legible (the linear view pins
-every rival beyond about 475 px to its edge). ``FrameStack`` keeps the
-last 4 frames of one round; a new round (a new bot instance) starts with its first frame repeated 4 times, so a stack never
-spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
+every rival beyond about 475 px to its edge). ``FRAME_STYLES`` names every style for ``--obs``.
+``FrameStack`` keeps the last 4 frames of one round; a new round (a new bot instance) starts with
+its first frame repeated 4 times, so a stack never spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
 """
 from __future__ import annotations
 
