@@ -139,10 +139,10 @@ def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
     from agents.dqn.learner import read_checkpoint
     from agents.dqn.reference import PAPER_CHECKPOINT, FixedTactics
     extra = read_checkpoint(PAPER_CHECKPOINT)["extra"]
-    assert extra["actions"] == list(PAPER_ACTIONS) and extra["config"]["obs"] == "frames-ego-fit"
+    assert extra["actions"] == list(PAPER_ACTIONS) and extra["config"]["obs"] == "frames-ego-true"
     assert extra["config"]["opening_scan"] and extra["progress"]["battles"] <= 500
-    assert extra["eval_epsilon"] == 0.2
-    # measured on battle seeds 201-203 (35 rounds each): 90% of rounds won; this seed: 3 of 3
+    assert extra["eval_epsilon"] == 0.2 and extra["eval_repeat"]
+    # measured on battle seeds 201-203 (35 rounds each): 105 of 105 rounds won; this seed: 3 of 3
     paper = run_battle(["dqn-paper", "sittingduck"], rounds=3, seed=202)
     rand = run_battle([type("PaperRandom", (DQNRobot,), {"policy": FixedTactics("random", PAPER_ACTIONS)}),
                        "sittingduck"], rounds=3, seed=202)
@@ -156,11 +156,49 @@ def test_first_scan_check_reports_when_the_paper_agent_sees_its_rival(capsys):
     from agents.dqn.reference import PAPER_CHECKPOINT
     rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=2, seed=202)
     assert all(r["first_seen"] == 0 and r["blind_shots"] == 0 for r in rows)   # the opening sweep found it
-    # measured (epsilon 0.05): 202 lost, 3 shots from 454 px on average (10-degree turns cannot aim
-    # there); 203 won with 17 shots from 122 px
-    assert [r["won"] for r in rows] == [False, True], rows
-    assert rows[0]["mean_shot_distance"] > 400 > 200 > rows[1]["mean_shot_distance"]
-    assert rows[1]["shots"] > rows[0]["shots"]
+    # measured (epsilon 0.05, single random actions): both won, 202 with 47 shots from 254 px on
+    # average, 24 of them off target; 203 with 12 shots from 77 px, 1 off target
+    assert [r["won"] for r in rows] == [True, True], rows
+    assert rows[0]["mean_shot_distance"] > 200 > 100 > rows[1]["mean_shot_distance"]
+    assert rows[0]["shots"] > rows[1]["shots"]
+    assert rows[0]["off_target_shots"] > 15 > 3 > rows[1]["off_target_shots"]
+    assert all(0 <= r["behind_share"] < 0.1 for r in rows)
     with pytest.raises(SystemExit) as exc:
         first_scan.main(["no-such.pt"])
     assert exc.value.code == 2 and "not found" in capsys.readouterr().err
+
+
+def test_exploratory_runs_hold_one_action_for_several_decisions():
+    """GreedyPolicy(repeat=True): temporally-extended epsilon-greedy; the same draws without it are single actions."""
+    from agents.dqn.bot import MAX_REPEAT, GreedyPolicy
+    from agents.dqn.network import make_network
+    frame = np.zeros((80, 80), np.uint8)
+
+    def runs(repeat: bool) -> list[int]:
+        policy = GreedyPolicy(make_network("frames-ego-true", 5), PAPER_ACTIONS, epsilon=1.0, seed=3,
+                              obs="frames-ego-true", repeat=repeat)
+        policy.begin_round(0)
+        acts = [policy.observe(frame, 0.0) for _ in range(2000)]
+        lengths, n = [], 1
+        for a, b in zip(acts, acts[1:]):
+            n = n + 1 if a == b else (lengths.append(n) or 1)
+        return lengths
+    single, held = runs(False), runs(True)
+    assert np.mean(single) < 1.4                          # 5 actions: a repeat by chance 1 time in 5
+    assert np.mean(held) > 2.0 and max(held) >= 10        # Zeta(2) lengths: mostly 1-2, some long turns
+    assert max(held) <= 3 * MAX_REPEAT                    # each run is capped (two runs may draw the same action)
+
+
+def test_export_writes_a_slim_copy_with_the_chosen_play_settings(tmp_path, capsys):
+    from agents.dqn import export
+    from agents.dqn.bot import default_policy
+    from agents.dqn.reference import PAPER_CHECKPOINT
+    dst = tmp_path / "paper.pt"
+    assert export.main([str(PAPER_CHECKPOINT), str(dst), "--eval-epsilon", "0.3", "--no-eval-repeat"]) == 0
+    policy = default_policy(dst)
+    assert (policy.epsilon, policy.repeat, policy.opening_scan, policy.obs) == (0.3, False, True, default_policy(PAPER_CHECKPOINT).obs)
+    base = default_policy(PAPER_CHECKPOINT)
+    assert all(np.array_equal(a, b) for a, b in zip(policy.net.state_dict().values(), base.net.state_dict().values()))
+    with pytest.raises(SystemExit) as exc:
+        export.main([str(PAPER_CHECKPOINT), str(dst), "--eval-epsilon", "2"])
+    assert exc.value.code == 2 and "not a probability" in capsys.readouterr().err

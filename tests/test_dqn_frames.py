@@ -1,4 +1,6 @@
 """The frame renderer draws what the agent knows at the right pixels; stacks restart per round."""
+import math
+
 import numpy as np
 
 from agents.dqn.frames import (BULLET_SHADE, ENEMY_SHADE, SELF_SHADE, FrameStack, RobotView, Scene,
@@ -104,6 +106,25 @@ def test_fitted_egocentric_frame_keeps_every_distance_legible():
     # from a corner facing the field, the ground 820 px ahead is still drawn black; beyond FIT_EDGE and behind, grey
     corner = render_egocentric(Scene(RobotView(20.0, 20.0, 45.0), gun_heading=45.0), fit=True)
     assert corner[40 - 25, 40] == 0 and corner[1, 40] == WALL_SHADE and corner[40 + 10, 40] == WALL_SHADE
+
+
+def test_true_size_rival_spans_the_angle_it_truly_spans():
+    """frames-ego-true: a rival's icon shrinks with its distance, so touching the centre column is a hit."""
+    from agents.dqn.frames import FRAME_STYLES
+    def lit_columns(distance: float, bearing: float, style: str = "frames-ego-true") -> set[int]:
+        b = math.radians(bearing)
+        scene = Scene(RobotView(100.0, 300.0, 90.0), [RobotView(100.0 + distance * math.cos(b), 300.0 - distance * math.sin(b), 0.0)],
+                      gun_heading=90.0)
+        img = FRAME_STYLES[style](scene).astype(int)
+        rows = img[:36, :] - FRAME_STYLES[style](Scene(scene.me, [], gun_heading=90.0))[:36, :]
+        return {int(c) for c in np.nonzero(rows.max(axis=0) > 30)[0]}
+    near, far = lit_columns(150.0, 0.0), lit_columns(600.0, 0.0)
+    assert {39, 40} <= near and {39, 40} <= far and len(far) < len(near)     # aimed: both straddle the centre
+    # 600 px away, a hit needs the gun within atan(18 / 600) = 1.7 deg: at 1 deg the icon still touches
+    # the centre line, at 4 deg (a miss) it lies wholly to one side of it; the fitted view draws both alike
+    assert 39 in lit_columns(600.0, 1.0) and 40 in lit_columns(600.0, 1.0)
+    assert min(lit_columns(600.0, 4.0)) >= 40
+    assert 39 in lit_columns(600.0, 4.0, "frames-ego-fit")
 
 
 class _FrameRecorder:

@@ -89,10 +89,10 @@ def test_compare_runs_paired_tests(tmp_path):
 def test_frames_probe_collects_labelled_stacks():
     from agents.dqn.probe import collect
     data = collect(20, seed=1)
-    plain, aim, ego, fit, y = data[0]                   # one stack per agents.dqn.frames.FRAME_STYLES
-    assert plain.shape == aim.shape == ego.shape == fit.shape == (4, 80, 80) and y.shape == (5,)
+    plain, aim, ego, fit, true, y = data[0]             # one stack per agents.dqn.frames.FRAME_STYLES
+    assert plain.shape == aim.shape == ego.shape == fit.shape == true.shape == (4, 80, 80) and y.shape == (5,)
     assert (aim > 0).sum() > (plain > 0).sum()          # the aim ray adds pixels
-    assert ego[-1, 40, 40] == fit[-1, 40, 40] == 255    # the gun-up views have the agent at their centre
+    assert ego[-1, 40, 40] == fit[-1, 40, 40] == true[-1, 40, 40] == 255   # the gun-up views have the agent at their centre
     assert np.allclose(y[0] ** 2 + y[1] ** 2, 1, atol=1e-5)
 
 

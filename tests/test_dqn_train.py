@@ -54,7 +54,7 @@ def test_presets_and_flags():
 def test_paper_fixed_preset_lists_a_reason_for_each_difference_from_the_paper():
     from agents.dqn.config import PAPER_FIXED_REASONS
     fixed = parse(["--preset", "paper-fixed"])
-    assert (fixed.actions, fixed.gamma, fixed.lr, fixed.obs) == ("paper", 0.99, 2.5e-4, "frames-ego-fit")
+    assert (fixed.actions, fixed.gamma, fixed.lr, fixed.obs) == ("paper", 0.99, 2.5e-4, "frames-ego-true")
     paper = parse(["--preset", "paper"])
     changed = {k for k in Config.__dataclass_fields__ if getattr(paper, k) != getattr(fixed, k)}
     assert changed == {setting for setting, *_ in PAPER_FIXED_REASONS}
@@ -115,3 +115,16 @@ def test_compare_runs_plot_draws_each_run_and_rejects_a_missing_log(tmp_path, ca
     with pytest.raises(SystemExit):
         plots.main(["--compare", f"a={tmp_path / 'nothing.csv'}", "--out", str(tmp_path / "x.png")])
     assert "no battles.csv" in capsys.readouterr().err
+
+
+def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
+    """agents.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
+    from agents.dqn import keep_learning
+    from agents.dqn.reference import PAPER_CHECKPOINT
+    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=2, seed=5, n_envs=2)
+    assert frozen["battles"] == 2 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
+    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=2, seed=5, n_envs=2, learn=True, learning_starts=64)
+    assert learning["updates"] > 0
+    with pytest.raises(SystemExit) as exc:
+        keep_learning.main(["no-such.pt", "--battles", "1"])
+    assert exc.value.code == 2 and "not found" in capsys.readouterr().err

@@ -192,6 +192,20 @@ def test_tournament_record_and_replay_commands(tmp_path, capsys):
     assert main(["replay", "--file", str(out / "a.gif")]) == 2
 
 
+def test_dqn_overlay_replays_the_paper_agent_s_own_battle(tmp_path, capsys):
+    """dqn-paper plays with an opening radar sweep and exploratory runs: the overlay's rerun must too."""
+    from tournament.cli import main
+    db = tmp_path / "t.sqlite"
+    assert main(["run", "--bots", "dqn-paper,sittingduck", "--mode", "series", "--rounds", "1", "--record",
+                 "--workers", "1", "--quiet", "--db", str(db), "--out", "", "--seed", "203"]) == 0
+    with sqlite3.connect(db) as c:
+        (tid, idx), = c.execute("SELECT tournament, idx FROM replays").fetchall()
+    capsys.readouterr()
+    assert main(["replay", f"{tid[:6]}:{idx}", "--db", str(db), "--dqn", "--save", str(tmp_path / "d.rzr")]) == 0
+    assert "differs" not in capsys.readouterr().err
+    assert len(Replay.load(tmp_path / "d.rzr").overlay["ticks"]) > 10
+
+
 def test_watch_draws_in_the_terminal_and_records(tmp_path, capsys):
     from tournament.cli import main
     from tournament.replay import terminal_view

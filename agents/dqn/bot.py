@@ -42,6 +42,7 @@ GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
 # the aim set adds one macro action: turn the body (and so gun and radar) to face the last
 # scanned rival; the turn re-scans it on the way, so "face_enemy" then "fire_1" is head-on aim
 AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
+MAX_REPEAT = 36        # decisions an exploratory run can last at most: a full turn in 10-degree steps
 ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS,
                "tactics": TACTICS_ACTIONS}   # macro tactics, see bots.tactics
 
@@ -68,13 +69,16 @@ class GreedyPolicy:
     """Acts with a trained network; epsilon keeps a greedy policy from freezing in a loop."""
 
     def __init__(self, net, actions: tuple[str, ...] = PAPER_ACTIONS, epsilon: float = 0.0,
-                 seed: int | None = None, obs: str = "frames", opening_scan: bool = False) -> None:
+                 seed: int | None = None, obs: str = "frames", opening_scan: bool = False,
+                 repeat: bool = False) -> None:
         import torch   # only the bot's policy needs torch; the registry imports this module lazily
         self._torch = torch
         self.net = net
         self.actions = actions
         self.obs = obs
         self.epsilon = epsilon
+        self.repeat = repeat                   # temporally-extended epsilon-greedy (see _explore)
+        self._run: tuple[int, int] = (0, 0)    # (decisions left, action) of an exploratory run
         self.opening_scan = opening_scan       # as the network was trained (its checkpoint's config)
         self.stack = FrameStack()
         self.seed = seed
@@ -83,14 +87,30 @@ class GreedyPolicy:
 
     def begin_round(self, seed: int) -> None:
         self.stack.reset()
+        self._run = (0, 0)
         if self.seed is None:   # reproducible battles: the epsilon draws follow the start position
             self.rng = np.random.default_rng(seed)
 
+    def _explore(self) -> int | None:
+        """This decision's exploratory action, or None to act greedily. With ``repeat`` an
+        exploratory action is held for n decisions, n ~ Zeta(2) up to ``MAX_REPEAT``
+        (temporally-extended epsilon-greedy, Dabney et al. 2021): a run of one turn can carry a
+        frozen network out of a left-right loop, where single random actions only shift it."""
+        left, action = self._run
+        if left > 0:
+            self._run = (left - 1, action)
+            return action
+        if self.epsilon > 0 and self.rng.random() < self.epsilon:
+            action = int(self.rng.integers(len(self.actions)))
+            if self.repeat:
+                self._run = (min(int(self.rng.zipf(2.0)), MAX_REPEAT) - 1, action)
+            return action
+        return None
+
     def observe(self, frame: np.ndarray, reward: float) -> int:
         s = frame if self.obs == "vector" else self.stack.push(frame)
-        if self.epsilon > 0 and self.rng.random() < self.epsilon:
-            a = int(self.rng.integers(len(self.actions)))
-        else:
+        a = self._explore()
+        if a is None:
             with self._torch.no_grad():
                 a = int(self.net(self._torch.from_numpy(s[None])).argmax(1).item())
         self.counts[a] += 1
@@ -122,9 +142,10 @@ def default_policy(path: str | Path | None = None) -> GreedyPolicy:
         # checkpoints of the earlier loop predate "eval_epsilon" and were evaluated at 0.02
         _POLICY_CACHE[key] = (net, tuple(extra.get("actions", PAPER_ACTIONS)),
                               state["config"].get("obs", "frames"), float(extra.get("eval_epsilon", 0.02)),
-                              bool(extra.get("config", {}).get("opening_scan", False)))
-    net, actions, obs, epsilon, opening_scan = _POLICY_CACHE[key]
-    return GreedyPolicy(net, actions, epsilon=epsilon, obs=obs, opening_scan=opening_scan)
+                              bool(extra.get("config", {}).get("opening_scan", False)),
+                              bool(extra.get("eval_repeat", False)))
+    net, actions, obs, epsilon, opening_scan, repeat = _POLICY_CACHE[key]
+    return GreedyPolicy(net, actions, epsilon=epsilon, obs=obs, opening_scan=opening_scan, repeat=repeat)
 
 
 class DQNRobot(Robot):

@@ -34,17 +34,31 @@ def is_learned(agent: str) -> bool:
 
 def agent_bot(agent: str):
     """(bot, policy): a registry name, or for ``dqn`` and ``dqn@PATH`` (the ``dqn`` robot playing the
-    checkpoint at PATH; ``dqn@PATH~0.05`` acts epsilon-greedy with 0.05) the robot with its own
+    checkpoint at PATH; ``dqn@PATH~0.05`` acts epsilon-greedy with 0.05, ``dqn@PATH~0.05z`` the same
+    with exploratory runs, ``GreedyPolicy.repeat``) the robot with its own
     policy, whose action counts the report shows."""
     if agent != "dqn" and "@" not in agent:
         return agent, None
     from agents.dqn.bot import DQNRobot, default_policy
+    path, eps, repeat = parse_network_spec(agent)
+    policy = default_policy(path)
+    if eps is not None:
+        policy.epsilon, policy.repeat = eps, repeat
+    return type("dqn", (DQNRobot,), {"policy": policy}), policy
+
+
+def parse_network_spec(agent: str) -> tuple[str | None, float | None, bool]:
+    """``dqn[@PATH][~EPS[z]]`` -> (PATH or None, EPS or None, whether exploratory runs are on);
+    raises ValueError (one line) for a malformed epsilon."""
     spec = agent.split("@", 1)[1] if "@" in agent else ""
     path, _, eps = spec.partition("~")
-    policy = default_policy(path or None)
-    if eps:
-        policy.epsilon = float(eps)
-    return type("dqn", (DQNRobot,), {"policy": policy}), policy
+    if not eps:
+        return path or None, None, False
+    try:
+        value = float(eps.removesuffix("z"))
+    except ValueError:
+        raise ValueError(f"bad epsilon {eps!r} in {agent!r}: write dqn@PATH~0.05, or ~0.05z for exploratory runs") from None
+    return path or None, value, eps.endswith("z")
 
 
 def _battle(job: tuple[str, str, int, int]) -> dict:
@@ -187,9 +201,7 @@ def main(argv: list[str] | None = None) -> int:
         for b in agents + opponents:
             if "@" in b:
                 from agents.dqn.bot import default_policy
-                path, _, eps = b.split("@", 1)[1].partition("~")
-                default_policy(path)
-                float(eps or 0)
+                default_policy(parse_network_spec(b)[0])
             else:
                 resolve(b)
     except (ValueError, BotError, CheckpointError) as exc:

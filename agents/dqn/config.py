@@ -28,7 +28,7 @@ class Config:
     """Every hyperparameter of a training run (defaults: ``--preset best``)."""
 
     seed: int = _f(1, "seed of the networks, exploration and the battles")
-    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN), frames-aim (the same with the gun's aim ray drawn), frames-ego (the same knowledge drawn centred on the agent with its gun pointing up), frames-ego-fit (the same with distances compressed so the whole field fits) or vector (the same knowledge as 19 numbers, an MLP)", choices=OBS_KINDS)
+    obs: str = _f("vector", "frames (4 stacked 80x80 knowledge frames, the paper's CNN), frames-aim (the same with the gun's aim ray drawn), frames-ego (the same knowledge drawn centred on the agent with its gun pointing up), frames-ego-fit (the same with distances compressed so the whole field fits), frames-ego-true (the same with each rival drawn at its true angular size) or vector (the same knowledge as 19 numbers, an MLP)", choices=OBS_KINDS)
     actions: str = _f("tactics", "paper (the 5 actions), aim (+face_enemy), gun (+gun turns) or tactics (8 strafe/advance/retreat macros with lead-aimed fire)", choices=("paper", "aim", "gun", "tactics"))
     curriculum: str = _f("all:6000@1.0-0.05/0.4", "stages 'OPPONENTS:BATTLES[@EPS[-EPS_END[/FRACTION]]][!WINS]', comma-separated; OPPONENTS is a bot or a group (standard, community, all; '+' joins); EPS decays linearly to EPS_END over FRACTION of the stage; !WINS ends the stage after WINS battles won in a row")
     rounds: int = _f(1, "rounds per training battle (the paper counts one-round battles)")
@@ -49,6 +49,7 @@ class Config:
     grad_clip: float = _f(10.0, "max gradient norm (0: off)")
     warmup_epsilon: float = _f(1.0, "epsilon while replay fills up to --learning-starts")
     eval_epsilon: float = _f(0.0, "epsilon the trained bot plays with in battles and tournaments (stored in the checkpoint)")
+    eval_repeat: bool = _f(False, "the trained bot holds each exploratory action for a run of decisions (Zeta(2)-long, at most 36: temporally-extended epsilon-greedy) instead of one (stored in the checkpoint)")
     bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m agents.dqn.bench`)")
     threads: int = _f(1, "torch threads of the learner (the arenas are separate processes)")
     out: str = _f(str(runs_dir("dqn")), "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
@@ -66,14 +67,14 @@ PRESETS: dict[str, dict] = {
                   gamma=0.99, n_step=1, lr=2.5e-4, batch_size=32, buffer_size=100_000,
                   learning_starts=2_000, replay_ratio=0.25, target_update=1_000, double=False),
 }
-PRESETS["paper-fixed"] = {**PRESETS["paper"], "obs": "frames-ego-fit", "n_step": 16, "double": True,
+PRESETS["paper-fixed"] = {**PRESETS["paper"], "obs": "frames-ego-true", "n_step": 16, "double": True,
                           "curriculum": "sittingduck:500@1.0-0.05/0.1", "threads": 2, "opening_scan": True,
-                          "eval_epsilon": 0.2}
+                          "eval_epsilon": 0.2, "eval_repeat": True}
 
 PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     # (setting, paper, paper-fixed, why) -- diagnosis.md sections 2, 3 and 8
-    ("obs", "frames (world view)", "frames-ego-fit (the same knowledge, drawn around the agent with its gun up and the whole field fitted in)",
-     "the training runs: in the world view the aim is barely legible, and even with the aim ray the CNN won 4 of 125 battles; in the gun-up view 'aimed' is 'the rival is on the centre column' (88% of battles 101-500 won), and fitting the whole field in, so that a far rival's distance shows, raised that to 97.5% over three seeds (diagnosis.md section 8.1)"),
+    ("obs", "frames (world view)", "frames-ego-true (the same knowledge, drawn around the agent with its gun up, the whole field fitted in, and the rival at its true angular size)",
+     "the training runs: in the world view the aim is barely legible, and even with the aim ray the CNN won 4 of 125 battles; in the gun-up view 'aimed' is 'the rival is on the centre column' (88% of battles 101-500 won); fitting the whole field in, so that a far rival's distance shows, raised that to 97.5% over three seeds (diagnosis.md section 8.1); drawing the rival at its true angular size, so that a miss is visible as a gap, halved the frozen network's lost rounds (section 8.2)"),
     ("n_step", "1", "16", "a power-1 bullet reaches a rival 300 px away 18 ticks (decisions) after the shot; 16-step returns carry the hit back to the shot in one update"),
     ("double", "off", "on", "the usual guard against the max-operator's overestimation (not separately measured)"),
     ("curriculum", "sittingduck until 10 wins in a row, then corners and the standard bots at eps 0.1", "sittingduck, 500 battles, eps 1.0 -> 0.05 over the first 50",
@@ -81,7 +82,9 @@ PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     ("opening_scan", "off", "on",
      "without it the agent spent whole rounds firing at a rival it had never scanned, because its radar turns only with the body: in 8 of 16 rounds of the battle-225 network the rival was first seen after decision 600 or never, and 1,310 of its 2,138 shots were fired blind (python -m agents.dqn.first_scan, diagnosis.md section 8)"),
     ("eval_epsilon", "0", "0.2",
-     "a frozen network on one-command actions dithers (turn left, turn right) and wins 74-85% of held-out rounds at 0.05 against 93-97% of its last training battles; 0.2 and 0.3 tied best (88%) among 0.05, 0.1, 0.2 and 0.3 on battle seeds 101-103 (diagnosis.md section 8.1)"),
+     "a frozen greedy network on one-command actions can loop forever, and exploration while playing breaks the loops; on the choosing battle seeds 101-103, pooled over the four networks of diagnosis.md section 8.2, epsilon 0.2 with runs won 96% of rounds and 0.05 with runs 94%"),
+    ("eval_repeat", "off", "on",
+     "a frozen network falls into loops (turn left, turn right; ahead, back) that single random actions only shift; held for a Zeta(2)-long run, a random action carries it out: on seeds 101-103 the fitted view's three networks won 88% of rounds at epsilon 0.2 and 96% with runs (diagnosis.md section 8.2)"),
     ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (agents.dqn.bench)"),
 ]
 

@@ -1,12 +1,15 @@
-"""When does the agent first see its rival, and how many of its shots are fired blind?
+"""When does the agent first see its rival, and how do its shots and turns go wrong?
 
-    python -m agents.dqn.first_scan CHECKPOINT [--opponent sittingduck] [--rounds 16] [--epsilon 0.05]
+    python -m agents.dqn.first_scan CHECKPOINT [--opponent sittingduck] [--rounds 16] [--epsilon 0.05] [--repeat]
 
 Plays one-round battles of the ``dqn`` robot on ``CHECKPOINT`` and prints, per round: whether it
 won, its decisions, the decision at which the rival was first scanned (the frames show a rival
-only after its first scan), its shots, the shots fired before that first scan, and the mean
-distance of the other shots. With the paper's actions the radar turns only with the body, so an
-agent that does not turn never sees its rival (``diagnosis.md`` section 8).
+only after its first scan), its shots, the shots fired before that first scan, the mean
+distance of the other shots, how many of them were off target (the line of fire passes more
+than 18 px, half a robot, from the rival's last known centre), and the share of decisions with
+the rival behind (more than 90 degrees off the gun). With the paper's actions the radar turns
+only with the body, so an agent that does not turn never sees its rival (``diagnosis.md``
+sections 8 and 8.2).
 """
 from __future__ import annotations
 
@@ -17,9 +20,12 @@ import numpy as np
 
 from agents.dqn.bot import DQNRobot, GreedyPolicy, default_policy
 
+HALF_ROBOT = 18.0      # px: a line of fire farther than this from the rival's centre misses it
+
 
 class _Watched(GreedyPolicy):
-    """The checkpoint's policy, logging (action, rival distance or None, gun heat) per decision."""
+    """The checkpoint's policy, logging (action, rival distance or None, gun heat, the rival's
+    bearing from the gun in degrees or None) per decision."""
 
     robot: DQNRobot | None = None
 
@@ -31,18 +37,24 @@ class _Watched(GreedyPolicy):
         a = super().observe(frame, reward)
         bot = self.robot
         seen = [e for e in bot.knowledge.enemies.values() if e.seen]
-        dist = math.hypot(seen[0].x - bot.x, seen[0].y - bot.y) if seen else None
-        self.log.append((a, dist, bot.gun_heat))
+        dist = bearing = None
+        if seen:
+            dx, dy = seen[0].x - bot.x, seen[0].y - bot.y
+            dist = math.hypot(dx, dy)
+            bearing = (math.degrees(math.atan2(dx, dy)) - bot.gun_heading + 180.0) % 360.0 - 180.0
+        self.log.append((a, dist, bot.gun_heat, bearing))
         return a
 
 
 def first_scans(checkpoint: str, opponent: str = "sittingduck", rounds: int = 16, epsilon: float = 0.05,
-                seed: int = 500) -> list[dict]:
+                seed: int = 500, repeat: bool = False) -> list[dict]:
     """One record per one-round battle (battle seeds ``seed`` .. ``seed + rounds - 1``)."""
     from bots.battle import run_battle
     base = default_policy(checkpoint)
-    policy = _Watched(base.net, base.actions, epsilon=epsilon, obs=base.obs, seed=0,
-                      opening_scan=base.opening_scan)
+    # seed None: the draws follow each round's start position, so a round is the very round that
+    # compare and tournaments play with the same battle seed and epsilon
+    policy = _Watched(base.net, base.actions, epsilon=epsilon, obs=base.obs, seed=None,
+                      opening_scan=base.opening_scan, repeat=repeat)
     fire = policy.actions.index("fire_1") if "fire_1" in policy.actions else None
 
     class Watched(DQNRobot):
@@ -55,12 +67,16 @@ def first_scans(checkpoint: str, opponent: str = "sittingduck", rounds: int = 16
     for s in range(seed, seed + rounds):
         r = run_battle([Watched, opponent], rounds=1, seed=s, hang_timeout_s=0)
         log = policy.log
-        first = next((i for i, (_, d, _) in enumerate(log) if d is not None), None)
-        shots = [d for a, d, heat in log if a == fire and heat == 0]
-        aimed = [d for d in shots if d is not None]
+        first = next((i for i, (_, d, _, _) in enumerate(log) if d is not None), None)
+        shots = [(d, b) for a, d, heat, b in log if a == fire and heat == 0]
+        aimed = [(d, b) for d, b in shots if d is not None]
+        seen = [b for *_, b in log if b is not None]
         out.append({"seed": s, "won": bool(r.round_wins(r.names[0])), "decisions": len(log), "first_seen": first,
                     "shots": len(shots), "blind_shots": len(shots) - len(aimed),
-                    "mean_shot_distance": float(np.mean(aimed)) if aimed else None})
+                    "mean_shot_distance": float(np.mean([d for d, _ in aimed])) if aimed else None,
+                    "off_target_shots": sum(abs(b) >= 90 or d * math.sin(math.radians(abs(b))) > HALF_ROBOT
+                                            for d, b in aimed),
+                    "behind_share": sum(abs(b) > 90 for b in seen) / len(seen) if seen else None})
     return out
 
 
@@ -72,19 +88,22 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--rounds", type=int, default=16, help="one-round battles to play")
     p.add_argument("--epsilon", type=float, default=0.05, help="random-action probability while playing")
     p.add_argument("--seed", type=int, default=500, help="battle seed of the first round")
+    p.add_argument("--repeat", action="store_true", help="hold each random action for a Zeta(2)-long run (the bot's --eval-repeat)")
     a = p.parse_args(argv)
     from agents.dqn.learner import CheckpointError
     try:
-        rows = first_scans(a.checkpoint, a.opponent, a.rounds, a.epsilon, a.seed)
+        rows = first_scans(a.checkpoint, a.opponent, a.rounds, a.epsilon, a.seed, a.repeat)
     except CheckpointError as exc:
         p.exit(2, f"error: {exc}\n")
-    print("| battle seed | won | decisions | rival first seen at decision | shots | shots before it | mean distance of the others |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+    print("| battle seed | won | decisions | rival first seen at decision | shots | shots before it | "
+          "mean distance of the others | off target | rival behind |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for r in rows:
         dist = f"{r['mean_shot_distance']:.0f} px" if r["mean_shot_distance"] is not None else "-"
         seen = r["first_seen"] if r["first_seen"] is not None else "never"
+        behind = f"{r['behind_share']:.0%}" if r["behind_share"] is not None else "-"
         print(f"| {r['seed']} | {'yes' if r['won'] else 'no'} | {r['decisions']} | {seen} | {r['shots']} | "
-              f"{r['blind_shots']} | {dist} |")
+              f"{r['blind_shots']} | {dist} | {r['off_target_shots']} | {behind} |")
     late = sum(1 for r in rows if r["first_seen"] is None or r["first_seen"] > 600)
     print(f"\nwon {sum(r['won'] for r in rows)} of {len(rows)}; rival first seen after decision 600 or never in "
           f"{late}; {sum(r['blind_shots'] for r in rows)} of {sum(r['shots'] for r in rows)} shots fired blind")

@@ -8,7 +8,8 @@ picture so that its gun points up, at a scale of 0.08, with the ground beyond th
 there "the gun is on the rival" is "the rival is on the centre column". ``render_egocentric(...,
 fit=True)`` draws the same picture with distances compressed, d -> 38 d / (d + 300) pixels, so
 that the whole battlefield fits and a far rival's distance stays legible (the linear view pins
-every rival beyond about 475 px to its edge). ``FRAME_STYLES`` names every style for ``--obs``.
+every rival beyond about 475 px to its edge); ``true_size=True`` draws each rival at the scale of
+its own distance, so that its icon spans the angle the rival truly spans. ``FRAME_STYLES`` names every style for ``--obs``.
 ``FrameStack`` keeps the last 4 frames of one round; a new round (a new bot instance) starts with
 its first frame repeated 4 times, so a stack never spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
 """
@@ -111,13 +112,16 @@ def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
     return img
 
 
-def render_egocentric(scene: Scene, fit: bool = False) -> np.ndarray:
+def render_egocentric(scene: Scene, fit: bool = False, true_size: bool = False) -> np.ndarray:
     """Draw one 80x80 uint8 frame centred on the agent, turned so that its gun points up.
 
     Linear (``fit=False``): 0.08 px per arena px, and a rival farther than the frame's edge is
     drawn on the edge in its true direction. Fitted (``fit=True``): a point d arena px away is
     drawn ``FIT_EDGE * d / (d + FIT_HALFWAY)`` px from the centre in its true direction, so every
-    distance on the field is legible; robots are drawn at the scale near the centre."""
+    distance on the field is legible; robots are drawn at the scale near the centre, or with
+    ``true_size`` each rival at the scale of its own distance, ``FIT_EDGE / (d + FIT_HALFWAY)``
+    px per px: it then spans the angle it truly spans, so "a shot along the gun hits" is "its
+    icon touches the centre column" at every distance (a far rival is a pixel or two wide)."""
     me = scene.me
     g = math.radians(me.heading if scene.gun_heading is None else scene.gun_heading)
     sg, cg = math.sin(g), math.cos(g)
@@ -134,11 +138,11 @@ def render_egocentric(scene: Scene, fit: bool = False) -> np.ndarray:
             k = EGO_SCALE
         return half + right * k, half - ahead * k
 
-    def triangle(robot: RobotView, cx: float, cy: float) -> np.ndarray:
+    def triangle(robot: RobotView, cx: float, cy: float, scale: float = icon_scale) -> np.ndarray:
         h = math.radians(robot.heading) - g                     # heading relative to the gun
         fx, fy = math.sin(h), -math.cos(h)                       # forward in (column, row)
         rx, ry = -fy, fx
-        half_len, half_w = ROBOT_LENGTH / 2 * icon_scale, ROBOT_WIDTH / 2 * icon_scale
+        half_len, half_w = ROBOT_LENGTH / 2 * scale, ROBOT_WIDTH / 2 * scale
         return _fixed([(cx + fx * half_len, cy + fy * half_len),
                       (cx - fx * half_len + rx * half_w, cy - fy * half_len + ry * half_w),
                       (cx - fx * half_len - rx * half_w, cy - fy * half_len - ry * half_w)])
@@ -155,7 +159,10 @@ def render_egocentric(scene: Scene, fit: bool = False) -> np.ndarray:
         edge = max(abs(c - half), abs(r - half)) / (half - 2)
         if edge > 1.0:                                           # off the frame: pull onto its edge
             c, r = half + (c - half) / edge, half + (r - half) / edge
-        cv2.fillPoly(img, [triangle(enemy, c, r)], ENEMY_SHADE, cv2.LINE_AA, _SHIFT)
+        scale = icon_scale
+        if fit and true_size:
+            scale = FIT_EDGE / (math.hypot(enemy.x - me.x, enemy.y - me.y) + FIT_HALFWAY)
+        cv2.fillPoly(img, [triangle(enemy, c, r, scale)], ENEMY_SHADE, cv2.LINE_AA, _SHIFT)
     cv2.fillPoly(img, [triangle(me, half, half)], SELF_SHADE, cv2.LINE_AA, _SHIFT)
     for bx, by in scene.bullets:
         c, r = px(bx, by)
@@ -169,6 +176,7 @@ FRAME_STYLES: dict[str, Callable[[Scene], np.ndarray]] = {
     "frames-aim": lambda scene: render(scene, aim_ray=True),
     "frames-ego": render_egocentric,
     "frames-ego-fit": lambda scene: render_egocentric(scene, fit=True),
+    "frames-ego-true": lambda scene: render_egocentric(scene, fit=True, true_size=True),
 }
 
 

@@ -31,7 +31,7 @@ class RecordingPolicy(GreedyPolicy):
     """``GreedyPolicy``'s decisions, with the Q-values kept (same network, same draws)."""
 
     def __init__(self, inner: GreedyPolicy, log: DecisionLog):
-        super().__init__(inner.net, inner.actions, inner.epsilon, inner.seed, inner.obs)
+        super().__init__(inner.net, inner.actions, inner.epsilon, inner.seed, inner.obs, inner.opening_scan, inner.repeat)
         self.log = log
         log.actions = tuple(inner.actions)
 
@@ -39,9 +39,8 @@ class RecordingPolicy(GreedyPolicy):
         s = frame if self.obs == "vector" else self.stack.push(frame)
         with self._torch.no_grad():
             q = self.net(self._torch.from_numpy(s[None]))[0].float().numpy()
-        if self.epsilon > 0 and self.rng.random() < self.epsilon:
-            a = int(self.rng.integers(len(self.actions)))
-        else:
+        a = self._explore()
+        if a is None:
             a = int(np.argmax(q))       # torch's argmax: the first of equal maxima, as numpy's
         self.counts[a] += 1
         log = self.log

@@ -8,7 +8,8 @@ regression to read from a 4-frame stack (a) the agent's own heading and (b) the 
 gun to the rival (both as sin, cos), and (c) the rival's distance. The test error in degrees is
 what the frames make legible; predicting the mean gives about 90 degrees. The same probe runs on
 the paper's frames, on the frames with the aim ray (``frames-aim``) and on the gun-up view
-around the agent (``frames-ego``, and ``frames-ego-fit`` with the whole field fitted in).
+around the agent (``frames-ego``, ``frames-ego-fit`` with the whole field fitted in, and
+``frames-ego-true`` with each rival at its true angular size).
 
 What a shot needs: a 36 px robot at 300 px subtends about 7 degrees, so the gun must point
 within about +-3.4 degrees to hit it.

@@ -139,7 +139,8 @@ def train(cfg: Config) -> Path:
         progress_state.update(learner.extra.get("progress", {}))
     else:
         learner = Learner(lcfg, seed=cfg.seed)
-    extra = {"actions": list(actions), "config": dataclasses.asdict(cfg), "eval_epsilon": cfg.eval_epsilon}
+    extra = {"actions": list(actions), "config": dataclasses.asdict(cfg), "eval_epsilon": cfg.eval_epsilon,
+             "eval_repeat": cfg.eval_repeat}
 
     def save(path: Path = ckpt) -> None:
         learner.save(path, {**extra, "progress": dict(progress_state)})
