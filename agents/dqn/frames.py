@@ -112,6 +112,11 @@ def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
     return img
 
 
+def fit_scale(distance: float) -> float:
+    """Fitted egocentric frames: pixels per arena px at ``distance`` arena px from the agent."""
+    return FIT_EDGE / (distance + FIT_HALFWAY)
+
+
 def render_egocentric(scene: Scene, fit: bool = False, true_size: bool = False) -> np.ndarray:
     """Draw one 80x80 uint8 frame centred on the agent, turned so that its gun points up.
 
@@ -126,16 +131,12 @@ def render_egocentric(scene: Scene, fit: bool = False, true_size: bool = False) 
     g = math.radians(me.heading if scene.gun_heading is None else scene.gun_heading)
     sg, cg = math.sin(g), math.cos(g)
     half = SIZE / 2
-    icon_scale = FIT_EDGE / FIT_HALFWAY if fit else EGO_SCALE
+    icon_scale = fit_scale(0.0) if fit else EGO_SCALE
 
     def px(x: float, y: float) -> tuple[float, float]:
         dx, dy = x - me.x, y - me.y
         ahead, right = dx * sg + dy * cg, dx * cg - dy * sg    # along the gun / to its right
-        if fit:
-            d = math.hypot(ahead, right)
-            k = FIT_EDGE / (d + FIT_HALFWAY)                     # px per arena px at this distance
-        else:
-            k = EGO_SCALE
+        k = fit_scale(math.hypot(ahead, right)) if fit else EGO_SCALE
         return half + right * k, half - ahead * k
 
     def triangle(robot: RobotView, cx: float, cy: float, scale: float = icon_scale) -> np.ndarray:
@@ -159,9 +160,7 @@ def render_egocentric(scene: Scene, fit: bool = False, true_size: bool = False) 
         edge = max(abs(c - half), abs(r - half)) / (half - 2)
         if edge > 1.0:                                           # off the frame: pull onto its edge
             c, r = half + (c - half) / edge, half + (r - half) / edge
-        scale = icon_scale
-        if fit and true_size:
-            scale = FIT_EDGE / (math.hypot(enemy.x - me.x, enemy.y - me.y) + FIT_HALFWAY)
+        scale = fit_scale(math.hypot(enemy.x - me.x, enemy.y - me.y)) if fit and true_size else icon_scale
         cv2.fillPoly(img, [triangle(enemy, c, r, scale)], ENEMY_SHADE, cv2.LINE_AA, _SHIFT)
     cv2.fillPoly(img, [triangle(me, half, half)], SELF_SHADE, cv2.LINE_AA, _SHIFT)
     for bx, by in scene.bullets:
