@@ -70,3 +70,13 @@ def test_a_short_real_engine_battle(tmp_path, capsys):
     assert bridge["turns"] > 100 and bridge["rounds"] == 2 and not bridge["errors"]
     assert bridge["skipped_turns"] == 0 and bots["dqn"]["skipped_turns"] == 0
     assert not list(Path(rb.SOURCE_DIR).glob("*.class"))      # compiled into the working folder only
+
+    # the real-vs-arena report reads that very document and plays the same pairing in the arena
+    from tools import real_robocode
+    report = tmp_path / "real-robocode.md"
+    assert real_robocode.main(["--real", str(out), "--seeds", "1", "--out", str(report)]) == 0
+    row = next(line for line in report.read_text().splitlines() if line.startswith("| dqn | sittingduck |"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[2] == "2" and float(cells[3]) == pytest.approx(doc["pairings"][0]["share"]["dqn"] / 100.0, abs=1e-3)
+    assert float(cells[4]) > 0.9 and cells[6] == "2" and cells[7] == "2.0"    # the arena's share and wins
+    assert "`dqn`: mean |share diff|" in report.read_text()

@@ -1,4 +1,4 @@
-"""The report ``leaderboards/real-robocode.md``: a robozoo bot in real Robocode and in the arena.
+"""The report ``leaderboards/real-robocode.md``: robozoo bots in real Robocode and in the arena.
 
 ``python -m tools.real_robocode --real runs/rr/paper.json [--real more.json ...] [--seeds 1,2]``
 reads ``tournament robocode --json`` documents (the real-engine side: the bot through the bridge
@@ -49,7 +49,7 @@ def arena_row(bot: str, opponent: str, rounds: int, seeds: Sequence[int]) -> dic
 
 
 def render(rows: list[dict], arena: dict, seeds: Sequence[int], command: str) -> str:
-    lines = ["# The shipped `dqn` in real Robocode and in the arena", "",
+    lines = ["# Robozoo bots in real Robocode and in the arena", "",
              f"Made with `{command}` from the real-engine documents of:", ""]
     for c in dict.fromkeys(r["command"] for r in rows):
         lines.append(f"    {c}")
@@ -60,23 +60,31 @@ def render(rows: list[dict], arena: dict, seeds: Sequence[int], command: str) ->
               + " (figures are means over those seeds). Shares are the bot's share of the pair's total "
               "score; wins are rounds won (1sts); bullet damage is the bot's (and the opponent's) over the battle. "
               "Robocode's results file rounds every component to an integer.", "",
-              "| opponent | rounds | share real | share arena | diff | wins real | wins arena | "
+              "| bot | opponent | rounds | share real | share arena | diff | wins real | wins arena | "
               "bullet dmg real (opp) | bullet dmg arena (opp) | round trip mean / p99 / max (us) | "
               "bot's own time (us) | skipped turns | real wall (s) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        a = arena[r["opponent"]]
+        a = arena[_key(r)]
         b = r["bridge"]
-        lines.append(f"| {r['opponent']} | {r['rounds']} | {r['share']:.3f} | {a['share']:.3f} | "
+        lines.append(f"| {r['bot']} | {r['opponent']} | {r['rounds']} | {r['share']:.3f} | {a['share']:.3f} | "
                      f"{r['share'] - a['share']:+.3f} | {r['wins']} | {a['wins']:.1f} | "
                      f"{r['bullet']:.0f} ({r['opp_bullet']:.0f}) | {a['bullet']:.0f} ({a['opp_bullet']:.0f}) | "
                      f"{b['rtt_us_mean']} / {b['rtt_us_p99']} / {b['rtt_us_max']} | {b['decide_us_mean']} | "
                      f"{b['skipped_turns']} | {r['wall_s']} |")
-    diffs = [abs(r["share"] - arena[r["opponent"]]["share"]) for r in rows]
-    turns = sum(r["bridge"]["turns"] for r in rows)
-    lines += ["", f"Mean |share diff| {statistics.mean(diffs):.3f} over {len(rows)} opponents; "
-              f"{turns} bridged turns, {sum(r['bridge']['skipped_turns'] for r in rows)} skipped.", ""]
+    lines.append("")
+    for bot in dict.fromkeys(r["bot"] for r in rows):
+        mine = [r for r in rows if r["bot"] == bot]
+        diffs = [abs(r["share"] - arena[_key(r)]["share"]) for r in mine]
+        lines.append(f"`{bot}`: mean |share diff| {statistics.mean(diffs):.3f} over {len(mine)} opponents; "
+                     f"{sum(r['bridge']['turns'] for r in mine)} bridged turns, "
+                     f"{sum(r['bridge']['skipped_turns'] for r in mine)} skipped.")
+    lines.append("")
     return "\n".join(lines)
+
+
+def _key(row: dict) -> tuple[str, str, int]:
+    return row["bot"], row["opponent"], row["rounds"]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -92,8 +100,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     rows = [r for path in a.real for r in real_rows(json.loads(Path(path).read_text()))]
     arena = {}
     for r in rows:
-        print(f"arena: {r['bot']} vs {r['opponent']} ...", file=sys.stderr)
-        arena[r["opponent"]] = arena_row(r["bot"], r["opponent"], r["rounds"], seeds)
+        if _key(r) not in arena:
+            print(f"arena: {r['bot']} vs {r['opponent']} ...", file=sys.stderr)
+            arena[_key(r)] = arena_row(r["bot"], r["opponent"], r["rounds"], seeds)
     text = render(rows, arena, seeds, "python -m tools.real_robocode " + " ".join(shlex.quote(x) for x in argv))
     if a.notes:
         text += "\n" + Path(a.notes).read_text()
