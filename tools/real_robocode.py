@@ -76,7 +76,7 @@ def render(rows: list[dict], arena: dict, seeds: Sequence[int], command: str) ->
     for bot in dict.fromkeys(r["bot"] for r in rows):
         mine = [r for r in rows if r["bot"] == bot]
         diffs = [abs(r["share"] - arena[_key(r)]["share"]) for r in mine]
-        lines.append(f"`{bot}`: mean |share diff| {statistics.mean(diffs):.3f} over {len(mine)} opponents; "
+        lines.append(f"`{bot}`: mean |share diff| {statistics.mean(diffs):.3f} over {len(mine)} battles; "
                      f"{sum(r['bridge']['turns'] for r in mine)} bridged turns, "
                      f"{sum(r['bridge']['skipped_turns'] for r in mine)} skipped.")
     lines.append("")
