@@ -46,6 +46,7 @@ def test_the_server_speaks_the_bot_protocol_to_the_bridge():
     finally:
         server.close()
     assert server.stats.turns == 2 and server.stats.rtt_ns == [1000] and server.stats.skipped_turns == 2
+    assert server.stats.skipped_at == [(1, 1, 2)]           # round 1, the tick at time 1, 2 turns missing
     assert not server.stats.errors
     assert server._name("sample.Walls (1)") == "walls (1)"
 

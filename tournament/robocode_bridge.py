@@ -76,6 +76,7 @@ class BridgeStats:
     decide_ns: list[int] = field(default_factory=list)  # the bot's own time per turn (server side)
     skipped_turns: int = 0                              # turns the robot never saw (gaps in its time)
     skipped_events: int = 0                             # SkippedTurnEvents delivered (AdvancedRobot only)
+    skipped_at: list[tuple[int, int, int]] = field(default_factory=list)  # (round, time after the gap, turns)
     rounds_seen: int = 0
     errors: list[str] = field(default_factory=list)
 
@@ -92,7 +93,7 @@ class BridgeStats:
                 "decide_us_mean": (round(sum(self.decide_ns) / len(self.decide_ns) / 1000, 1)
                                    if self.decide_ns else None),
                 "skipped_turns": self.skipped_turns, "skipped_turn_events": self.skipped_events,
-                "errors": self.errors[:5]}
+                "skipped_at": [list(g) for g in self.skipped_at[:20]], "errors": self.errors[:5]}
 
 
 class DecisionServer:
@@ -196,7 +197,11 @@ class DecisionServer:
             if msg.get("rtt_ns") and kind in ("tick", "death", "round_end"):
                 st.rtt_ns.append(int(msg["rtt_ns"]))
             if "skipped" in msg:      # the robot's count for this round so far
-                skipped[st.rounds_seen + (kind == "round")] = int(msg["skipped"])
+                rnd = st.rounds_seen + (kind == "round")
+                new = int(msg["skipped"]) - skipped.get(rnd, 0)
+                if new > 0:           # where the gap fell, to trace its cause
+                    st.skipped_at.append((rnd, int(msg.get("status", {}).get("time", -1)), new))
+                skipped[rnd] = int(msg["skipped"])
                 st.skipped_turns = sum(skipped.values())
             t0 = time.perf_counter_ns()
             if kind == "round":
