@@ -168,6 +168,20 @@ def test_first_scan_check_reports_when_the_paper_agent_sees_its_rival(capsys):
     assert exc.value.code == 2 and "not found" in capsys.readouterr().err
 
 
+def test_first_scan_replays_the_rounds_of_a_multi_round_battle():
+    """--battle-rounds: the traced rounds are the very rounds the registered bot plays in that battle."""
+    from agents.dqn import first_scan
+    from agents.dqn.reference import PAPER_CHECKPOINT
+    from bots.battle import run_battle
+    rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=1, battle_rounds=2, seed=203, epsilon=0.2,
+                                  repeat=True)
+    played = run_battle(["dqn-paper", "sittingduck"], rounds=2, seed=203, hang_timeout_s=0)
+    assert [(r["seed"], r["round"]) for r in rows] == [(203, 1), (203, 2)]
+    assert [r["ticks"] for r in rows] == [x.ticks for x in played.rounds]      # the same play, tick for tick
+    assert [r["won"] for r in rows] == [x.survivors == ["dqn-paper"] for x in played.rounds]
+    assert all(r["decisions"] > 0 and r["shots"] > 0 for r in rows)
+
+
 def test_exploratory_runs_hold_one_action_for_several_decisions():
     """GreedyPolicy(repeat=True): temporally-extended epsilon-greedy; the same draws without it are single actions."""
     from agents.dqn.bot import MAX_REPEAT, GreedyPolicy
