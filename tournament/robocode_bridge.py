@@ -74,11 +74,15 @@ class BridgeStats:
     turns: int = 0                                      # exchanges (round + tick messages)
     rtt_ns: list[int] = field(default_factory=list)     # round trip per turn, as the Java robot saw it
     decide_ns: list[int] = field(default_factory=list)  # the bot's own time per turn (server side)
-    skipped_turns: int = 0                              # turns the robot never saw (gaps in its time)
     skipped_events: int = 0                             # SkippedTurnEvents delivered (AdvancedRobot only)
     skipped_at: list[tuple[int, int, int]] = field(default_factory=list)  # (round, time after the gap, turns)
     rounds_seen: int = 0
     errors: list[str] = field(default_factory=list)
+
+    @property
+    def skipped_turns(self) -> int:
+        """Turns the robot never saw (gaps in its time)."""
+        return sum(n for _, _, n in self.skipped_at)
 
     def summary(self) -> dict:
         def pct(xs, q):
@@ -202,7 +206,6 @@ class DecisionServer:
                 if new > 0:           # where the gap fell, to trace its cause
                     st.skipped_at.append((rnd, int(msg.get("status", {}).get("time", -1)), new))
                 skipped[rnd] = int(msg["skipped"])
-                st.skipped_turns = sum(skipped.values())
             t0 = time.perf_counter_ns()
             if kind == "round":
                 if in_round:     # the robot died and Robocode sent it no RoundEndedEvent: end it here

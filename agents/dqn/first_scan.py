@@ -30,7 +30,7 @@ class _Watched(GreedyPolicy):
 
     robot: DQNRobot | None = None
 
-    logs: list[list[tuple]] = []      # one log per round of the battle
+    logs: list[list[tuple]]      # one log per round of the battle (first_scans starts each battle's)
 
     def begin_round(self, seed: int) -> None:
         super().begin_round(seed)
