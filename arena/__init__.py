@@ -2,28 +2,28 @@
 
 ``arena.parallel_env(...)`` gives the ParallelEnv, ``arena.env(...)`` its AEC form and
 ``arena.raw_env(...)`` the AEC form without PettingZoo's order-enforcing wrapper (arguments:
-``arena.pettingzoo_env``). A whole battle of named bots is ``bots.battle.run_battle``; the
-Gymnasium env and bots by name are in ``bots.envs`` (the bots layer sits above the arena).
+``robozoo.arena.pettingzoo_env``). A whole battle of named bots is ``robozoo.bots.battle.run_battle``; the
+Gymnasium env and bots by name are in ``robozoo.bots.envs`` (the bots layer sits above the arena).
 """
-from arena.commands import Intent
-from arena.engine import Arena, ArenaConfig
+from robozoo.arena.commands import Intent
+from robozoo.arena.engine import Arena, ArenaConfig
 
 
 def parallel_env(**kwargs):
-    """The arena as a PettingZoo ParallelEnv (see ``arena.pettingzoo_env``)."""
-    from arena.pettingzoo_env import parallel_env as make
+    """The arena as a PettingZoo ParallelEnv (see ``robozoo.arena.pettingzoo_env``)."""
+    from robozoo.arena.pettingzoo_env import parallel_env as make
     return make(**kwargs)
 
 
 def env(**kwargs):
     """The arena as a PettingZoo AEC env, wrapped as PettingZoo's own envs are."""
-    from arena.pettingzoo_env import env as make
+    from robozoo.arena.pettingzoo_env import env as make
     return make(**kwargs)
 
 
 def raw_env(**kwargs):
     """The AEC env without the order-enforcing wrapper."""
-    from arena.pettingzoo_env import raw_env as make
+    from robozoo.arena.pettingzoo_env import raw_env as make
     return make(**kwargs)
 
 

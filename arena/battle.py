@@ -1,7 +1,7 @@
 """Play a whole battle between controllers: rounds of ticks, with the per-tick guard.
 
-The arena knows robots only as controllers (``arena.controller.Controller``): status and events
-in, one ``Intent`` per tick out. ``bots.battle.run_battle`` builds them from bot names; the
+The arena knows robots only as controllers (``robozoo.arena.controller.Controller``): status and events
+in, one ``Intent`` per tick out. ``robozoo.bots.battle.run_battle`` builds them from bot names; the
 PettingZoo env and future bridges are other controllers of the same loop.
 """
 from __future__ import annotations
@@ -12,13 +12,13 @@ import time
 from collections import Counter
 from typing import Callable, Sequence
 
-from arena.commands import Intent
-from arena.engine import Arena, ArenaConfig
-from arena.events import RoundEndedEvent, SkippedTurnEvent
-from arena.results import BattleResult, RoundResult
-from arena.rules import MAX_SKIPPED_TURNS
-from arena.controller import Controller
-from arena.scoring import Score
+from robozoo.arena.commands import Intent
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.events import RoundEndedEvent, SkippedTurnEvent
+from robozoo.arena.results import BattleResult, RoundResult
+from robozoo.arena.rules import MAX_SKIPPED_TURNS
+from robozoo.arena.controller import Controller
+from robozoo.arena.scoring import Score
 
 
 class BotTimeout(Exception):

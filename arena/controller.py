@@ -1,6 +1,6 @@
 """What the arena needs from whatever plays a robot: the controller protocol.
 
-The engine defines it and knows robots only through it. ``bots.driver.BotDriver`` (the in-process
+The engine defines it and knows robots only through it. ``robozoo.bots.driver.BotDriver`` (the in-process
 bot API) implements it; so can a subprocess sandbox, a JSON-lines program, a bridge to another
 engine, or a learning agent.
 """
@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from typing import Protocol, Sequence
 
-from arena.commands import Intent
-from arena.events import Event, RoundEndedEvent
-from arena.status import RobotStatus
+from robozoo.arena.commands import Intent
+from robozoo.arena.events import Event, RoundEndedEvent
+from robozoo.arena.status import RobotStatus
 
 
 class Controller(Protocol):

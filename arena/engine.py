@@ -11,15 +11,15 @@ import random
 import struct
 from dataclasses import dataclass, replace as _replace
 
-from arena import rules
-from arena.commands import MAX_AMOUNT as _MAX_AMOUNT, Intent, flag as _flag, heading as _heading, number as _number
-from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent,
+from robozoo.arena import rules
+from robozoo.arena.commands import MAX_AMOUNT as _MAX_AMOUNT, Intent, flag as _flag, heading as _heading, number as _number
+from robozoo.arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent,
                           DeathEvent, Event, HitByBulletEvent, HitRobotEvent, HitWallEvent,
                           RobotDeathEvent, ScannedRobotEvent, WinEvent)
-from arena.geometry import box_intersects_segment, boxes_overlap, segments_intersect, sector_intersects_box
-from arena.scoring import Score
-from arena.settings import DEFAULT, BattleSettings, check_field, check_rules
-from arena.status import RobotStatus
+from robozoo.arena.geometry import box_intersects_segment, boxes_overlap, segments_intersect, sector_intersects_box
+from robozoo.arena.scoring import Score
+from robozoo.arena.settings import DEFAULT, BattleSettings, check_field, check_rules
+from robozoo.arena.status import RobotStatus
 
 _sin = math.sin
 _cos = math.cos
@@ -99,7 +99,7 @@ def _near_abs_angle(a: float) -> float:
 
 @dataclass(frozen=True)
 class ArenaConfig:
-    """Battle rules that Robocode exposes as battle settings (defaults and limits: ``arena.settings``)."""
+    """Battle rules that Robocode exposes as battle settings (defaults and limits: ``robozoo.arena.settings``)."""
 
     width: int = DEFAULT.width
     height: int = DEFAULT.height
@@ -289,7 +289,7 @@ class Arena:
         return [b.events for b in bodies]
 
     def _load(self, b: Body, c: Intent) -> None:
-        # the engine's input boundary: every field is checked by arena.commands (type, NaN, range)
+        # the engine's input boundary: every field is checked by robozoo.arena.commands (type, NaN, range)
         b.distance = _number(c.distance, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT, True)
         # a command equal to the remaining amount the robot was told keeps the exact radians
         turn = _number(c.body_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)

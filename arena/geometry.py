@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from arena.rules import HALF_ROBOT, ROBOT_SIZE, normalize
+from robozoo.arena.rules import HALF_ROBOT, ROBOT_SIZE, normalize
 
 _isfinite = math.isfinite
 

@@ -1,22 +1,22 @@
 """The arena as a PettingZoo environment: learning agents, optionally against bots the arena plays.
 
-    import arena
+    from robozoo import arena
     env = arena.parallel_env(num_robots=2, render_mode="rgb_array")     # two learning agents
     env = arena.parallel_env(opponents=["walls"], action_type="normalized", max_cycles=2000)
     aec = arena.env(max_cycles=500)                                      # the AEC form
 
-``opponents`` are played by the arena through the same loop as tournaments (``arena.battle``):
-each is a controller (``arena.controller.Controller``, e.g. ``bots.driver.BotDriver``), a
+``opponents`` are played by the arena through the same loop as tournaments (``robozoo.arena.battle``):
+each is a controller (``robozoo.arena.controller.Controller``, e.g. ``robozoo.bots.driver.BotDriver``), a
 zero-argument callable that builds one (rebuilt for every new battle, i.e. every
 ``reset(seed=...)``), or a bot name / ``path/file.py:Class``, which the bots layer resolves
-(``bots.envs.opponent``; the same as ``bots.envs.parallel_env``). Only the other robots are
+(``robozoo.bots.envs.opponent``; the same as ``robozoo.bots.envs.parallel_env``). Only the other robots are
 agents. One episode is one round; ``reset()`` without a seed plays the battle's next round,
 ``reset(seed=s)`` starts a new battle. ``env.result`` is the battle so far (``BattleResult``):
 with a bot's driver playing the agent, the scores are exactly ``run_battle``'s for the same seed.
 
 =====================  ===============================================================
-Import                 ``import arena`` (``arena.parallel_env``, ``arena.env``, ``arena.raw_env``);
-                       bots by name: ``from bots.envs import parallel_env``
+Import                 ``from robozoo import arena`` (``arena.parallel_env``, ``arena.env``, ``arena.raw_env``);
+                       bots by name: ``from robozoo.bots.envs import parallel_env``
 Actions                ``Box(6)`` (raw or normalized) or ``Discrete(5)``
 Parallel API           yes (``parallel_env``); AEC through ``env`` / ``raw_env``
 Manual control         no
@@ -53,7 +53,7 @@ finish_rounds       True        when every agent is dead, the opponents play the
 num_rounds          1           the battle's length as bots see it (``RobotStatus.num_rounds``)
 gun_cooling_rate    0.1         Robocode battle rule
 inactivity_time     450         Robocode battle rule
-turn_budget_ms      None        opponents' time per tick (``arena.battle.play_battle``'s guard)
+turn_budget_ms      None        opponents' time per tick (``robozoo.arena.battle.play_battle``'s guard)
 hang_timeout_s      10.0        an opponent tick this long is a crash
 render_mode         None        ``"rgb_array"`` (H x W x 3 uint8) or ``"human"`` (a pygame window)
 render_scale        1.0         picture px per arena px (0.5: an 800x600 field drawn 400x300)
@@ -66,7 +66,7 @@ wrong shape raises ``ValueError`` naming the agent. ``"normalized"``: the same s
 distance x100 px, turns x10/x20/x45 deg (one tick's maximum rates), fire power ``<= 0``: hold,
 else ``0.1 + 2.9 a``, max velocity ``4 (a + 1)``. ``"discrete"``: ``PAPER_ACTIONS`` (Kayakoku et
 al.): turn right 10 deg, turn left 10 deg, ahead 5 px, back 5 px, fire power 1, each a command
-that replaces the last one and runs on as Robocode's remaining amounts. (``bots.envs.ArenaEnv``,
+that replaces the last one and runs on as Robocode's remaining amounts. (``robozoo.bots.envs.ArenaEnv``,
 the Gymnasium env, runs discrete actions as the paper's blocking calls and adds the DQN's macro
 actions.) An ``arena.Intent`` is accepted in every mode (adjust flags, ``scan``, fire assist).
 
@@ -82,7 +82,7 @@ what plugin bots consume, and on the agent's last step ``won`` (it outlived ever
 
 Episodes. A robot that dies is terminated and leaves ``agents``; at the round end (about 150
 ticks after the last death) the survivors are terminated too; ``max_cycles`` steps truncate.
-SuperSuit's ``black_death_v3`` (3.11) never ends such an episode: use ``arena.wrappers.black_death``.
+SuperSuit's ``black_death_v3`` (3.11) never ends such an episode: use ``robozoo.arena.wrappers.black_death``.
 """
 from __future__ import annotations
 
@@ -96,13 +96,13 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import wrappers
 from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 
-from arena import rules
-from arena.battle import RoundLoop, _TickGuard, robot_names
-from arena.commands import Intent, action_values
-from arena.engine import Arena, ArenaConfig
-from arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
+from robozoo.arena import rules
+from robozoo.arena.battle import RoundLoop, _TickGuard, robot_names
+from robozoo.arena.commands import Intent, action_values
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
                           HitWallEvent, RobotDeathEvent, ScannedRobotEvent)
-from arena.results import BattleResult
+from robozoo.arena.results import BattleResult
 
 metadata = {"name": "robozoo_arena_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
             "is_parallelizable": True}
@@ -247,7 +247,7 @@ class RobocodeParallelEnv(ParallelEnv):
         self.state_space = spaces.Box(np.tile(_STATE_LOW, n_all), np.tile(_STATE_HIGH, n_all), dtype=np.float32)
         self._diag = math.hypot(width, height)
         if render_mode == "human":
-            from arena.render import HumanWindow
+            from robozoo.arena.render import HumanWindow
             self._renderer = HumanWindow(width, height, render_scale, metadata["render_fps"])
 
     # ------------------------------------------------------------------ PettingZoo API
@@ -341,7 +341,7 @@ class RobocodeParallelEnv(ParallelEnv):
     def render(self):
         if self.render_mode is None or self.arena is None:
             return None
-        from arena.render import render_rgb
+        from robozoo.arena.render import render_rgb
         frame = render_rgb(self.arena, self.render_scale)
         if self.render_mode == "human":
             self._renderer.show(frame)
@@ -411,7 +411,7 @@ class RobocodeParallelEnv(ParallelEnv):
             except (TypeError, ValueError, IndexError):
                 raise ValueError(f"action for {agent} must be an integer 0..{len(PAPER_ACTIONS) - 1} "
                                  f"({', '.join(PAPER_ACTIONS)}), got {action!r}") from None
-        try:     # the engine's boundary for actions: exact shape, real dtype (arena.commands)
+        try:     # the engine's boundary for actions: exact shape, real dtype (robozoo.arena.commands)
             v = action_values(action, len(ACTION_FIELDS))
         except ValueError as exc:
             raise ValueError(f"action for {agent} is {exc}: give {len(ACTION_FIELDS)} numbers "
@@ -504,11 +504,11 @@ OPPONENT_GROUP = "robozoo.opponents"
 
 def _named_opponent(spec: str):
     """A bot name resolved by whoever registered the ``robozoo.opponents`` entry point: robozoo's
-    own bots layer (``bots.envs:opponent``) returns a driver factory with a ``name``."""
+    own bots layer (``robozoo.bots.envs:opponent``) returns a driver factory with a ``name``."""
     from importlib import metadata as md
     eps = sorted(md.entry_points(group=OPPONENT_GROUP), key=lambda ep: ep.name != "robozoo")
     if not eps:
         raise ValueError(f"opponent {spec!r}: bot names need robozoo's bots layer (its entry point "
                          f"{OPPONENT_GROUP!r} is missing; reinstall with `pip install -e .`), or pass "
-                         f"controllers, or use bots.envs.parallel_env")
+                         f"controllers, or use robozoo.bots.envs.parallel_env")
     return eps[0].load()(spec)

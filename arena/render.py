@@ -14,8 +14,8 @@ import os
 import cv2
 import numpy as np
 
-from arena.engine import Arena
-from arena.rules import HALF_ROBOT
+from robozoo.arena.engine import Arena
+from robozoo.arena.rules import HALF_ROBOT
 
 _COLORS = [(66, 135, 245), (245, 87, 66), (80, 200, 120), (240, 200, 60), (190, 90, 230),
            (60, 210, 220), (250, 150, 50), (200, 200, 200), (140, 100, 60), (255, 105, 180)]
@@ -25,7 +25,7 @@ _ONE = 1 << _SHIFT
 
 
 class _Cache:
-    """Drawn once, reused by every frame (an object, so bots.hygiene leaves it alone)."""
+    """Drawn once, reused by every frame (an object, so robozoo.bots.hygiene leaves it alone)."""
 
     def __init__(self) -> None:
         self.backgrounds: dict[tuple[int, int], np.ndarray] = {}

@@ -16,7 +16,7 @@ The file (``Replay.to_bytes``; ``.rzr``) is::
 The header names every array (``name``, ``dtype`` ``i4`` or ``u1``, ``shape``, byte ``offset``
 in the inflated payload, ``delta``: stored as differences along the first axis). Numbers are
 fixed-point: ``value * 100`` rounded (positions to 0.01 px, angles to 0.01 degree), Q-values
-``* 1000``. The browser viewer (``arena.replay_html``) reads this same format.
+``* 1000``. The browser viewer (``robozoo.arena.replay_html``) reads this same format.
 
 Recording costs an unrecorded battle nothing: the engine is untouched, and without ``on_tick``
 the battle loop never calls anything (``python -m tools.bench_replay`` measures both).

@@ -2,7 +2,7 @@
 
 ``write_html(path, [replay, ...])`` embeds the replay files themselves (base64) in
 ``arena/replay_viewer.html``; the page inflates them with the browser's ``DecompressionStream``
-and draws them as ``arena.replay_video`` does. Several replays play side by side, matched by
+and draws them as ``robozoo.arena.replay_video`` does. Several replays play side by side, matched by
 round and turn. The page reads its URL fragment: ``#t=G`` (global tick G, paused), ``#round=R&turn=T``,
 ``&play=1``, ``&speed=X``, ``&scale=S``.
 """
@@ -13,8 +13,8 @@ import json
 from pathlib import Path
 from typing import Sequence
 
-from arena.replay import Replay
-from arena.replay_video import COLORS
+from robozoo.arena.replay import Replay
+from robozoo.arena.replay_video import COLORS
 
 TEMPLATE = Path(__file__).with_name("replay_viewer.html")
 _SLOT = "/*ROBOZOO_DATA*/null"

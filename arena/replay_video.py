@@ -17,9 +17,9 @@ from typing import Iterable, Iterator, Sequence
 import cv2
 import numpy as np
 
-from arena.render import _COLORS as COLORS
-from arena.replay import ALIVE, FIRED, HIT_BY_BULLET, ROBOT_FIELDS, Replay
-from arena.rules import HALF_ROBOT
+from robozoo.arena.render import _COLORS as COLORS
+from robozoo.arena.replay import ALIVE, FIRED, HIT_BY_BULLET, ROBOT_FIELDS, Replay
+from robozoo.arena.rules import HALF_ROBOT
 
 BACKGROUND = (30, 30, 30)
 PANEL = (18, 18, 24)

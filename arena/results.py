@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from arena.scoring import Score
+from robozoo.arena.scoring import Score
 
 
 def share(own: float, other: float) -> float:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-from arena import settings as _settings
+from robozoo.arena import settings as _settings
 
 ACCELERATION = 1.0          # px/tick^2
 DECELERATION = 2.0          # px/tick^2
@@ -26,7 +26,7 @@ HALF_ROBOT = ROBOT_SIZE / 2
 BULLET_RADIUS = 3.0
 START_ENERGY = 100.0
 START_GUN_HEAT = 3.0
-DEFAULT_GUN_COOLING_RATE = _settings.DEFAULT.gun_cooling_rate   # battle settings: arena.settings
+DEFAULT_GUN_COOLING_RATE = _settings.DEFAULT.gun_cooling_rate   # battle settings: robozoo.arena.settings
 DEFAULT_INACTIVITY_TIME = _settings.DEFAULT.inactivity_time
 INACTIVITY_ZAP = 0.1
 INACTIVITY_ENERGY_STEP = 10.0   # energy spent/lost that counts as "activity"

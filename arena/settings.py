@@ -1,10 +1,10 @@
 """Battle settings: the one home of the defaults and limits of a battle.
 
-The engine (``arena.engine.ArenaConfig``), ``bots.battle.run_battle``, the tournament CLI and
+The engine (``robozoo.arena.engine.ArenaConfig``), ``robozoo.bots.battle.run_battle``, the tournament CLI and
 schedule, the ``.battle`` file reader and the trainers all take their defaults and their checks
 from here, so a default changes in one place and the CLI accepts exactly what the engine does.
 
-    from arena.settings import DEFAULT, BattleSettings
+    from robozoo.arena.settings import DEFAULT, BattleSettings
     s = BattleSettings.from_field("1200x1200", rounds=10)     # validated: ValueError on bad values
     run_battle(["corners", "walls"], **s.run_kwargs())
 """
@@ -54,7 +54,7 @@ class BattleSettings:
         return asdict(self)
 
     def run_kwargs(self) -> dict:
-        """Keyword arguments of ``bots.battle.run_battle``."""
+        """Keyword arguments of ``robozoo.bots.battle.run_battle``."""
         return self.as_dict()
 
 

@@ -6,7 +6,7 @@ with its episode end fixed: SuperSuit 3.11 ends the episode only when every agen
 terminated *and* truncated, which never happens here (a round ends in terminations), so the
 next step fails with "call reset() before step()". Use it in the usual recipe::
 
-    env = arena.wrappers.black_death(bots.envs.parallel_env(opponents=["walls"]))
+    env = robozoo.arena.wrappers.black_death(robozoo.bots.envs.parallel_env(opponents=["walls"]))
     env = supersuit.frame_stack_v2(env, 4)
     venv = supersuit.pettingzoo_env_to_vec_env_v1(env)
 """
@@ -69,7 +69,7 @@ def sb3_vec_env(venv):
 
         venv = supersuit.concat_vec_envs_v1(supersuit.pettingzoo_env_to_vec_env_v1(env), 4,
                                             base_class="gymnasium")
-        venv = arena.wrappers.sb3_vec_env(venv)       # then PPO("MlpPolicy", venv, seed=0)
+        venv = robozoo.arena.wrappers.sb3_vec_env(venv)       # then PPO("MlpPolicy", venv, seed=0)
     """
     global _SB3_CLASS
     if _SB3_CLASS is None:

@@ -1,10 +1,10 @@
 """The DQN's action vocabularies, shared by the ``dqn`` bot (``agents/dqn``) and the Gymnasium env
-(``bots.envs``): the paper's five one-command actions and the names and constants of the tactics
-macros (8-tick strafe/advance/retreat with lead-aimed fire; ``bots.tactics`` runs them).
+(``robozoo.bots.envs``): the paper's five one-command actions and the names and constants of the tactics
+macros (8-tick strafe/advance/retreat with lead-aimed fire; ``robozoo.bots.tactics`` runs them).
 """
 from __future__ import annotations
 
-from arena.pettingzoo_env import PAPER_ACTIONS
+from robozoo.arena.pettingzoo_env import PAPER_ACTIONS
 
 MOVES = ("strafe_cw", "strafe_ccw", "advance", "retreat")
 POWERS = (1, 3)

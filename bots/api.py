@@ -28,12 +28,12 @@ from sys import _getframe
 from types import GeneratorType
 from typing import Callable, Iterator
 
-from arena import rules
-from arena.commands import Intent
-from arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletMissedEvent, DeathEvent, Event,
+from robozoo.arena import rules
+from robozoo.arena.commands import Intent
+from robozoo.arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletMissedEvent, DeathEvent, Event,
                           HitByBulletEvent, HitRobotEvent, HitWallEvent, RobotDeathEvent,
                           RoundEndedEvent, ScannedRobotEvent, SkippedTurnEvent, WinEvent)
-from arena.status import RobotStatus
+from robozoo.arena.status import RobotStatus
 
 Blocking = Iterator[None]
 

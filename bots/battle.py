@@ -4,20 +4,20 @@
 round's score components. The same bots and seed always give the same battle. Names are resolved
 by the registry. Built-in bots are played in-process by a ``BotDriver``; plugins (files, entry
 points of other packages, ``exec:`` protocol programs) each run in a sandboxed process behind
-the bot protocol (``bots.sandbox.SandboxController``) unless ``isolate=False`` or they are named
-in ``trusted``. Both are ``arena.controller.Controller``s.
+the bot protocol (``robozoo.bots.sandbox.SandboxController``) unless ``isolate=False`` or they are named
+in ``trusted``. Both are ``robozoo.arena.controller.Controller``s.
 """
 from __future__ import annotations
 
 from typing import Callable, Sequence
 
-from arena.battle import play_battle, robot_names
-from arena.engine import Arena, ArenaConfig
-from arena.results import BattleResult
-from arena.rules import MAX_SKIPPED_TURNS
-from arena.settings import DEFAULT
-from bots.driver import BotDriver
-from bots.registry import bot_name, is_plugin, resolve
+from robozoo.arena.battle import play_battle, robot_names
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.results import BattleResult
+from robozoo.arena.rules import MAX_SKIPPED_TURNS
+from robozoo.arena.settings import DEFAULT
+from robozoo.bots.driver import BotDriver
+from robozoo.bots.registry import bot_name, is_plugin, resolve
 
 
 def sandboxed(spec: str | type, isolate: bool = True, trusted: Sequence[str] = ()) -> bool:
@@ -47,9 +47,9 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
                isolate: bool = True, trusted: Sequence[str] = (), limits=None) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
 
-    The battle settings' defaults and limits are ``arena.settings``'s (``**settings.run_kwargs()``
-    passes a ``BattleSettings``). The guard and its arguments are ``arena.battle.play_battle``'s. ``isolate``/``trusted``:
-    see ``sandboxed``; ``limits`` (a ``bots.sandbox.Limits``) caps the sandboxed bots. A plugin
+    The battle settings' defaults and limits are ``robozoo.arena.settings``'s (``**settings.run_kwargs()``
+    passes a ``BattleSettings``). The guard and its arguments are ``robozoo.arena.battle.play_battle``'s. ``isolate``/``trusted``:
+    see ``sandboxed``; ``limits`` (a ``robozoo.bots.sandbox.Limits``) caps the sandboxed bots. A plugin
     that cannot start in its sandbox plays disabled (every round counts as a crash).
     """
     if rounds < 1:
@@ -63,7 +63,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
     try:
         for b, n in zip(bots, names):
             if sandboxed(b, isolate, trusted):
-                from bots import sandbox
+                from robozoo.bots import sandbox
                 c = sandbox.controller_for(b, n, reply_timeout(turn_budget_ms, hang_timeout_s),
                                            limits or sandbox.DEFAULT_LIMITS)
                 boxes.append(c)

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from arena.commands import Intent
-from arena.events import DeathEvent, Event, RoundEndedEvent, ScannedRobotEvent
-from arena.status import RobotStatus
-from bots.api import Robot, _Peer, drivable
+from robozoo.arena.commands import Intent
+from robozoo.arena.events import DeathEvent, Event, RoundEndedEvent, ScannedRobotEvent
+from robozoo.arena.status import RobotStatus
+from robozoo.bots.api import Robot, _Peer, drivable
 
 _IDLE = Intent()
 

@@ -1,19 +1,19 @@
 """The arena as an RL environment against built-in or plugin bots, by name.
 
     import gymnasium
-    import bots.envs                                   # registers robozoo/Arena-v0
+    import robozoo                                             # registers robozoo/Arena-v0
     env = gymnasium.make("robozoo/Arena-v0", opponent="walls", action_type="discrete")
 
-    from bots.envs import parallel_env                 # PettingZoo, bots by name
+    from robozoo.bots.envs import parallel_env                 # PettingZoo, bots by name
     penv = parallel_env(opponents=["walls", "path/x.py:Bot"], action_type="normalized")
 
-``parallel_env``/``env``/``raw_env`` are ``arena.pettingzoo_env``'s with ``opponents`` resolved by
+``parallel_env``/``env``/``raw_env`` are ``robozoo.arena.pettingzoo_env``'s with ``opponents`` resolved by
 the registry (names, ``sample.Walls`` aliases, plugin entry points, ``path/file.py:Class``) and
 played by ``BotDriver``, as in tournaments. ``ArenaEnv`` is a single-agent Gymnasium env: one
 learner against one or more bots, one episode per round (``reset()`` plays the battle's next
 round, ``reset(seed=s)`` starts a new battle).
 
-ArenaEnv arguments (keywords; anything else goes to ``arena.pettingzoo_env.parallel_env``:
+ArenaEnv arguments (keywords; anything else goes to ``robozoo.arena.pettingzoo_env.parallel_env``:
 ``width``, ``height``, ``gun_cooling_rate``, ``inactivity_time``, ``render_scale``, ...):
 
 ==============  ============  ==================================================================
@@ -37,9 +37,9 @@ name            "learner"     the learner's robot name
 render_mode     None          ``"rgb_array"`` or ``"human"``
 ==============  ============  ==================================================================
 
-Observation: ``Box(33)``, the parallel env's (``arena.pettingzoo_env.OBS_FIELDS``); event flags
+Observation: ``Box(33)``, the parallel env's (``robozoo.arena.pettingzoo_env.OBS_FIELDS``); event flags
 cover every tick of the step. ``info``: ``status``, ``events`` (all of the step's), ``ticks``
-(``(status, events)`` of each tick, what ``agents.dqn.gym_frames.KnowledgeFrames`` draws from),
+(``(status, events)`` of each tick, what ``robozoo.agents.dqn.gym_frames.KnowledgeFrames`` draws from),
 and at the episode's end ``won`` (the learner outlived every opponent) and ``scores``. The
 learner is an AdvancedRobot; with the paper's actions its gun and radar stay fixed to the body.
 """
@@ -52,15 +52,15 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from arena import pettingzoo_env as _pz
-from arena.commands import Intent
-from bots import tactics
-from bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
-from bots.api import AdvancedRobot, _Peer
-from bots.driver import BotDriver
-from bots.registry import bot_name, resolve
+from robozoo import ENV_ID
+from robozoo.arena import pettingzoo_env as _pz
+from robozoo.arena.commands import Intent
+from robozoo.bots import tactics
+from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
+from robozoo.bots.api import AdvancedRobot, _Peer
+from robozoo.bots.driver import BotDriver
+from robozoo.bots.registry import bot_name, resolve
 
-ENV_ID = "robozoo/Arena-v0"
 ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
 
 
@@ -88,7 +88,7 @@ def _opponents(opponents) -> list:
 
 
 def parallel_env(opponents: Sequence = (), **kwargs):
-    """``arena.pettingzoo_env.parallel_env`` with opponents by name (see its table)."""
+    """``robozoo.arena.pettingzoo_env.parallel_env`` with opponents by name (see its table)."""
     return _pz.parallel_env(opponents=_opponents(opponents), **kwargs)
 
 
@@ -106,7 +106,7 @@ DECIDE = object()       # what the learner's program yields when it wants the ne
 
 class _Learner(AdvancedRobot):
     """The learner's robot: each decision runs one action, a blocking call or a tactics macro
-    (``bots.tactics``, the same macros the ``dqn`` bot plays)."""
+    (``robozoo.bots.tactics``, the same macros the ``dqn`` bot plays)."""
 
     actions: tuple[str, ...] = PAPER_ACTIONS
 
@@ -126,7 +126,7 @@ class _LearnerProgram:
         self.battle = SimpleNamespace()
 
     def start(self, status) -> None:
-        self.bot = bot = self.cls()             # attached as bots.driver.BotDriver does
+        self.bot = bot = self.cls()             # attached as robozoo.bots.driver.BotDriver does
         self.peer = _Peer(bot, status)
         object.__setattr__(bot, "_peer", self.peer)
         object.__setattr__(bot, "battle", self.battle)
@@ -248,13 +248,3 @@ class ArenaEnv(gymnasium.Env):
 
     def close(self) -> None:
         self.penv.close()
-
-
-def register_envs() -> None:
-    """Register ``robozoo/Arena-v0`` with Gymnasium (done on import of this module)."""
-    from gymnasium.envs.registration import register, registry
-    if ENV_ID not in registry:
-        register(id=ENV_ID, entry_point="bots.envs:ArenaEnv")
-
-
-register_envs()

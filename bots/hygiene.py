@@ -1,8 +1,8 @@
 """Workers that cannot be poisoned: put back the shared state that in-process bots could change.
 
 A worker process plays battle after battle. Sandboxed plugins cannot reach it, but trusted
-plugins and built-in bots run in it, and one of them could change ``arena.rules`` constants,
-``bots.api.HANDLERS``, a method of the engine, ``math.sqrt``, a signal handler or the import
+plugins and built-in bots run in it, and one of them could change ``robozoo.arena.rules`` constants,
+``robozoo.bots.api.HANDLERS``, a method of the engine, ``math.sqrt``, a signal handler or the import
 machinery, and so change *later* battles between other bots. ``Baseline`` records that state the
 first time a worker sees it; ``restore()`` after every battle puts it back and says what had
 changed, and ``threads_left()`` names threads the battle left running (those cannot be stopped:
@@ -24,7 +24,7 @@ import sys
 import threading
 from types import FunctionType, ModuleType
 
-PREFIXES = ("arena", "bots", "agents", "tournament")
+PREFIXES = ("robozoo",)
 STDLIB = ("math", "random", "builtins", "json")
 _SIGNALS = tuple(s for s in (getattr(signal, "SIGALRM", None), signal.SIGINT, signal.SIGTERM) if s is not None)
 _MISSING = object()

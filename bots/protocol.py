@@ -14,16 +14,16 @@ standard input and output, one JSON object per line (UTF-8, ``\\n``-terminated):
    ``{"type": "round_end", "event": EVENT}`` at the end of each round (no answer);
 5. ``{"type": "bye"}``: the battle is over; exit.
 
-STATUS holds the fields of ``arena.status.RobotStatus`` by name (``x``, ``y``, ``heading``,
+STATUS holds the fields of ``robozoo.arena.status.RobotStatus`` by name (``x``, ``y``, ``heading``,
 ``gun_heading``, ``radar_heading``, ``velocity``, ``energy``, ``gun_heat``,
 ``distance_remaining``, ``turn_remaining``, ``gun_turn_remaining``, ``radar_turn_remaining``,
 ``others``, ``time``, ``round_num``, ``num_rounds``, ``battlefield_width``,
 ``battlefield_height``, ``gun_cooling_rate``, ``alive``, ``name``). An EVENT is
 ``{"type": "ScannedRobotEvent", "time": 12, ...}`` with the fields of the event classes of
-``arena.events`` (bullets as objects with ``owner``, ``power``, ``heading``, ``x``, ``y``,
+``robozoo.arena.events`` (bullets as objects with ``owner``, ``power``, ``heading``, ``x``, ``y``,
 ``victim``, ``active``).
 
-An INTENT is ``{"type": "intent", ...}`` with any of the fields of ``arena.commands.Intent``:
+An INTENT is ``{"type": "intent", ...}`` with any of the fields of ``robozoo.arena.commands.Intent``:
 ``distance``, ``body_turn``, ``gun_turn``, ``radar_turn`` (remaining amounts, px and degrees,
 + clockwise), ``fire_power`` (0 = hold), ``max_velocity``, ``max_turn_rate``,
 ``adjust_gun_for_body``, ``adjust_radar_for_body``, ``adjust_radar_for_gun``, ``scan``, and
@@ -31,7 +31,7 @@ An INTENT is ``{"type": "intent", ...}`` with any of the fields of ``arena.comma
 heading of a robot the last scan saw, i.e. ``heading + bearing`` of a ScannedRobotEvent). A field
 left out keeps its current value (the remaining amounts of the status, the caps last sent); fire,
 scan and the adjust flags default to off. Values are checked as at every engine input (see
-``arena.commands``): a bad one is ignored or clipped. Non-finite numbers are written as the
+``robozoo.arena.commands``): a bad one is ignored or clipped. Non-finite numbers are written as the
 literals ``Infinity``, ``-Infinity`` and ``NaN`` (Python's and JavaScript's JSON extension); the
 strings ``"inf"`` and ``"-inf"`` are accepted for ``distance`` too. Optional ``"crashed": "why"``
 tells the engine the bot's own code failed: it is disabled for the round.
@@ -47,9 +47,9 @@ import math
 from dataclasses import fields
 from typing import Any
 
-from arena import events as _ev
-from arena.commands import FLAG_FIELDS, NUMBER_FIELDS, Intent
-from arena.status import RobotStatus
+from robozoo.arena import events as _ev
+from robozoo.arena.commands import FLAG_FIELDS, NUMBER_FIELDS, Intent
+from robozoo.arena.status import RobotStatus
 
 PROTOCOL_VERSION = 1
 MAX_LINE = 1 << 20          # bytes in one protocol line
@@ -140,7 +140,7 @@ def _inf_string(v: object) -> object:
 def decode_intent(d: dict, status: RobotStatus | None, last: Intent | None = None) -> Intent:
     """The engine's reading of a bot's INTENT: unknown keys are ignored, missing ones keep the
     robot's current amounts (``status``) and caps (``last``). Values are not checked here: the
-    engine checks every Intent at its boundary (``arena.commands``).
+    engine checks every Intent at its boundary (``robozoo.arena.commands``).
 
     """
     i = Intent()

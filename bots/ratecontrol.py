@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from bots.api import AdvancedRobot, Blocking
+from robozoo.bots.api import AdvancedRobot, Blocking
 
 
 class RateControlRobot(AdvancedRobot):

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
-from bots.table import BY_NAME, ROBOCODE_NAMES
+from robozoo.bots.table import BY_NAME, ROBOCODE_NAMES
 
 ENTRY_POINT_GROUP = "robozoo.bots"
 
@@ -102,7 +102,7 @@ def bot_name(spec: str | type) -> str:
 
 def is_plugin(spec: str | type) -> bool:
     """Code from outside robozoo: a file plugin, a protocol program (``exec:``) or an entry point of
-    another distribution. These run sandboxed by default (``bots.sandbox``); the built-in table
+    another distribution. These run sandboxed by default (``robozoo.bots.sandbox``); the built-in table
     and robozoo's own entry points (its learned bots) run in-process. Nothing is imported here."""
     if isinstance(spec, type):
         return False
@@ -252,7 +252,7 @@ def _load_file(spec: str) -> type:
 
 
 def _check(cls: object, name: str) -> type:
-    from bots.api import Robot
+    from robozoo.bots.api import Robot
     if not (isinstance(cls, type) and issubclass(cls, Robot)):
         raise BotError(f"'{name}' is not a robot: a bot class must subclass bots.Robot or bots.AdvancedRobot")
     return cls

@@ -19,11 +19,11 @@ class BotRow:
 
 
 def _sample(name: str, cls: str) -> BotRow:
-    return BotRow(name, f"bots.standard.{name}:{cls}", "standard", f"sample.{cls}")
+    return BotRow(name, f"robozoo.bots.standard.{name}:{cls}", "standard", f"sample.{cls}")
 
 
 def _community(name: str, cls: str) -> BotRow:
-    return BotRow(name, f"bots.community.{name}:{cls}", "community", None, f"bots.community.{name}.train")
+    return BotRow(name, f"robozoo.bots.community.{name}:{cls}", "community", None, f"robozoo.bots.community.{name}.train")
 
 
 BOTS: tuple[BotRow, ...] = (

@@ -1,7 +1,7 @@
 """The ``tactics`` action set: each action is a short blocking macro of Robocode commands.
 
-It is played by the ``dqn`` bot (``agents.dqn.bot``) and by the Gymnasium env's learner
-(``bots.envs``), so it lives here, below both.
+It is played by the ``dqn`` bot (``robozoo.agents.dqn.bot``) and by the Gymnasium env's learner
+(``robozoo.bots.envs``), so it lives here, below both.
 
 Beyond the paper. The paper's 5 actions (10 deg turns, 5 px steps, fire 1) cannot dodge or lead a
 moving robot, so even a perfect policy on them loses to Walls, Tracker, SpinBot and RamFire (see
@@ -26,15 +26,15 @@ short budget, to retreat without firing and lost to Corners (see ``leaderboards/
 On every tick of every action the radar holds the rival (narrow lock, a full sweep when it is
 lost) and the gun, free of the body, tracks the lead point, so scans stay fresh and even a random
 choice among the tactics moves and shoots sensibly. The movement and aim are the community bots'
-helpers (``bots.community.common.CommunityBot``), reused here on a small adapter
+helpers (``robozoo.bots.community.common.CommunityBot``), reused here on a small adapter
 (``Tactician``) because the robots that play the tactics are plain robots.
 """
 from __future__ import annotations
 
-from arena import rules
-from bots.actions import LEAD, MACRO_TICKS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS
-from bots.api import AdvancedRobot
-from bots.community.common import CommunityBot, Enemy
+from robozoo.arena import rules
+from robozoo.bots.actions import LEAD, MACRO_TICKS, STRAFE_DISTANCE, STRAFE_GAIN, TACTICS_ACTIONS
+from robozoo.bots.api import AdvancedRobot
+from robozoo.bots.community.common import CommunityBot, Enemy
 
 
 class Tactician:

@@ -4,7 +4,7 @@
     python examples/cleanrl_dqn_frames.py --total-timesteps 500000 --opponent corners --plot curve.png
 
 Everything is in this file, as in CleanRL's ``dqn_atari.py``: the env (``robozoo/Arena-v0`` with
-the paper's five actions, wrapped in ``agents.dqn.gym_frames.KnowledgeFrames``: 4 stacked 80x80
+the paper's five actions, wrapped in ``robozoo.agents.dqn.gym_frames.KnowledgeFrames``: 4 stacked 80x80
 frames drawn from what the robot knows), the paper's network (16@8x8/4, 32@4x4/2, fc 256), a
 uniform replay buffer, a linear epsilon schedule, a target network and the TD(0) update. The
 learning curve printed is the mean episodic return and the share of rounds won, per block of
@@ -23,8 +23,8 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-import bots.envs  # noqa: F401  (registers robozoo/Arena-v0)
-from agents.dqn.gym_frames import KnowledgeFrames
+import robozoo  # noqa: F401  (registers robozoo/Arena-v0)
+from robozoo.agents.dqn.gym_frames import KnowledgeFrames
 
 
 @dataclass

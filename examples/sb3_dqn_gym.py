@@ -24,7 +24,7 @@ import time
 import gymnasium
 import numpy as np
 
-import bots.envs  # noqa: F401  (registers robozoo/Arena-v0)
+import robozoo  # noqa: F401  (registers robozoo/Arena-v0)
 
 
 def make_env(args) -> gymnasium.Env:

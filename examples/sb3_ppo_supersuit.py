@@ -4,13 +4,13 @@
     python examples/sb3_ppo_supersuit.py --timesteps 1000000 --envs 8 --plot ppo.png
     python examples/sb3_ppo_supersuit.py --opponent sittingduck --timesteps 8192 --field 400 --max-cycles 300
 
-PettingZoo's canonical SB3 recipe, on ``bots.envs.parallel_env(opponents=["walls"])``::
+PettingZoo's canonical SB3 recipe, on ``robozoo.bots.envs.parallel_env(opponents=["walls"])``::
 
     black_death -> frame_stack_v2 -> pettingzoo_env_to_vec_env_v1 -> concat_vec_envs_v1 -> PPO
 
-with two pieces from the project: ``arena.wrappers.black_death`` (SuperSuit 3.11's
+with two pieces from the project: ``robozoo.arena.wrappers.black_death`` (SuperSuit 3.11's
 ``black_death_v3`` never ends an episode whose agents are terminated, so the recipe crashed at
-the first round end) and ``arena.wrappers.sb3_vec_env`` (SuperSuit's SB3 wrapper cannot be
+the first round end) and ``robozoo.arena.wrappers.sb3_vec_env`` (SuperSuit's SB3 wrapper cannot be
 seeded, and every SB3 algorithm given ``seed=`` seeds its env). Actions are the normalized
 ``Box(6)`` (each held for ``--repeat`` ticks), the reward the change of Robocode score (or the
 paper's energy difference). The learning curve printed is the mean episode return and the share
@@ -29,8 +29,8 @@ import numpy as np
 def make_venv(args, envs: int):
     import supersuit as ss
 
-    from arena.wrappers import black_death, sb3_vec_env
-    from bots.envs import parallel_env
+    from robozoo.arena.wrappers import black_death, sb3_vec_env
+    from robozoo.bots.envs import parallel_env
     env = parallel_env(opponents=[args.opponent], action_type="normalized", action_repeat=args.repeat,
                        reward=args.reward, max_cycles=args.max_cycles, width=args.field, height=args.field)
     env = black_death(env)

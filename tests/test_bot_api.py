@@ -4,12 +4,12 @@ import sys
 
 import pytest
 
-from bots.battle import run_battle
-from arena.commands import Intent
-from arena.engine import Arena, ArenaConfig
-from bots import AdvancedRobot, Robot
-from bots.driver import BotDriver
-from bots.registry import BotError, available, resolve
+from robozoo.bots.battle import run_battle
+from robozoo.arena.commands import Intent
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.bots import AdvancedRobot, Robot
+from robozoo.bots.driver import BotDriver
+from robozoo.bots.registry import BotError, available, resolve
 
 
 class Script:
@@ -236,7 +236,7 @@ def test_unknown_and_broken_bots_give_one_line_errors(tmp_path):
     with pytest.raises(BotError, match="failed to import"):
         resolve(f"{bad}:Bot")
     good = tmp_path / "mine.py"
-    good.write_text("from bots import Robot\nclass Mine(Robot):\n    pass\nclass NotABot:\n    pass\n")
+    good.write_text("from robozoo.bots import Robot\nclass Mine(Robot):\n    pass\nclass NotABot:\n    pass\n")
     assert resolve(f"{good}:Mine").__name__ == "Mine"
     with pytest.raises(BotError, match="has no class 'Other'"):
         resolve(f"{good}:Other")
@@ -255,7 +255,7 @@ def test_melee_of_ten_robots():
 
 
 def test_battles_without_a_learning_bot_never_import_torch():
-    code = ("import sys; from bots.battle import run_battle; import arena, bots.registry; "
-            "bots.registry.available(); run_battle(['corners', 'walls'], rounds=1); "
+    code = ("import sys; from robozoo.bots.battle import run_battle; import robozoo.arena, robozoo.bots.registry; "
+            "robozoo.bots.registry.available(); run_battle(['corners', 'walls'], rounds=1); "
             "assert 'torch' not in sys.modules, 'torch was imported'")
     subprocess.run([sys.executable, "-c", code], check=True)

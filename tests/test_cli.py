@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from tournament.cli import main
+from robozoo.tournament.cli import main
 
 RUN_FLAGS = ["--bots", "--mode", "--rounds", "--battles", "--seed", "--workers", "--backend", "--db",
              "--json", "--out", "--field", "--battle-file", "--results", "--turn-budget-ms",
@@ -89,7 +89,7 @@ def test_show_bad_json(capsys, tmp_path):
 
 def test_train_dispatch_errors(capsys):
     one_line_error(capsys, ["train", "corners"], "no trainer for 'corners'", "dqn")
-    for bot, module in (("dqn", "agents.dqn.train"), ("qbot", "bots.community.qbot.train")):
+    for bot, module in (("dqn", "robozoo.agents.dqn.train"), ("qbot", "robozoo.bots.community.qbot.train")):
         try:
             present = importlib.util.find_spec(module) is not None
         except ModuleNotFoundError:
@@ -107,5 +107,5 @@ def test_bots_lists_kinds(capsys):
 
 
 def test_module_entry_point_runs():
-    p = subprocess.run([sys.executable, "-m", "tournament", "--help"], capture_output=True, text=True, timeout=60)
+    p = subprocess.run([sys.executable, "-m", "robozoo.tournament", "--help"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and "run" in p.stdout and "ttest" in p.stdout

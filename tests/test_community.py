@@ -8,16 +8,16 @@ import random
 import numpy as np
 import pytest
 
-from bots.battle import run_battle
-from bots.community import train as community_train
-from bots.community.bl4ck import GENES, load_genome
-from bots.community.bl4ck import train as bl4ck_train
-from bots.community.net import load_net
-from bots.community.net import train as net_train
-from bots.community.qbot import QTable, load_table
-from bots.community.qbot import train as qbot_train
-from bots.community.qbot.bot import PARAMS_FILE as QBOT_FILE
-from bots.registry import available, resolve
+from robozoo.bots.battle import run_battle
+from robozoo.bots.community import train as community_train
+from robozoo.bots.community.bl4ck import GENES, load_genome
+from robozoo.bots.community.bl4ck import train as bl4ck_train
+from robozoo.bots.community.net import load_net
+from robozoo.bots.community.net import train as net_train
+from robozoo.bots.community.qbot import QTable, load_table
+from robozoo.bots.community.qbot import train as qbot_train
+from robozoo.bots.community.qbot.bot import PARAMS_FILE as QBOT_FILE
+from robozoo.bots.registry import available, resolve
 
 BOTS = ("qbot", "net", "bl4ck")
 

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from agents.dqn.bot import PAPER_ACTIONS, DQNRobot, energy_reward
-from agents.dqn.frames import ENEMY_SHADE, SELF_SHADE, to_pixel
-from bots.battle import run_battle
+from robozoo.agents.dqn.bot import PAPER_ACTIONS, DQNRobot, energy_reward
+from robozoo.agents.dqn.frames import ENEMY_SHADE, SELF_SHADE, to_pixel
+from robozoo.bots.battle import run_battle
 
 
 def test_reward_formula():
@@ -80,7 +80,7 @@ def test_each_action_is_one_completed_command():
 
 
 def test_registry_dqn_with_corrupt_checkpoint_is_one_clear_line(tmp_path, monkeypatch):
-    from bots.registry import BotError, resolve
+    from robozoo.bots.registry import BotError, resolve
     bad = tmp_path / "dqn.pt"
     bad.write_bytes(b"\x00garbage")
     monkeypatch.setenv("ROBOZOO_DQN_CHECKPOINT", str(bad))
@@ -94,7 +94,7 @@ def test_registry_dqn_with_corrupt_checkpoint_is_one_clear_line(tmp_path, monkey
 
 
 def test_aim_option_faces_and_hits_a_sitting_duck():
-    from agents.dqn.bot import AIM_ACTIONS
+    from robozoo.agents.dqn.bot import AIM_ACTIONS
 
     class FaceFire(Scripted):
         actions = AIM_ACTIONS
@@ -110,8 +110,8 @@ def test_aim_option_faces_and_hits_a_sitting_duck():
 
 
 def test_shipped_checkpoint_is_the_default_dqn_bot(monkeypatch):
-    from agents.dqn.bot import DEFAULT_CHECKPOINT
-    from bots.registry import resolve
+    from robozoo.agents.dqn.bot import DEFAULT_CHECKPOINT
+    from robozoo.bots.registry import resolve
     monkeypatch.delenv("ROBOZOO_DQN_CHECKPOINT", raising=False)
     assert DEFAULT_CHECKPOINT.is_file() and DEFAULT_CHECKPOINT.stat().st_size < 8_000_000
     assert resolve("dqn").__name__ == "DQNRobot"
@@ -135,9 +135,9 @@ def test_shipped_network_beats_its_own_constant_and_random_choices(monkeypatch):
 def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
     """dqn-paper (the paper's 5 actions, CNN and reward; --preset paper-fixed) against SittingDuck,
     beside the same robot choosing the same actions uniformly at random."""
-    from agents.dqn.bot import PAPER_ACTIONS, DQNRobot
-    from agents.dqn.learner import read_checkpoint
-    from agents.dqn.reference import PAPER_CHECKPOINT, FixedTactics
+    from robozoo.agents.dqn.bot import PAPER_ACTIONS, DQNRobot
+    from robozoo.agents.dqn.learner import read_checkpoint
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT, FixedTactics
     extra = read_checkpoint(PAPER_CHECKPOINT)["extra"]
     assert extra["actions"] == list(PAPER_ACTIONS) and extra["config"]["obs"] == "frames-ego-true"
     assert extra["config"]["opening_scan"] and extra["progress"]["battles"] <= 500
@@ -152,8 +152,8 @@ def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
 
 
 def test_first_scan_check_reports_when_the_paper_agent_sees_its_rival(capsys):
-    from agents.dqn import first_scan
-    from agents.dqn.reference import PAPER_CHECKPOINT
+    from robozoo.agents.dqn import first_scan
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
     rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=2, seed=202)
     assert all(r["first_seen"] == 0 and r["blind_shots"] == 0 for r in rows)   # the opening sweep found it
     # measured (epsilon 0.05, single random actions): both won, 202 with 47 shots from 254 px on
@@ -170,9 +170,9 @@ def test_first_scan_check_reports_when_the_paper_agent_sees_its_rival(capsys):
 
 def test_first_scan_replays_the_rounds_of_a_multi_round_battle():
     """--battle-rounds: the traced rounds are the very rounds the registered bot plays in that battle."""
-    from agents.dqn import first_scan
-    from agents.dqn.reference import PAPER_CHECKPOINT
-    from bots.battle import run_battle
+    from robozoo.agents.dqn import first_scan
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
+    from robozoo.bots.battle import run_battle
     rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=1, battle_rounds=2, seed=203, epsilon=0.2,
                                   repeat=True)
     played = run_battle(["dqn-paper", "sittingduck"], rounds=2, seed=203, hang_timeout_s=0)
@@ -184,8 +184,8 @@ def test_first_scan_replays_the_rounds_of_a_multi_round_battle():
 
 def test_exploratory_runs_hold_one_action_for_several_decisions():
     """GreedyPolicy(repeat=True): temporally-extended epsilon-greedy; the same draws without it are single actions."""
-    from agents.dqn.bot import MAX_REPEAT, GreedyPolicy
-    from agents.dqn.network import make_network
+    from robozoo.agents.dqn.bot import MAX_REPEAT, GreedyPolicy
+    from robozoo.agents.dqn.network import make_network
     frame = np.zeros((80, 80), np.uint8)
 
     def runs(repeat: bool) -> list[int]:
@@ -204,9 +204,9 @@ def test_exploratory_runs_hold_one_action_for_several_decisions():
 
 
 def test_export_writes_a_slim_copy_with_the_chosen_play_settings(tmp_path, capsys):
-    from agents.dqn import export
-    from agents.dqn.bot import default_policy
-    from agents.dqn.reference import PAPER_CHECKPOINT
+    from robozoo.agents.dqn import export
+    from robozoo.agents.dqn.bot import default_policy
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
     dst = tmp_path / "paper.pt"
     assert export.main([str(PAPER_CHECKPOINT), str(dst), "--eval-epsilon", "0.3", "--no-eval-repeat"]) == 0
     policy = default_policy(dst)

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from agents.dqn.frames import (BULLET_SHADE, ENEMY_SHADE, SELF_SHADE, FrameStack, RobotView, Scene,
+from robozoo.agents.dqn.frames import (BULLET_SHADE, ENEMY_SHADE, SELF_SHADE, FrameStack, RobotView, Scene,
                                render, stack_frames, to_pixel)
 
 
@@ -55,8 +55,8 @@ def test_frame_stack_repeats_first_frame_and_restarts():
 
 
 def test_pettingzoo_wrapper_gives_knowledge_stacks_and_paper_reward():
-    from agents.dqn.wrappers import KnowledgeFrames
-    from arena import parallel_env
+    from robozoo.agents.dqn.wrappers import KnowledgeFrames
+    from robozoo.arena import parallel_env
     env = KnowledgeFrames(parallel_env(num_robots=2))
     obs, infos = env.reset(seed=1)
     assert all(o.shape == (4, 80, 80) and o.dtype == np.uint8 for o in obs.values())
@@ -74,7 +74,7 @@ def _enemy_centre(img):
 
 
 def test_egocentric_frame_puts_the_gun_up_and_the_aim_on_the_centre_column():
-    from agents.dqn.frames import EGO_SCALE, WALL_SHADE, render_egocentric
+    from robozoo.agents.dqn.frames import EGO_SCALE, WALL_SHADE, render_egocentric
     # gun east, rival 300 px east: straight above the agent, 300 * 0.08 = 24 px up
     img = render_egocentric(Scene(RobotView(300.0, 300.0, 90.0), [RobotView(600.0, 300.0, 0.0)], gun_heading=90.0))
     r, c = _enemy_centre(img)
@@ -94,7 +94,7 @@ def test_egocentric_frame_puts_the_gun_up_and_the_aim_on_the_centre_column():
 
 
 def test_fitted_egocentric_frame_keeps_every_distance_legible():
-    from agents.dqn.frames import FIT_EDGE, FIT_HALFWAY, WALL_SHADE, render_egocentric
+    from robozoo.agents.dqn.frames import FIT_EDGE, FIT_HALFWAY, WALL_SHADE, render_egocentric
     def up(me_x: float, rival_x: float) -> float:   # gun east, rival due east: px above the centre
         img = render_egocentric(Scene(RobotView(me_x, 300.0, 90.0), [RobotView(rival_x, 300.0, 0.0)], gun_heading=90.0), fit=True)
         r, c = _enemy_centre(img)
@@ -110,7 +110,7 @@ def test_fitted_egocentric_frame_keeps_every_distance_legible():
 
 def test_true_size_rival_spans_the_angle_it_truly_spans():
     """frames-ego-true: a rival's icon shrinks with its distance, so touching the centre column is a hit."""
-    from agents.dqn.frames import FRAME_STYLES
+    from robozoo.agents.dqn.frames import FRAME_STYLES
     def lit_columns(distance: float, bearing: float, style: str = "frames-ego-true") -> set[int]:
         b = math.radians(bearing)
         scene = Scene(RobotView(100.0, 300.0, 90.0), [RobotView(100.0 + distance * math.cos(b), 300.0 - distance * math.sin(b), 0.0)],
@@ -147,14 +147,14 @@ class _FrameRecorder:
 
 
 def _record(policy, seed):
-    from agents.dqn.bot import DQNRobot
-    from bots.battle import run_battle
+    from robozoo.agents.dqn.bot import DQNRobot
+    from robozoo.bots.battle import run_battle
     run_battle([type("Probe", (DQNRobot,), {"policy": policy}), "sittingduck"], rounds=1, seed=seed)
     return policy.frames
 
 
 def test_every_frame_kind_plays_a_battle():
-    from agents.dqn.observation import OBS_KINDS
+    from robozoo.agents.dqn.observation import OBS_KINDS
     for kind in (k for k in OBS_KINDS if k.startswith("frames")):
         # turn right (the radar sweeps), fire now and then
         frames = _record(_FrameRecorder(kind, lambda n: 0 if n % 5 else 4), seed=3)

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 import torch
 
-from agents.dqn.learner import CheckpointError, Learner, LearnerConfig, load_policy_net, read_checkpoint
-from agents.dqn.replay import PrioritizedReplay, ReplayBuffer
+from robozoo.agents.dqn.learner import CheckpointError, Learner, LearnerConfig, load_policy_net, read_checkpoint
+from robozoo.agents.dqn.replay import PrioritizedReplay, ReplayBuffer
 
 
 def _filled(buf_cls=ReplayBuffer, n=64, **kw):

@@ -1,7 +1,7 @@
 """The paper's Q-network: shapes and parameter count (section 3.3, Fig. 5)."""
 import torch
 
-from agents.dqn.network import FLATTEN, QNetwork, parameter_count
+from robozoo.agents.dqn.network import FLATTEN, QNetwork, parameter_count
 
 
 def test_shapes_and_flatten_size():

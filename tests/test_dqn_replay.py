@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from agents.dqn.frames import stack_frames
-from agents.dqn.replay import PrioritizedReplay, ReplayBuffer, SumTree
+from robozoo.agents.dqn.frames import stack_frames
+from robozoo.agents.dqn.replay import PrioritizedReplay, ReplayBuffer, SumTree
 
 
 def _fill(buf, episodes):

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from agents.dqn.replay import StreamReplay
+from robozoo.agents.dqn.replay import StreamReplay
 
 
 def test_stream_replay_n_step_returns_stop_at_round_end():
@@ -38,8 +38,8 @@ def test_stream_replay_save_and_load_round_trip(tmp_path):
 
 
 def test_arenas_autoreset_report_round_ends_and_battles():
-    from agents.dqn.arenas import ArenaVecEnv
-    from bots.actions import TACTICS_ACTIONS
+    from robozoo.agents.dqn.arenas import ArenaVecEnv
+    from robozoo.bots.actions import TACTICS_ACTIONS
     envs = ArenaVecEnv(2, ["sittingduck"], "vector", TACTICS_ACTIONS, rounds=2, seed=3)
     try:
         obs = envs.reset()
@@ -60,8 +60,8 @@ def test_arenas_autoreset_report_round_ends_and_battles():
 
 
 def test_reference_bots_are_registered_and_replay_exactly():
-    from bots.battle import run_battle
-    from bots.registry import available
+    from robozoo.bots.battle import run_battle
+    from robozoo.bots.registry import available
     names = available()
     assert {"dqn-random", "dqn-paper", "dqn-fixed-strafe_cw_fire3", "dqn-fixed-retreat_fire1"} <= set(names)
     a = run_battle(["dqn-random", "spinbot"], rounds=2, seed=4)
@@ -72,7 +72,7 @@ def test_reference_bots_are_registered_and_replay_exactly():
 
 
 def test_compare_runs_paired_tests(tmp_path):
-    from agents.dqn import compare
+    from robozoo.agents.dqn import compare
     out = tmp_path / "cmp"
     assert compare.main(["--agents", "dqn-fixed-strafe_cw_fire3,dqn-fixed-retreat_fire1", "--opponents",
                          "sittingduck,walls", "--seeds", "5,6", "--rounds", "2", "--workers", "1",
@@ -87,9 +87,9 @@ def test_compare_runs_paired_tests(tmp_path):
 
 
 def test_frames_probe_collects_labelled_stacks():
-    from agents.dqn.probe import collect
+    from robozoo.agents.dqn.probe import collect
     data = collect(20, seed=1)
-    plain, aim, ego, fit, true, y = data[0]             # one stack per agents.dqn.frames.FRAME_STYLES
+    plain, aim, ego, fit, true, y = data[0]             # one stack per robozoo.agents.dqn.frames.FRAME_STYLES
     assert plain.shape == aim.shape == ego.shape == fit.shape == true.shape == (4, 80, 80) and y.shape == (5,)
     assert (aim > 0).sum() > (plain > 0).sum()          # the aim ray adds pixels
     assert ego[-1, 40, 40] == fit[-1, 40, 40] == true[-1, 40, 40] == 255   # the gun-up views have the agent at their centre
@@ -102,7 +102,7 @@ def test_arenas_exit_when_the_learner_is_killed():
     import subprocess
     import sys
     import time
-    code = ("from agents.dqn.arenas import ArenaVecEnv; from bots.actions import TACTICS_ACTIONS; "
+    code = ("from robozoo.agents.dqn.arenas import ArenaVecEnv; from robozoo.bots.actions import TACTICS_ACTIONS; "
             "import os, numpy as np; e = ArenaVecEnv(2, ['walls'], 'vector', TACTICS_ACTIONS); e.reset(); "
             "print(' '.join(str(p.pid) for p in e.procs), flush=True); e.step(np.zeros(2)); os.kill(os.getpid(), 9)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
@@ -126,8 +126,8 @@ def test_compare_reuses_a_network_s_rows_only_while_its_checkpoint_is_unchanged(
     """A registered network (dqn-paper) is keyed by its checkpoint's hash, as dqn@PATH is; bots
     without a network have none, so their rows are always reusable."""
     import shutil
-    from agents.dqn import compare
-    from agents.dqn.reference import PAPER_CHECKPOINT
+    from robozoo.agents.dqn import compare
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
     copy = tmp_path / "paper.pt"
     shutil.copy(PAPER_CHECKPOINT, copy)
     assert compare.weights_hash("dqn-paper") == compare.weights_hash(f"dqn@{copy}~0.2") is not None

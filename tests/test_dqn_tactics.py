@@ -1,9 +1,9 @@
 """The ``tactics`` action set: every macro runs in a real battle and it is selectable."""
 import pytest
 
-from agents.dqn.bot import ACTION_SETS, DQNRobot
-from bots.actions import MACRO_TICKS, TACTICS_ACTIONS
-from bots.battle import run_battle
+from robozoo.agents.dqn.bot import ACTION_SETS, DQNRobot
+from robozoo.bots.actions import MACRO_TICKS, TACTICS_ACTIONS
+from robozoo.bots.battle import run_battle
 
 
 class Fixed:

@@ -3,10 +3,10 @@ import csv
 
 import pytest
 
-from agents.dqn import train
-from agents.dqn.config import PRESETS, Config, parse
-from agents.dqn.learner import Learner
-from bots.actions import TACTICS_ACTIONS
+from robozoo.agents.dqn import train
+from robozoo.agents.dqn.config import PRESETS, Config, parse
+from robozoo.agents.dqn.learner import Learner
+from robozoo.bots.actions import TACTICS_ACTIONS
 
 TINY = ["--n-envs", "2", "--learning-starts", "64", "--batch-size", "16", "--buffer-size", "4000",
         "--checkpoint-every", "2", "--no-progress"]
@@ -52,7 +52,7 @@ def test_presets_and_flags():
 
 
 def test_paper_fixed_preset_lists_a_reason_for_each_difference_from_the_paper():
-    from agents.dqn.config import PAPER_FIXED_REASONS
+    from robozoo.agents.dqn.config import PAPER_FIXED_REASONS
     fixed = parse(["--preset", "paper-fixed"])
     assert (fixed.actions, fixed.gamma, fixed.lr, fixed.obs) == ("paper", 0.99, 2.5e-4, "frames-ego-true")
     paper = parse(["--preset", "paper"])
@@ -104,7 +104,7 @@ def test_same_seed_same_network_although_learning_overlaps_the_arenas(tmp_path):
 
 
 def test_compare_runs_plot_draws_each_run_and_rejects_a_missing_log(tmp_path, capsys):
-    from agents.dqn import plots
+    from robozoo.agents.dqn import plots
     paths = {}
     for label, wins in (("a", [0, 0, 1, 1]), ("b", [1, 1, 1, 1])):
         path = tmp_path / f"{label}.csv"
@@ -118,9 +118,9 @@ def test_compare_runs_plot_draws_each_run_and_rejects_a_missing_log(tmp_path, ca
 
 
 def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
-    """agents.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
-    from agents.dqn import keep_learning
-    from agents.dqn.reference import PAPER_CHECKPOINT
+    """robozoo.agents.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
+    from robozoo.agents.dqn import keep_learning
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
     frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=2, seed=5, n_envs=2)
     assert frozen["battles"] == 2 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
     learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=2, seed=5, n_envs=2, learn=True, learning_starts=64)

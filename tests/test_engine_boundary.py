@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from arena import rules
-from arena.commands import Intent, action_values, flag, heading, number, sanitize
-from arena.engine import Arena, ArenaConfig
-from arena.geometry import box_intersects_segment, segments_intersect, sector_intersects_box
-from bots.battle import run_battle
+from robozoo.arena import rules
+from robozoo.arena.commands import Intent, action_values, flag, heading, number, sanitize
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.geometry import box_intersects_segment, segments_intersect, sector_intersects_box
+from robozoo.bots.battle import run_battle
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
 
@@ -115,7 +115,7 @@ def test_env_actions_of_the_wrong_shape_or_dtype_are_refused():
                      (np.ones(6, dtype=bool), "bool")):
         with pytest.raises(ValueError, match=why):
             action_values(bad, 6)
-    import arena
+    from robozoo import arena
     env = arena.parallel_env(num_robots=2)
     env.reset(seed=0)
     a, b = env.agents

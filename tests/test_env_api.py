@@ -5,9 +5,9 @@ import pytest
 from pettingzoo.test import (api_test, max_cycles_test, parallel_api_test, parallel_seed_test,
                              render_test, seed_test, state_test)
 
-import arena
-from arena import pettingzoo_env
-from arena.commands import Intent
+from robozoo import arena
+from robozoo.arena import pettingzoo_env
+from robozoo.arena.commands import Intent
 
 
 @pytest.mark.parametrize("action_type", ["raw", "normalized", "discrete"])
@@ -195,7 +195,7 @@ def test_reward_modes():
 
 def test_supersuit_recipe_runs_across_round_ends():
     ss = pytest.importorskip("supersuit")
-    from arena.wrappers import black_death, sb3_vec_env
+    from robozoo.arena.wrappers import black_death, sb3_vec_env
     env = black_death(arena.parallel_env(num_robots=3, action_type="normalized", max_cycles=150))
     env = ss.frame_stack_v2(env, 3)
     env = ss.frame_skip_v0(env, (1, 3))                      # needs env.unwrapped.np_random
@@ -214,7 +214,7 @@ def test_supersuit_recipe_runs_across_round_ends():
 
 
 def test_black_death_keeps_dead_agents_until_the_end():
-    from arena.wrappers import black_death
+    from robozoo.arena.wrappers import black_death
     env = black_death(arena.parallel_env(num_robots=4, action_type="discrete"))
     env.reset(seed=1)
     agents = list(env.agents)

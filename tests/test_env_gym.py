@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import bots.envs
-from bots.envs import ArenaEnv, PAPER_ACTIONS, TACTICS_ACTIONS
+import robozoo  # noqa: F401  (registers robozoo/Arena-v0)
+from robozoo.bots.envs import ArenaEnv, PAPER_ACTIONS, TACTICS_ACTIONS
 
 
 @pytest.mark.parametrize("kwargs", [dict(action_type="discrete"), dict(action_type="discrete", actions="tactics"),
@@ -20,7 +20,7 @@ def test_checkers_pass(kwargs, monkeypatch):
 
 
 def test_make_without_prior_import_and_robocode_names():
-    env = gymnasium.make("bots.envs:robozoo/Arena-v0", opponent="sample.SittingDuck", action_type="discrete")
+    env = gymnasium.make("robozoo.bots.envs:robozoo/Arena-v0", opponent="sample.SittingDuck", action_type="discrete")
     assert env.unwrapped.penv.robot_names == ["learner", "sittingduck"]
     assert env.action_space.n == len(PAPER_ACTIONS) == 5
     assert ArenaEnv(action_type="discrete", actions="tactics").action_space.n == len(TACTICS_ACTIONS) == 8
@@ -81,7 +81,7 @@ def test_truncation_and_determinism():
 
 
 def test_knowledge_frames_wrapper():
-    from agents.dqn.gym_frames import KnowledgeFrames
+    from robozoo.agents.dqn.gym_frames import KnowledgeFrames
     env = KnowledgeFrames(ArenaEnv(opponent="sittingduck", action_type="discrete", max_cycles=80))
     obs, info = env.reset(seed=1)
     assert obs.shape == (4, 80, 80) and obs.dtype == np.uint8 and env.observation_space.contains(obs)

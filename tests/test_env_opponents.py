@@ -1,11 +1,11 @@
 """Bots as opponents in the env: the same loop as tournaments, so the same scores as run_battle."""
 import pytest
 
-import arena
-from bots.battle import run_battle
-from bots.driver import BotDriver
-from bots.envs import parallel_env
-from bots.registry import resolve
+from robozoo import arena
+from robozoo.bots.battle import run_battle
+from robozoo.bots.driver import BotDriver
+from robozoo.bots.envs import parallel_env
+from robozoo.bots.registry import resolve
 
 
 def _drive(env, agent: str, bot: str, rounds: int, seed: int):
@@ -41,7 +41,7 @@ def test_env_with_opponents_scores_as_run_battle(pair, seed):
 
 def test_opponents_by_name_alias_file_and_controller(tmp_path):
     plugin = tmp_path / "x.py"
-    plugin.write_text("from bots import Robot\n\nclass Bot(Robot):\n    def run(self):\n"
+    plugin.write_text("from robozoo.bots import Robot\n\nclass Bot(Robot):\n    def run(self):\n"
                       "        while True:\n            yield from self.turn_right(30)\n")
     env = arena.parallel_env(opponents=["sample.Walls", f"{plugin}:Bot", "walls",
                                         lambda: BotDriver(resolve("sittingduck"), "duck")],

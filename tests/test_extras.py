@@ -35,7 +35,7 @@ def test_extras_hold_the_heavy_packages():
 
 def test_a_tournament_runs_without_the_extras(tmp_path):
     code = BLOCK + f"""
-from tournament.cli import main
+from robozoo.tournament.cli import main
 rc = main(["run", "--bots", "corners,walls", "--rounds", "1", "--workers", "1", "--quiet",
            "--db", {str(tmp_path / 't.sqlite')!r}, "--out", {str(tmp_path / 'tables')!r}])
 assert rc == 0, rc
@@ -49,7 +49,7 @@ print("ok")
 
 def test_default_outputs_go_to_runs_not_the_source_tree(tmp_path):
     code = """
-from tournament.cli import main
+from robozoo.tournament.cli import main
 assert main(["run", "--bots", "corners,walls", "--rounds", "1", "--workers", "1", "--quiet"]) == 0
 """
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300)

@@ -168,7 +168,7 @@ def test_committed_real_cache_covers_the_required_battles():
 # ------------------------------------------------------------------------------------------------
 
 def _battle(a: str, b: str, rounds: int, seed: int = 1) -> dict:
-    from bots.registry import BotError, resolve
+    from robozoo.bots.registry import BotError, resolve
     for name in (a, b):
         try:
             resolve(name)

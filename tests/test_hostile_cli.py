@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from tournament.cli import main
+from robozoo.tournament.cli import main
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
 
@@ -133,7 +133,7 @@ def test_a_plugin_named_like_a_built_in_gets_its_own_row(capsys, tmp_path):
 
 
 def test_the_id_follows_plugin_code_and_learned_weights(capsys, tmp_path, monkeypatch):
-    from tournament.schedule import Settings, make_entrants, schedule
+    from robozoo.tournament.schedule import Settings, make_entrants, schedule
     p = tmp_path / "bot.py"
     p.write_text(ATTACKS.read_text())
     ident = lambda: schedule("round-robin", make_entrants([f"{p}:Twin", "walls"]), Settings(), 0).id  # noqa: E731

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from bots.battle import run_battle
+from robozoo.bots.battle import run_battle
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
 SEED = 5

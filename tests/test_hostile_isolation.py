@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from bots import hygiene
-from bots.battle import run_battle
-from tournament.runner import must_retire, play
-from tournament.schedule import make_entrants, schedule, Settings
+from robozoo.bots import hygiene
+from robozoo.bots.battle import run_battle
+from robozoo.tournament.runner import must_retire, play
+from robozoo.tournament.schedule import make_entrants, schedule, Settings
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
 STORE_PATCH = ATTACKS.with_name("store_patch.py")
@@ -47,7 +47,7 @@ def worker_battle(bots, **kw):
     b = t.battles[0]
     d = b.as_dict()
     d["seed"] = SEED
-    from arena.results import BattleResult
+    from robozoo.arena.results import BattleResult
     out, _wall = play(d, {**Settings(rounds=2).battle_kwargs(), **kw})
     return BattleResult.from_dict(out)
 
@@ -85,7 +85,7 @@ def test_no_files_no_shell_no_network(tmp_path, monkeypatch, twin):
 def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other):
     poisoned = worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"])
     assert scores(poisoned) != scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED))  # it did bite
-    from arena import engine, rules
+    from robozoo.arena import engine, rules
     assert rules.ROBOT_HIT_DAMAGE == 0.6 and rules.bullet_damage(1) == 4.0
     assert engine._RADAR_TURN_RATE_RAD > 0.7 and engine.Arena._zap.__name__ == "_zap"
     assert not hasattr(engine.Arena, "_original_zap")
@@ -106,7 +106,7 @@ def test_a_trusted_bot_that_leaves_a_thread_retires_its_worker():
         t.join(timeout=2)
     assert not any(t.is_alive() for t in left)
     hygiene.baseline().restore()         # what the thread changed after the battle (why workers retire)
-    from arena import rules
+    from robozoo.arena import rules
     assert rules.ROBOT_HIT_DAMAGE == 0.6 and not hygiene.baseline().restore()
 
 

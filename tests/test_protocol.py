@@ -1,4 +1,4 @@
-"""The bot protocol (bots.protocol): messages, the sandboxed runner, and programs that speak it."""
+"""The bot protocol (robozoo.bots.protocol): messages, the sandboxed runner, and programs that speak it."""
 import json
 import math
 import sys
@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from arena.commands import Intent
-from arena.events import BulletHitEvent, BulletInfo, RoundEndedEvent, ScannedRobotEvent
-from arena.status import RobotStatus
-from bots import protocol
-from bots.battle import run_battle
-from tournament.cli import main
+from robozoo.arena.commands import Intent
+from robozoo.arena.events import BulletHitEvent, BulletInfo, RoundEndedEvent, ScannedRobotEvent
+from robozoo.arena.status import RobotStatus
+from robozoo.bots import protocol
+from robozoo.bots.battle import run_battle
+from robozoo.tournament.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "examples" / "protocol_bot.py"

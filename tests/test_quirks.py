@@ -11,13 +11,13 @@ import math
 
 import pytest
 
-from arena import rules
-from arena.commands import Intent
-from arena.engine import Arena, ArenaConfig
-from arena.events import (BulletHitBulletEvent, DeathEvent, HitByBulletEvent, HitRobotEvent,
+from robozoo.arena import rules
+from robozoo.arena.commands import Intent
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.events import (BulletHitBulletEvent, DeathEvent, HitByBulletEvent, HitRobotEvent,
                           ScannedRobotEvent)
-from bots import AdvancedRobot, Robot
-from bots.battle import run_battle
+from robozoo.bots import AdvancedRobot, Robot
+from robozoo.bots.battle import run_battle
 
 
 def make_arena(positions, advanced=None, **config):

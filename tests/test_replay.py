@@ -10,9 +10,9 @@ import cv2
 import numpy as np
 import pytest
 
-from arena import replay_html, replay_video
-from arena.replay import Recorder, Replay, ReplayError
-from bots.battle import run_battle
+from robozoo.arena import replay_html, replay_video
+from robozoo.arena.replay import Recorder, Replay, ReplayError
+from robozoo.bots.battle import run_battle
 
 ROOT = Path(__file__).resolve().parents[1]
 BOTS, SEED, ROUNDS = ["corners", "walls"], 5, 2
@@ -160,7 +160,7 @@ def test_html_page_draws_the_tick_in_headless_chromium(recorded, tmp_path):
 
 
 def test_tournament_record_and_replay_commands(tmp_path, capsys):
-    from tournament.cli import main
+    from robozoo.tournament.cli import main
     db = tmp_path / "t.sqlite"
     assert main(["run", "--bots", "dqn,walls", "--mode", "series", "--rounds", "1", "--record", "--workers", "1",
                  "--quiet", "--db", str(db), "--out", ""]) == 0
@@ -194,7 +194,7 @@ def test_tournament_record_and_replay_commands(tmp_path, capsys):
 
 def test_dqn_overlay_replays_the_paper_agent_s_own_battle(tmp_path, capsys):
     """dqn-paper plays with an opening radar sweep and exploratory runs: the overlay's rerun must too."""
-    from tournament.cli import main
+    from robozoo.tournament.cli import main
     db = tmp_path / "t.sqlite"
     assert main(["run", "--bots", "dqn-paper,sittingduck", "--mode", "series", "--rounds", "1", "--record",
                  "--workers", "1", "--quiet", "--db", str(db), "--out", "", "--seed", "203"]) == 0
@@ -207,8 +207,8 @@ def test_dqn_overlay_replays_the_paper_agent_s_own_battle(tmp_path, capsys):
 
 
 def test_watch_draws_in_the_terminal_and_records(tmp_path, capsys):
-    from tournament.cli import main
-    from tournament.replay import terminal_view
+    from robozoo.tournament.cli import main
+    from robozoo.tournament.replay import terminal_view
     assert main(["watch", "--bots", "corners,walls", "--rounds", "1", "--speed", "0", "--max-ticks", "60",
                  "--record", str(tmp_path / "w.rzr")]) == 0
     rp = Replay.load(tmp_path / "w.rzr")

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from bots import protocol
-from tournament import cli, robocode_bridge as rb
-from tournament.robocode_engine import EngineError, find_engine
+from robozoo.bots import protocol
+from robozoo.tournament import cli, robocode_bridge as rb
+from robozoo.tournament.robocode_engine import EngineError, find_engine
 
 
 def _engine():

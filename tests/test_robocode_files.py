@@ -1,9 +1,9 @@
-"""Robocode's file formats (tournament.robocode_files): .battle and -results, read and written."""
+"""Robocode's file formats (robozoo.tournament.robocode_files): .battle and -results, read and written."""
 import pytest
 
-from arena.scoring import Score
-from arena.settings import DEFAULT
-from tournament import robocode_files as rf
+from robozoo.arena.scoring import Score
+from robozoo.arena.settings import DEFAULT
+from robozoo.tournament import robocode_files as rf
 
 KNOWN = ["corners", "walls", "spinbot", "sittingduck", "tracker"]
 

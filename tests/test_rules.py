@@ -3,11 +3,11 @@ import math
 
 import pytest
 
-from arena import rules
-from bots.battle import run_battle
-from arena.commands import Intent
-from arena.engine import Arena, ArenaConfig
-from arena.events import BulletHitEvent, HitByBulletEvent, HitRobotEvent, HitWallEvent, ScannedRobotEvent
+from robozoo.arena import rules
+from robozoo.bots.battle import run_battle
+from robozoo.arena.commands import Intent
+from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.events import BulletHitEvent, HitByBulletEvent, HitRobotEvent, HitWallEvent, ScannedRobotEvent
 
 
 def make_arena(positions, advanced=(True, True), **config):
@@ -208,12 +208,12 @@ def test_round_ends_about_150_ticks_after_the_last_death():
     assert res.rounds[0].ticks == last_both_alive + 1 + 150
 
 
-# -- one home for the battle settings (arena.settings) ---------------------------------------------
+# -- one home for the battle settings (robozoo.arena.settings) ---------------------------------------------
 def test_every_entry_point_takes_its_defaults_from_arena_settings():
     import inspect
 
-    from arena.settings import DEFAULT
-    from tournament import robocode_files, schedule
+    from robozoo.arena.settings import DEFAULT
+    from robozoo.tournament import robocode_files, schedule
     sig = inspect.signature(run_battle).parameters
     assert {k: sig[k].default for k in DEFAULT.as_dict()} == DEFAULT.as_dict()
     s = schedule.Settings()
@@ -229,7 +229,7 @@ def test_every_entry_point_takes_its_defaults_from_arena_settings():
 @pytest.mark.parametrize("w,h,ok", [(400, 400, True), (5000, 5000, True), (399, 600, False),
                                     (800, 5001, False), (73, 73, False)])
 def test_the_cli_and_the_engine_accept_the_same_fields(w, h, ok):
-    from tournament.cli import UsageError, parse_field
+    from robozoo.tournament.cli import UsageError, parse_field
     try:
         ArenaConfig(width=w, height=h)
         engine_ok = True

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import pytest
 
-from bots.battle import run_battle
-from bots.registry import resolve
-from bots.table import BY_NAME, SAMPLE_BOTS
-from bots.standard.corners import Corners
+from robozoo.bots.battle import run_battle
+from robozoo.bots.registry import resolve
+from robozoo.bots.table import BY_NAME, SAMPLE_BOTS
+from robozoo.bots.standard.corners import Corners
 
 
 

@@ -15,13 +15,13 @@ from pathlib import Path
 import pytest
 from scipy import stats as sps
 
-from tournament.cli import main
+from robozoo.tournament.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 
 FAULTY = textwrap.dedent('''
     import os, time
-    from bots import Robot
+    from robozoo.bots import Robot
 
     class Crasher(Robot):
         def run(self):
@@ -173,7 +173,7 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path):
             "--workers", "2", "--out", "", "--quiet"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     killed_db = tmp_path / "killed.sqlite"
-    proc = subprocess.Popen([sys.executable, "-m", "tournament", *args, "--db", str(killed_db)],
+    proc = subprocess.Popen([sys.executable, "-m", "robozoo.tournament", *args, "--db", str(killed_db)],
                             cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     stored = _wait_for_battles(killed_db, 3, proc)
@@ -185,12 +185,12 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path):
     con.close()
     assert 3 <= partial < 18
 
-    resumed = subprocess.run([sys.executable, "-m", "tournament", *args, "--db", str(killed_db),
+    resumed = subprocess.run([sys.executable, "-m", "robozoo.tournament", *args, "--db", str(killed_db),
                               "--json", str(tmp_path / "resumed.json")],
                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     assert f"{partial} of 18 battles already played" in resumed.stderr
-    fresh = subprocess.run([sys.executable, "-m", "tournament", *args, "--db", str(tmp_path / "fresh.sqlite"),
+    fresh = subprocess.run([sys.executable, "-m", "robozoo.tournament", *args, "--db", str(tmp_path / "fresh.sqlite"),
                             "--json", str(tmp_path / "fresh.json")],
                            cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert fresh.returncode == 0, fresh.stderr
@@ -265,11 +265,11 @@ def test_example_plugin_package_installs_and_plays(tmp_path):
                           "--target", str(site), str(src)], capture_output=True, text=True, timeout=300)
     assert pip.returncode == 0, pip.stderr
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(site), str(ROOT)]))
-    listed = subprocess.run([sys.executable, "-m", "tournament", "bots", "--json"], env=env, cwd=tmp_path,
+    listed = subprocess.run([sys.executable, "-m", "robozoo.tournament", "bots", "--json"], env=env, cwd=tmp_path,
                             capture_output=True, text=True, timeout=120)
     bots = {b["name"]: b for b in json.loads(listed.stdout)}
     assert bots["wobbler"]["kind"] == "plugin" and "robozoo-example-plugin" in bots["wobbler"]["origin"]
-    played = subprocess.run([sys.executable, "-m", "tournament", "run", "--bots", "wobbler,sittingduck",
+    played = subprocess.run([sys.executable, "-m", "robozoo.tournament", "run", "--bots", "wobbler,sittingduck",
                              "--mode", "series", "--rounds", "2", "--db", str(tmp_path / "t.sqlite"),
                              "--json", str(tmp_path / "w.json"), "--out", "", "--quiet"],
                             env=env, cwd=tmp_path, capture_output=True, text=True, timeout=300)

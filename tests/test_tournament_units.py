@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from arena.results import BattleResult, RoundResult
-from arena.scoring import Score
-from tournament import battlefile, ratings, schedule, stats, tables
-from tournament.schedule import Settings
-from tournament.storage import Store
+from robozoo.arena.results import BattleResult, RoundResult
+from robozoo.arena.scoring import Score
+from robozoo.tournament import battlefile, ratings, schedule, stats, tables
+from robozoo.tournament.schedule import Settings
+from robozoo.tournament.storage import Store
 
 
 def ents(*names):
@@ -186,7 +186,7 @@ def test_store_roundtrip_and_resume_bookkeeping(tmp_path, rr_results):
 def test_store_reports_a_bad_file_in_one_line(tmp_path):
     bad = tmp_path / "bad.sqlite"
     bad.write_text("this is not a database" * 100)
-    from tournament.storage import StorageError
+    from robozoo.tournament.storage import StorageError
     with pytest.raises(StorageError) as e:
         Store(bad)
     assert "\n" not in str(e.value)

@@ -14,11 +14,11 @@ import subprocess
 import sys
 import time
 
-from arena.settings import DEFAULT
+from robozoo.arena.settings import DEFAULT
 
 
 def robozoo_in_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int]:
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     start = time.perf_counter()
     result = run_battle(bots, rounds=rounds, seed=seed)
     return time.perf_counter() - start, result.ticks
@@ -26,7 +26,7 @@ def robozoo_in_process(bots: list[str], rounds: int, seed: int) -> tuple[float, 
 
 def robozoo_whole_process(bots: list[str], rounds: int, seed: int) -> float:
     """Wall time of a fresh Python process that imports robozoo and runs the battle."""
-    code = (f"from bots.battle import run_battle; run_battle({bots!r}, rounds={rounds}, seed={seed}); "
+    code = (f"from robozoo.bots.battle import run_battle; run_battle({bots!r}, rounds={rounds}, seed={seed}); "
             "import sys; assert 'torch' not in sys.modules")
     start = time.perf_counter()
     subprocess.run([sys.executable, "-c", code], check=True)

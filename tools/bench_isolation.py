@@ -20,14 +20,14 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def timed(bots, rounds, seed, isolate):
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     t0 = time.perf_counter()
     result = run_battle(bots, rounds=rounds, seed=seed, isolate=isolate)
     return time.perf_counter() - t0, result
 
 
 def start_cost(spec: str, n: int = 3) -> float:
-    from bots import sandbox
+    from robozoo.bots import sandbox
     best = float("inf")
     for _ in range(n):
         t0 = time.perf_counter()
@@ -57,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     ex = timed([exec_spec, a.opponent], a.rounds, a.seed, True)
     ex_start = start_cost(exec_spec)
 
-    from bots import sandbox
+    from robozoo.bots import sandbox
     jail = sandbox.check(a.plugin)["jail"]
     us = lambda s, n: 1e6 * s / max(n, 1)   # noqa: E731
     per_tick_boxed = us(boxed[0] - start, ticks)

@@ -18,11 +18,11 @@ import time
 
 
 def play_before(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
-    """``tournament.runner.play`` before ``--record`` (commit 0fd9f37), for the baseline."""
-    from bots import hygiene
-    from bots.battle import run_battle
-    from tournament.runner import relabel
-    from tournament.schedule import BattleSpec
+    """``robozoo.tournament.runner.play`` before ``--record`` (commit 0fd9f37), for the baseline."""
+    from robozoo.bots import hygiene
+    from robozoo.bots.battle import run_battle
+    from robozoo.tournament.runner import relabel
+    from robozoo.tournament.schedule import BattleSpec
     base = hygiene.baseline()
     spec = BattleSpec.from_dict(spec_d)
     t0 = time.perf_counter()
@@ -41,8 +41,8 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=9)
     p.add_argument("--seed", type=int, default=1)
     a = p.parse_args(argv)
-    from tournament.runner import play
-    from tournament.schedule import BattleSpec, Settings
+    from robozoo.tournament.runner import play
+    from robozoo.tournament.schedule import BattleSpec, Settings
     bots = [b.strip() for b in a.bots.split(",") if b.strip()]
     spec = BattleSpec(0, tuple(bots), "bench", tuple(bots), tuple(bots), 0, a.seed).as_dict()
     plain = Settings(rounds=a.rounds).battle_kwargs()

@@ -29,10 +29,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from arena.settings import DEFAULT, curated
-from bots.battle import run_battle
-from bots.community.training import STANDARD_BOTS, TrainError, parse_opponents, progress
-from tournament.stats import mean_ci95
+from robozoo.arena.settings import DEFAULT, curated
+from robozoo.bots.battle import run_battle
+from robozoo.bots.community.training import STANDARD_BOTS, TrainError, parse_opponents, progress
+from robozoo.tournament.stats import mean_ci95
 
 FIG11_OPPONENTS = ("walls", "corners", "tracker", "spinbot", "ramfire")
 LEARNED = ("dqn", "qbot", "net", "bl4ck")
@@ -77,7 +77,7 @@ def wilson95(k: int, n: int) -> tuple[float, float]:
 
 def dqn_checkpoint() -> Path | None:
     """The checkpoint the dqn bot would load, or None when there is none (or no dqn bot)."""
-    from agents.dqn.bot import checkpoint_path
+    from robozoo.agents.dqn.bot import checkpoint_path
     path = checkpoint_path()
     return path if path.is_file() else None
 

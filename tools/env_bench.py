@@ -29,8 +29,8 @@ def _timed(fn, seconds: float) -> tuple[int, float, int]:
 
 
 def parallel_rate(seconds: float, **kwargs) -> tuple[float, float]:
-    import arena
-    from bots.envs import parallel_env
+    from robozoo import arena
+    from robozoo.bots.envs import parallel_env
     env = parallel_env(**kwargs) if kwargs.get("opponents") else arena.parallel_env(**kwargs)
     env.reset(seed=0)
     spaces = {a: env.action_space(a) for a in env.possible_agents}
@@ -49,7 +49,7 @@ def parallel_rate(seconds: float, **kwargs) -> tuple[float, float]:
 
 
 def gym_rate(seconds: float, **kwargs) -> tuple[float, float]:
-    from bots.envs import ArenaEnv
+    from robozoo.bots.envs import ArenaEnv
     env = ArenaEnv(**kwargs)
     env.reset(seed=0)
     env.action_space.seed(0)
@@ -65,7 +65,7 @@ def gym_rate(seconds: float, **kwargs) -> tuple[float, float]:
 
 
 def render_rate(seconds: float, scale: float) -> tuple[float, tuple[int, int]]:
-    import arena
+    from robozoo import arena
     env = arena.parallel_env(render_mode="rgb_array", render_scale=scale)
     env.reset(seed=1)
     for _ in range(40):
@@ -81,7 +81,7 @@ def render_rate(seconds: float, scale: float) -> tuple[float, tuple[int, int]]:
 
 
 def pettingzoo_benchmark() -> str:
-    import arena
+    from robozoo import arena
     from pettingzoo.test import performance_benchmark
     out = io.StringIO()
     with contextlib.redirect_stdout(out):

@@ -1,7 +1,7 @@
 """Differential testing of robozoo against the real Robocode engine (Debian's ``robocode`` 1.9.3.9).
 
 The same battles run headless in real Robocode (one JVM per battle, ``-DRANDOMSEED`` for
-repeatability) and in robozoo (``bots.battle.run_battle``); ``leaderboards/fidelity.md`` compares
+repeatability) and in robozoo (``robozoo.bots.battle.run_battle``); ``leaderboards/fidelity.md`` compares
 them. Real-engine results are cached in ``leaderboards/fidelity-real.json`` keyed by
 (robots, rounds, seed), so the report can be regenerated without Java (``--robozoo-only``).
 
@@ -29,10 +29,10 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Iterable, Sequence
 
-from arena import results as arena_results
-from arena.settings import DEFAULT, curated
-from bots import table
-from tournament import robocode_engine, robocode_files
+from robozoo.arena import results as arena_results
+from robozoo.arena.settings import DEFAULT, curated
+from robozoo.bots import table
+from robozoo.tournament import robocode_engine, robocode_files
 
 DEFAULT_CACHE = curated("fidelity-real.json")      # curated reports: found from the package, run anywhere
 DEFAULT_REPORT = curated("fidelity.md")
@@ -62,7 +62,7 @@ CPU_CONSTANT_NS = robocode_engine.CPU_CONSTANT_NS
 def battle_file_text(classes: Sequence[str], rounds: int, width: int = DEFAULT.width, height: int = DEFAULT.height,
                      gun_cooling_rate: float = DEFAULT.gun_cooling_rate,
                      inactivity_time: int = DEFAULT.inactivity_time, positions: str | None = None) -> str:
-    """Contents of a Robocode ``.battle`` file (``tournament.robocode_files.battle_text``)."""
+    """Contents of a Robocode ``.battle`` file (``robozoo.tournament.robocode_files.battle_text``)."""
     return robocode_files.battle_text(classes, rounds, width, height, gun_cooling_rate, inactivity_time,
                                       positions, comment="Battle Properties (written by tools.fidelity)")
 
@@ -72,7 +72,7 @@ java_command = robocode_engine.java_command   # the headless command line (roboc
 
 def parse_results(text: str) -> list[dict]:
     """Parse a Robocode ``-results`` file into one dict per robot, in rank order
-    (``tournament.robocode_files.parse_results``)."""
+    (``robozoo.tournament.robocode_files.parse_results``)."""
     try:
         return robocode_files.parse_results(text)
     except robocode_files.RobocodeFileError as exc:
@@ -205,7 +205,7 @@ def fill_real_cache(engine: RealEngine, workdir: Path, cache: dict, cache_path: 
 
 def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
     """Run one battle in robozoo and return an entry shaped like a real-engine cache entry."""
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     t0 = time.perf_counter()
     result = run_battle(list(bots), rounds=rounds, seed=seed)
     wall = time.perf_counter() - t0
@@ -220,12 +220,12 @@ def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
 
 
 def robozoo_available() -> str | None:
-    """None if ``bots.battle.run_battle`` can be imported, else the reason."""
+    """None if ``robozoo.bots.battle.run_battle`` can be imported, else the reason."""
     try:
-        from bots.battle import run_battle
+        from robozoo.bots.battle import run_battle
     except Exception as e:  # noqa: BLE001 - any import failure means "not available yet"
-        return f"arena.battle not importable ({type(e).__name__}: {e})"
-    return None if callable(run_battle) else "bots.battle.run_battle is not callable"
+        return f"robozoo.arena.battle not importable ({type(e).__name__}: {e})"
+    return None if callable(run_battle) else "robozoo.bots.battle.run_battle is not callable"
 
 
 def run_robozoo_all(battles: list[tuple[tuple[str, ...], int, int]]) -> dict[str, dict]:
@@ -324,7 +324,7 @@ def render_report(command: str, pairs: list[tuple[str, str]], melee: tuple[str, 
            f"Produced by: `{command}`", "",
            f"Real engine: {cache.get('engine', 'Robocode 1.9.3.9')} ({cache.get('settings', '')}), "
            "headless, 800x600, gun cooling 0.1, "
-           f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `bots.battle.run_battle` "
+           f"inactivity 450, `-DRANDOMSEED` = {', '.join(map(str, seeds))}; robozoo: `robozoo.bots.battle.run_battle` "
            f"with seed = {', '.join(map(str, seeds))}. {rounds} rounds per battle. "
            "Share = A total / (A total + B total), averaged over the seeds; "
            "real noise = |share(seed 1) − share(seed 2)| in the real engine (its own run-to-run spread); "
@@ -502,7 +502,7 @@ def parse_positions(text: str) -> list[tuple[float, float, float]]:
 
 def _state(body) -> str:
     """Robocode's RobotState for a robozoo body: DEAD, HIT_WALL, HIT_ROBOT (this tick) or ACTIVE."""
-    from arena.events import HitRobotEvent, HitWallEvent
+    from robozoo.arena.events import HitRobotEvent, HitWallEvent
     if not body.alive:
         return "DEAD"
     if any(isinstance(e, HitWallEvent) for e in body.events):
@@ -516,7 +516,7 @@ def robozoo_trace(bots: Sequence[str], seed: int, max_ticks: int, round_index: i
                   positions: list[tuple[float, float, float]] | None = None) -> dict:
     """The same per-tick snapshots as ``real_trace``, from robozoo's engine (turns 1..max_ticks)."""
 
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     ticks: list[dict] = []
 
     def on_tick(arena) -> None:

@@ -30,7 +30,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Sequence
 
-from arena.settings import DEFAULT, parse_field
+from robozoo.arena.settings import DEFAULT, parse_field
 
 ROOT = Path(__file__).absolute().parent.parent
 GOLDEN_DIR = ROOT / "tests" / "golden"
@@ -142,7 +142,7 @@ def traces(directory: Path = GOLDEN_DIR) -> list[Path]:
 # ------------------------------------------------------------------------------------------------
 
 def _state(body) -> str:
-    from arena.events import HitWallEvent
+    from robozoo.arena.events import HitWallEvent
     if not body.alive:
         return "DEAD"
     return "HIT_WALL" if any(isinstance(e, HitWallEvent) for e in body.events) else "ACTIVE"
@@ -154,7 +154,7 @@ def replay(doc: dict, seed: int | None = None) -> dict[int, dict[int, dict]]:
     ``seed`` (default: the trace's) only changes robozoo's random processing order of robots and
     bullets; a good trace does not depend on it (``record`` checks a few).
     """
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     wanted = {r["round"]: {t["turn"] for t in r["ticks"]} for r in doc["rounds_recorded"]}
     last_round = max(wanted)
     out: dict[int, dict[int, dict]] = {r: {} for r in wanted}
@@ -196,9 +196,9 @@ def complete(doc: dict) -> bool:
 def compare_results(doc: dict) -> list[str]:
     """The real ``-results`` file against robozoo's battle results, as Robocode prints them
     (integers); only for ``complete`` traces."""
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     from tools import fidelity as fd
-    from tournament import robocode_files
+    from robozoo.tournament import robocode_files
     res = run_battle(list(doc["bots"]), rounds=doc["rounds"], seed=doc["seed"], width=doc["width"],
                      height=doc["height"], start_positions=[tuple(p) for p in doc["positions"]])
     totals = res.totals

@@ -16,8 +16,8 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from arena.results import share
-from arena.settings import curated
+from robozoo.arena.results import share
+from robozoo.arena.settings import curated
 
 DEFAULT_REPORT = curated("real-robocode.md")
 
@@ -34,7 +34,7 @@ def real_rows(doc: dict) -> list[dict]:
 
 
 def arena_row(bot: str, opponent: str, rounds: int, seeds: Sequence[int]) -> dict:
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     shares, wins, bullets, opp_bullets = [], [], [], []
     for s in seeds:
         res = run_battle([bot, opponent], rounds=rounds, seed=s)
@@ -56,7 +56,7 @@ def render(rows: list[dict], arena: dict, seeds: Sequence[int], command: str) ->
     lines += ["", "Real Robocode: Debian's robocode 1.9.3.9 (OpenJDK 17), headless, `-DNOSECURITY=true`, "
               "`robocode.cpu.constant` pinned to 1 s, one battle per opponent (`-DRANDOMSEED` as in the "
               "command), the bot played through the Java bridge robot and the bot protocol "
-              "(`tournament robocode`). Arena: `bots.battle.run_battle`, seeds " + ",".join(map(str, seeds))
+              "(`tournament robocode`). Arena: `robozoo.bots.battle.run_battle`, seeds " + ",".join(map(str, seeds))
               + " (figures are means over those seeds). Shares are the bot's share of the pair's total "
               "score; wins are rounds won (1sts); bullet damage is the bot's (and the opponent's) over the battle. "
               "Robocode's results file rounds every component to an integer.", "",

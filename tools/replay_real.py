@@ -1,7 +1,7 @@
 """Real Robocode battles in robozoo's replay viewer, alone or beside robozoo from the same start.
 
 A real ``-recordXML`` record (or a committed golden trace, ``tests/golden/``) becomes an ordinary
-replay (``arena.replay.Replay.from_snapshots``), so ``tournament replay --file``, the GIF/MP4
+replay (``robozoo.arena.replay.Replay.from_snapshots``), so ``tournament replay --file``, the GIF/MP4
 exports and the web page show it like any robozoo battle. ``--side-by-side`` plays the same round
 in robozoo from the real round's start positions (as ``tools.fidelity --trace`` does) and shows
 both, with the fidelity tool's first divergence (``tools.fidelity.first_divergence``) as a note
@@ -24,7 +24,7 @@ import sys
 from pathlib import Path
 from typing import Sequence
 
-from arena.replay import Recorder, Replay
+from robozoo.arena.replay import Recorder, Replay
 from tools import fidelity as fd
 from tools import golden
 
@@ -103,7 +103,7 @@ def _degrees(ticks: list[dict]) -> dict:
 def robozoo_beside(real: Replay, bots: Sequence[str], seed: int, round_pos: int = 0) -> tuple[Replay, dict | None]:
     """Robozoo playing the ``round_pos``-th stored real round from its start (turn 0 positions);
     returns the replay and the first divergence (``fidelity.first_divergence``) against ``real``."""
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     r = real.rounds[round_pos]
     if r["first_turn"] != 0:
         raise fd.FidelityError("the real record has no turn 0 (start positions) for that round")
@@ -166,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from arena import replay_html, replay_video
+    from robozoo.arena import replay_html, replay_video
     a = build_parser().parse_args(argv)
     try:
         if a.golden:

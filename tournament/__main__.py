@@ -1,6 +1,6 @@
 import sys
 
-from tournament.cli import main
+from robozoo.tournament.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

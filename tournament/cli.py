@@ -15,7 +15,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from arena import settings as _settings
+from robozoo.arena import settings as _settings
 
 # generated outputs go to runs/ (or $ROBOZOO_RUNS), never into the source tree's leaderboards/
 DEFAULT_DB = str(_settings.runs_dir("tournaments.sqlite"))
@@ -34,7 +34,7 @@ class Parser(argparse.ArgumentParser):
 
 
 def parse_field(text: str) -> tuple[int, int]:
-    """``800x600`` -> (800, 600) within the engine's limits (``arena.settings``: 400..5000 a side)."""
+    """``800x600`` -> (800, 600) within the engine's limits (``robozoo.arena.settings``: 400..5000 a side)."""
     try:
         return _settings.parse_field(text)
     except ValueError as exc:
@@ -166,9 +166,9 @@ def build_parser() -> Parser:
     t.add_argument("--json", metavar="PATH", help="write the t-test tables as JSON")
     t.add_argument("--quiet", action="store_true", help="no live progress view")
 
-    from tournament import replay as _replay
+    from robozoo.tournament import replay as _replay
     _replay.add_parsers(sub, DEFAULT_DB)
-    from tournament import robocode_bridge as _robocode
+    from robozoo.tournament import robocode_bridge as _robocode
     _robocode.add_parser(sub, POSITIVE_INT, SEED)
 
     tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
@@ -183,11 +183,11 @@ def _resolve_roster(specs: list[str], note, start_timeout: float = 20.0) -> list
     """Drop (with one line each) the bots that cannot be imported or constructed.
 
     Built-in bots are checked here; plugins (files, exec: programs, other packages' entry points)
-    are imported and built only inside a sandbox (``bots.sandbox.check``), never in this process,
+    are imported and built only inside a sandbox (``robozoo.bots.sandbox.check``), never in this process,
     so a plugin that exits, hangs or patches robozoo at import cannot touch the tournament.
     """
-    from bots import sandbox
-    from bots.registry import BotError, available, is_plugin, resolve
+    from robozoo.bots import sandbox
+    from robozoo.bots.registry import BotError, available, is_plugin, resolve
     ok = []
     for spec in specs:
         if is_plugin(spec):
@@ -238,8 +238,8 @@ def _check_output(path: str | None, flag: str, is_dir: bool = False) -> None:
 def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     from rich.console import Console
 
-    from tournament import battlefile, runner, schedule, session, views
-    from tournament.storage import Store
+    from robozoo.tournament import battlefile, runner, schedule, session, views
+    from robozoo.tournament.storage import Store
 
     err = Console(stderr=True)
     note = lambda line: err.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)  # noqa: E731
@@ -247,7 +247,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     mode = a.mode
     bots = _bot_list(a.bots) if a.bots else []
     if a.battle_file:
-        from bots.registry import available
+        from robozoo.bots.registry import available
         bf = battlefile.load(a.battle_file, lambda: available().keys())
         values.update(rounds=bf.rounds, width=bf.width, height=bf.height,
                       gun_cooling_rate=bf.gun_cooling_rate, inactivity_time=bf.inactivity_time)
@@ -314,7 +314,7 @@ def cmd_bots(a: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from bots.registry import available
+    from robozoo.bots.registry import available
     bots = available()
     if a.json:
         print(json.dumps([{"name": b.name, "kind": b.kind, "origin": b.origin} for b in bots.values()], indent=2))
@@ -331,8 +331,8 @@ def cmd_bots(a: argparse.Namespace) -> int:
 def cmd_show(a: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from tournament import session, tables, views
-    from tournament.storage import Store
+    from robozoo.tournament import session, tables, views
+    from robozoo.tournament.storage import Store
     if a.json and a.db is None:
         try:
             doc = json.loads(Path(a.json).read_text())
@@ -363,7 +363,7 @@ def cmd_show(a: argparse.Namespace) -> int:
 def cmd_ttest(a: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from tournament import protocol, runner
+    from robozoo.tournament import protocol, runner
     counts = _int_list(a.battles, "--battles")
     if len(counts) < 2:
         raise UsageError("--battles needs at least two counts for a t-test, e.g. 10,100,500")
@@ -389,7 +389,7 @@ def cmd_ttest(a: argparse.Namespace) -> int:
                                 console=err)
     protocol.show(report)
     if a.json:
-        from tournament.session import clean_nan
+        from robozoo.tournament.session import clean_nan
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
         Path(a.json).write_text(json.dumps(clean_nan(report), indent=2) + "\n")
         err.print(f"wrote {a.json}", markup=False, highlight=False)
@@ -398,7 +398,7 @@ def cmd_ttest(a: argparse.Namespace) -> int:
 
 # -- train ------------------------------------------------------------------------------------------
 def cmd_train(a: argparse.Namespace) -> int:
-    from bots.registry import trainers
+    from robozoo.bots.registry import trainers
     TRAINERS = trainers()
     if a.bot in (None, "-h", "--help"):
         print(f"usage: tournament train BOT [ARGS...]   (BOT: {', '.join(TRAINERS)}; "
@@ -438,10 +438,10 @@ def main(argv: list[str] | None = None) -> int:
         if a.command == "ttest":
             return cmd_ttest(a)
         if a.command == "robocode":
-            from tournament import robocode_bridge
+            from robozoo.tournament import robocode_bridge
             return robocode_bridge.cmd_robocode(a, argv, UsageError)
         if a.command in ("replay", "watch"):
-            from tournament import replay
+            from robozoo.tournament import replay
             return (replay.cmd_replay(a) if a.command == "replay"
                     else replay.cmd_watch(a, parse_field, _bot_list))
         return cmd_train(a)
@@ -452,10 +452,10 @@ def main(argv: list[str] | None = None) -> int:
         print("tournament: interrupted; run the same command again to resume", file=sys.stderr)
         return 130
     except Exception as exc:   # one line for the known failure kinds
-        from bots.registry import BotError
-        from tournament.battlefile import BattleFileError
-        from tournament.storage import StorageError
-        from tournament.replay import ReplayError, ReplayUsageError
+        from robozoo.bots.registry import BotError
+        from robozoo.tournament.battlefile import BattleFileError
+        from robozoo.tournament.storage import StorageError
+        from robozoo.tournament.replay import ReplayError, ReplayUsageError
         if isinstance(exc, (BotError, BattleFileError, StorageError, ReplayError, ReplayUsageError)):
             print(f"tournament: error: {exc}", file=sys.stderr)
             return 2

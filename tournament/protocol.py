@@ -13,10 +13,10 @@ import math
 from rich.console import Console
 from rich.table import Table
 
-from arena.settings import DEFAULT
-from tournament import schedule, session, stats
-from tournament.runner import Runner
-from tournament.storage import Store
+from robozoo.arena.settings import DEFAULT
+from robozoo.tournament import schedule, session, stats
+from robozoo.tournament.runner import Runner
+from robozoo.tournament.storage import Store
 
 
 def _win_pct(results, label: str, other: str) -> float:
@@ -58,7 +58,7 @@ def run_ttest(bot: str, opponents: list[str], counts: list[int], rounds: int = 1
 
 def show(report: dict, console: Console | None = None) -> None:
     """Each opponent's t-test in Excel's layout (as in the paper's Tables 1 and 2)."""
-    from tournament.views import wide_console
+    from robozoo.tournament.views import wide_console
     console = console or wide_console()
     for tb in report["tables"]:
         w = tb["welch"]

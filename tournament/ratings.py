@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from arena.results import BattleResult, share as score_share
-from tournament.schedule import BattleSpec
+from robozoo.arena.results import BattleResult, share as score_share
+from robozoo.tournament.schedule import BattleSpec
 
 GLICKO2 = "glicko2"
 OPENSKILL = "openskill-plackett-luce"

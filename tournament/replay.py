@@ -1,7 +1,7 @@
 """``tournament replay`` (stored replays to GIF, MP4, a web page) and ``tournament watch`` (a battle
 drawn while it runs).
 
-``tournament run ... --record`` stores every battle's replay (``arena.replay``) in the tournament
+``tournament run ... --record`` stores every battle's replay (``robozoo.arena.replay``) in the tournament
 database, table ``replays``, keyed by tournament id and battle index; a battle is named
 ``TOURNAMENT:INDEX`` (an id prefix will do, ``INDEX`` alone is a battle of the latest tournament
 with replays; none: the latest recorded battle). ``--dqn`` replays the battle again with the DQN
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from arena.replay import ALIVE, ROBOT_FIELDS, Recorder, Replay, ReplayError
+from robozoo.arena.replay import ALIVE, ROBOT_FIELDS, Recorder, Replay, ReplayError
 
 
 class ReplayUsageError(Exception):
@@ -78,7 +78,7 @@ def battle_setup(store, tid: str, index: int) -> tuple[dict, dict]:
     """(the battle's spec, the ``run_battle`` keyword arguments of its tournament)."""
     row = store.db.execute("SELECT spec FROM battles WHERE tournament = ? AND idx = ?", (tid, index)).fetchone()
     t = store.tournament(tid)
-    from tournament.schedule import Settings
+    from robozoo.tournament.schedule import Settings
     return json.loads(row[0]), Settings(**t["config"]["settings"]).battle_kwargs()
 
 
@@ -87,9 +87,9 @@ def with_dqn_overlay(replay: Replay, bots: list, seed: int, battle_kwargs: dict,
                      which: int | None = None) -> tuple[Replay, str | None]:
     """Play the battle again with the (first, or ``which``-th) DQN robot logging its decisions;
     returns the replay with the overlay, and a warning when the rerun is not the recorded battle."""
-    from agents.dqn.overlay import DecisionLog, is_dqn, watching
-    from bots.battle import run_battle
-    from bots.registry import bot_name, is_plugin, resolve
+    from robozoo.agents.dqn.overlay import DecisionLog, is_dqn, watching
+    from robozoo.bots.battle import run_battle
+    from robozoo.bots.registry import bot_name, is_plugin, resolve
     specs = list(bots)
     candidates = [i for i, s in enumerate(specs) if not is_plugin(s) and is_dqn(resolve(s))]
     if which is not None:
@@ -190,8 +190,8 @@ def cmd_replay(a: argparse.Namespace) -> int:
 
 
 def _cmd_replay(a: argparse.Namespace) -> int:
-    from arena import replay_html, replay_video
-    from tournament.storage import Store
+    from robozoo.arena import replay_html, replay_video
+    from robozoo.tournament.storage import Store
     err = lambda line: print(line, file=sys.stderr)  # noqa: E731
     for v, flag in ((a.every, "--every"), (a.max_frames, "--max-frames")):
         if v is not None and v < 1:
@@ -336,8 +336,8 @@ def cmd_watch(a: argparse.Namespace, parse_field, bot_list) -> int:
     from rich.console import Console
     from rich.live import Live
 
-    from bots.battle import run_battle
-    from bots.registry import BotError, resolve, is_plugin
+    from robozoo.bots.battle import run_battle
+    from robozoo.bots.registry import BotError, resolve, is_plugin
     bots = bot_list(a.bots)
     if len(bots) < 2:
         raise ReplayUsageError("--bots needs at least two bots, e.g. dqn,walls")
@@ -363,7 +363,7 @@ def cmd_watch(a: argparse.Namespace, parse_field, bot_list) -> int:
 
     window = None
     if a.window:
-        from arena.render import HumanWindow
+        from robozoo.arena.render import HumanWindow
         window = HumanWindow(kw.get("width", 800), kw.get("height", 600), scale=0.75,
                              fps=int(a.speed) if a.speed > 0 else 1000)
 
@@ -391,7 +391,7 @@ def cmd_watch(a: argparse.Namespace, parse_field, bot_list) -> int:
 
     try:
         if window is not None:
-            from arena.render import render_rgb
+            from robozoo.arena.render import render_rgb
             try:
                 result = run(lambda arena: window.show(render_rgb(arena, 0.75)))
             finally:

@@ -2,8 +2,8 @@
 
 ``bridge/java/robozoo/`` is a Robocode robot (``RobozooBasicBridge`` for basic robozoo bots,
 ``RobozooBridge``, an AdvancedRobot, for ``advanced = True`` ones) that speaks the engine side of
-the bot protocol (``bots.protocol``) over a localhost TCP socket. ``DecisionServer`` is the bot side:
-it hosts any robozoo bot with the ordinary in-process ``bots.driver.BotDriver``, so the bot gets
+the bot protocol (``robozoo.bots.protocol``) over a localhost TCP socket. ``DecisionServer`` is the bot side:
+it hosts any robozoo bot with the ordinary in-process ``robozoo.bots.driver.BotDriver``, so the bot gets
 exactly the status, events and protocol decoding it gets in the arena. ``build_bridge`` compiles
 the Java source with the machine's ``javac`` against Debian's ``robocode.jar`` into a private
 working folder; ``play`` runs one battle headless (``-DNOSECURITY=true``: Robocode's security
@@ -22,13 +22,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
-from arena.events import BulletInfo, RoundEndedEvent
-from arena.results import BattleResult, RoundResult
-from arena.scoring import Score
-from arena.settings import DEFAULT
-from bots import protocol, table
-from tournament import robocode_files
-from tournament.robocode_engine import EngineError, RealEngine, java_command, prepare_workdir
+from robozoo.arena.events import BulletInfo, RoundEndedEvent
+from robozoo.arena.results import BattleResult, RoundResult
+from robozoo.arena.scoring import Score
+from robozoo.arena.settings import DEFAULT
+from robozoo.bots import protocol, table
+from robozoo.tournament import robocode_files
+from robozoo.tournament.robocode_engine import EngineError, RealEngine, java_command, prepare_workdir
 
 SOURCE_DIR = Path(__file__).resolve().parent.parent / "bridge" / "java" / "robozoo"
 PACKAGE = "robozoo"
@@ -104,8 +104,8 @@ class DecisionServer:
     """Hosts one robozoo bot behind the bot protocol for one bridge robot (one TCP connection)."""
 
     def __init__(self, spec: str, name: str, names: dict[str, str]):
-        from bots.driver import BotDriver
-        from bots.registry import resolve
+        from robozoo.bots.driver import BotDriver
+        from robozoo.bots.registry import resolve
         self.cls = resolve(spec)
         self.name = name
         self.names = names                     # Robocode robot name -> robozoo name (events, bullets)
@@ -252,7 +252,7 @@ def opponent_label(opponent: str, bot_name: str) -> str:
 def play(engine: RealEngine, wd: Path, bot: str, opponent: str, rounds: int, seed: int,
          width: int = DEFAULT.width, height: int = DEFAULT.height, timeout_s: float = 1800) -> RealBattle:
     """One battle in real Robocode: robozoo ``bot`` (through the bridge) vs the sample ``opponent``."""
-    from bots.registry import bot_name
+    from robozoo.bots.registry import bot_name
     if opponent not in SAMPLE_CLASSES:
         raise EngineError(f"'{opponent}' is not a Robocode sample bot; choose from: {', '.join(SAMPLE_CLASSES)}")
     prepare_workdir(engine, wd)
@@ -342,10 +342,10 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
 
     from rich.console import Console
 
-    from arena import settings as _settings
-    from bots.registry import BotError, bot_name
-    from tournament import schedule, session, tables, views
-    from tournament.robocode_engine import find_engine
+    from robozoo.arena import settings as _settings
+    from robozoo.bots.registry import BotError, bot_name
+    from robozoo.tournament import schedule, session, tables, views
+    from robozoo.tournament.robocode_engine import find_engine
 
     err = Console(stderr=True)
     opponents = [x.strip() for x in a.opponents.split(",") if x.strip()]
@@ -354,7 +354,7 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
         raise usage_error(f"unknown Robocode sample bot(s) {', '.join(bad) or '(none given)'}; choose from: "
                           f"{', '.join(SAMPLE_CLASSES)}")
     try:
-        from bots.registry import resolve
+        from robozoo.bots.registry import resolve
         resolve(a.bot)
     except BotError as exc:
         raise usage_error(str(exc)) from None

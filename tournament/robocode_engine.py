@@ -1,6 +1,6 @@
 """Debian's real Robocode engine: find it, prepare a working folder, build its command line.
 
-Shared by ``tournament robocode`` (``tournament.robocode_bridge``) and the research tools
+Shared by ``tournament robocode`` (``robozoo.tournament.robocode_bridge``) and the research tools
 (``tools.fidelity``, ``tools.golden``, ``tools.replay_real``), which import it from here.
 Section 1 of ``robocode-rules.md`` is the reference: Java 17 needs ``--add-opens`` for the jar
 URL handler, the CPU constant is pinned so that a loaded machine skips no turns, and

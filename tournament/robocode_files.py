@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
-from arena.scoring import Score
-from arena.settings import BATTLE_FILE_ROUNDS, DEFAULT, MAX_FIELD, MIN_FIELD
+from robozoo.arena.scoring import Score
+from robozoo.arena.settings import BATTLE_FILE_ROUNDS, DEFAULT, MAX_FIELD, MIN_FIELD
 
 # robocode.battle.* key (lower case) -> (BattleFile attribute, type)
 KEYS = {
@@ -98,7 +98,7 @@ def robot_name(robocode_name: str, known: Iterable[str]) -> str | None:
 def robocode_class(name: str) -> str:
     """Registry name -> the Robocode class a battle file names (``corners`` -> ``sample.Corners``);
     a bot without a Robocode counterpart keeps its own name."""
-    from bots.table import BY_NAME
+    from robozoo.bots.table import BY_NAME
     row = BY_NAME.get(name)
     return row.robocode if row is not None and row.robocode else name
 

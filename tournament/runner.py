@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from multiprocessing.connection import wait
 from typing import Callable, Iterable, Protocol
 
-from arena.results import BattleResult
-from tournament.schedule import BattleSpec, Settings
+from robozoo.arena.results import BattleResult
+from robozoo.tournament.schedule import BattleSpec, Settings
 
 BACKENDS = ("local", "ray")
 # Workers run with a fixed string-hash seed, so a bot that iterates a set of strings behaves the
@@ -36,7 +36,7 @@ class Outcome:
     attempts: int
     wall_s: float
     error: str | None = None
-    replay: bytes | None = None     # the battle's replay file (arena.replay), with --record
+    replay: bytes | None = None     # the battle's replay file (robozoo.arena.replay), with --record
 
 
 OnOutcome = Callable[[Outcome], None]
@@ -66,17 +66,17 @@ def play(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
     """Play one battle (in whatever process runs it); returns the relabelled result as a dict.
 
     The process's shared state (rule constants, handler tables, the engine's methods, ...) is
-    put back after the battle (``bots.hygiene``), so an in-process bot cannot change the next one.
+    put back after the battle (``robozoo.bots.hygiene``), so an in-process bot cannot change the next one.
     """
-    from bots import hygiene
-    from bots.battle import run_battle
+    from robozoo.bots import hygiene
+    from robozoo.bots.battle import run_battle
 
     base = hygiene.baseline()
     spec = BattleSpec.from_dict(spec_d)
     settings_d = dict(settings_d)
     recorder = None
-    if settings_d.pop("record", False):        # --record: keep a replay (tournament.replay)
-        from arena.replay import Recorder
+    if settings_d.pop("record", False):        # --record: keep a replay (robozoo.tournament.replay)
+        from robozoo.arena.replay import Recorder
         recorder = Recorder({"labels": list(spec.labels), "seed": spec.seed, "battle": spec.index})
     t0 = time.perf_counter()
     try:
@@ -94,7 +94,7 @@ def play(spec_d: dict, settings_d: dict) -> tuple[dict, float]:
 def must_retire() -> bool:
     """After a battle: this worker cannot be made clean again (a thread left running, or state
     that would not restore), so it must exit and be replaced."""
-    from bots import hygiene
+    from robozoo.bots import hygiene
     base = hygiene.baseline()
     return bool(base.threads_left() or base.restore())
 
@@ -117,20 +117,20 @@ def _die_with_parent() -> None:
 
 def _prepare_worker() -> None:
     """Import the engine and every built-in bot before any battle, then record the baseline that
-    ``play`` restores after each battle (``bots.hygiene``)."""
+    ``play`` restores after each battle (``robozoo.bots.hygiene``)."""
     import importlib
     import pkgutil
 
-    import arena
-    import bots
-    from bots import hygiene
-    from bots.table import BY_NAME
+    from robozoo import arena
+    from robozoo import bots
+    from robozoo.bots import hygiene
+    from robozoo.bots.table import BY_NAME
     # every module of the engine and the bot API (the tournament's modules that play a part here
     # are imported already), so the baseline holds them as they were imported: a module first
     # imported by a bot could be patched before it is recorded
     names = [m.name for pkg in (arena, bots)
              for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".")
-             if not m.name.startswith(("bots.standard.", "bots.community."))]
+             if not m.name.startswith(("robozoo.bots.standard.", "robozoo.bots.community."))]
     names += [row.target.split(":", 1)[0] for row in BY_NAME.values()]
     for name in names:
         try:

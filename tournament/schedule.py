@@ -11,8 +11,8 @@ from dataclasses import asdict, dataclass, field
 from itertools import combinations
 from pathlib import Path
 
-from arena.rules import MAX_SKIPPED_TURNS
-from arena.settings import DEFAULT, BattleSettings
+from robozoo.arena.rules import MAX_SKIPPED_TURNS
+from robozoo.arena.settings import DEFAULT, BattleSettings
 
 MODES = ("round-robin", "melee", "series")
 
@@ -40,7 +40,7 @@ class Settings:
         return BattleSettings(self.width, self.height, self.rounds, self.gun_cooling_rate, self.inactivity_time)
 
     def battle_kwargs(self) -> dict:
-        """Keyword arguments for ``bots.battle.run_battle``."""
+        """Keyword arguments for ``robozoo.bots.battle.run_battle``."""
         return asdict(self)
 
 
@@ -139,9 +139,9 @@ def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None) 
 
     Labels never collide, not even in case: a registry bot keeps its name, and a plugin whose
     class is named like a registry bot or like another plugin goes by its full spec (then by
-    ``spec (2)``, ...). ``fingerprints`` (spec -> hash) default to ``bots.registry.fingerprint``.
+    ``spec (2)``, ...). ``fingerprints`` (spec -> hash) default to ``robozoo.bots.registry.fingerprint``.
     """
-    from bots.registry import BY_NAME, fingerprint
+    from robozoo.bots.registry import BY_NAME, fingerprint
     if len(set(specs)) != len(specs):
         twice = next(s for s in specs if specs.count(s) > 1)
         raise ScheduleError(f"bot '{twice}' is listed twice; name each bot once")

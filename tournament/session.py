@@ -6,11 +6,11 @@ from pathlib import Path
 
 from rich.console import Console
 
-from tournament import tables
-from tournament.runner import Outcome, Runner
-from tournament.schedule import Settings, Tournament
-from tournament.storage import Store
-from tournament.views import LiveView
+from robozoo.tournament import tables
+from robozoo.tournament.runner import Outcome, Runner
+from robozoo.tournament.schedule import Settings, Tournament
+from robozoo.tournament.storage import Store
+from robozoo.tournament.views import LiveView
 
 
 def play(t: Tournament, store: Store, runner: Runner, command: str | None = None,
@@ -26,7 +26,7 @@ def execute(t: Tournament, store: Store, runner: Runner, command: str | None = N
     store.register(t.id, t.mode, t.config(), list(t.battles), command)
     done = store.done(t.id)
     if getattr(runner, "record", False):      # --record: battles stored without a replay play again
-        from tournament.replay import recorded
+        from robozoo.tournament.replay import recorded
         done -= {i for i in done if i not in recorded(store, t.id)}
     todo = [b for b in t.battles if b.index not in done]
     with LiveView(total=len(t.battles), done=len(done), rounds_per_battle=t.settings.rounds,

@@ -10,9 +10,9 @@ import sqlite3
 import time
 from pathlib import Path
 
-from arena.results import BattleResult
-from arena.scoring import PLACE_FIELDS, SCORE_FIELDS
-from tournament.schedule import BattleSpec
+from robozoo.arena.results import BattleResult
+from robozoo.arena.scoring import PLACE_FIELDS, SCORE_FIELDS
+from robozoo.tournament.schedule import BattleSpec
 
 SCHEMA = f"""
 CREATE TABLE IF NOT EXISTS tournaments (
@@ -53,7 +53,7 @@ CREATE TABLE IF NOT EXISTS replays (
     tournament TEXT NOT NULL,
     idx INTEGER NOT NULL,
     created REAL NOT NULL,
-    data BLOB NOT NULL,          -- an arena.replay file (tournament run --record; tournament replay)
+    data BLOB NOT NULL,          -- an robozoo.arena.replay file (tournament run --record; tournament replay)
     PRIMARY KEY (tournament, idx)
 );
 CREATE TABLE IF NOT EXISTS battle_faults (

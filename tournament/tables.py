@@ -25,10 +25,10 @@ from itertools import combinations
 
 import numpy as np
 
-from arena.results import BattleResult, share
-from arena.scoring import Score
-from tournament import ratings, robocode_files
-from tournament.schedule import BattleSpec
+from robozoo.arena.results import BattleResult, share
+from robozoo.arena.scoring import Score
+from robozoo.tournament import ratings, robocode_files
+from robozoo.tournament.schedule import BattleSpec
 
 RUMBLE_METRICS = ("aps", "pwin", "survival_pct", "anpp", "vote")
 BOOTSTRAP_SAMPLES = 400

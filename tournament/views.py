@@ -9,7 +9,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, ProgressColum
 from rich.table import Table
 from rich.text import Text
 
-from tournament import tables
+from robozoo.tournament import tables
 
 
 def wide_console(stderr: bool = False) -> Console:

@@ -1,6 +1,6 @@
 """Training arenas: real battles in worker processes, stepped together by one learner.
 
-Each worker process plays battles forever, ``bots.battle.run_battle([dqn, opponent], ...)``, the
+Each worker process plays battles forever, ``robozoo.bots.battle.run_battle([dqn, opponent], ...)``, the
 same path tournaments use. Its ``dqn`` robot is the ordinary ``DQNRobot`` with a policy that
 asks the learner: at every decision it sends the observation and the reward since the last
 decision over a pipe and waits for the action (as the paper's robot asked its outside server).
@@ -28,9 +28,9 @@ from typing import Sequence
 
 import numpy as np
 
-from agents.dqn.bot import DQNRobot
-from agents.dqn.frames import FrameStack
-from agents.dqn.observation import VECTOR_FEATURES
+from robozoo.agents.dqn.bot import DQNRobot
+from robozoo.agents.dqn.frames import FrameStack
+from robozoo.agents.dqn.observation import VECTOR_FEATURES
 
 
 class TrainingDQN(DQNRobot):
@@ -86,7 +86,7 @@ class RemotePolicy:
 
 def _worker(conn, index: int, seed: int, obs: str, actions: tuple[str, ...], opponents: list[str],
             rounds: int, opening_scan: bool) -> None:
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
 
     policy = RemotePolicy(conn, obs, actions, opening_scan)
     policy.opponents = list(opponents)

@@ -1,10 +1,10 @@
 """Bare torch benchmark: DQN updates/s of the paper's network on random minibatches.
 
-    python -m agents.dqn.bench [--batch-size 32] [--threads 1] [--seconds 10]
-    python -m agents.dqn.bench --loop-seconds 60     # and the training loops beside it, in one run
+    python -m robozoo.agents.dqn.bench [--batch-size 32] [--threads 1] [--seconds 10]
+    python -m robozoo.agents.dqn.bench --loop-seconds 60     # and the training loops beside it, in one run
 
 This is the ceiling the training loop is measured against: the same network, batch, loss and
-optimizer as ``agents.dqn.learner.Learner``, without replay sampling or battles. It prints the
+optimizer as ``robozoo.agents.dqn.learner.Learner``, without replay sampling or battles. It prints the
 CPU's vector extensions first, because bf16 autocast and the channels-last format pay only on
 some CPUs (AVX-512 / AMX), and reports every speed-up as a ratio measured in the same run.
 """
@@ -18,7 +18,7 @@ import torch.nn.functional as F
 
 from pathlib import Path
 
-from agents.dqn.network import N_ACTIONS, QNetwork
+from robozoo.agents.dqn.network import N_ACTIONS, QNetwork
 
 OLD_LOOP_COMMIT = "4ef70cc"   # the callback-driven loop that issue 9 measured (34 updates/s, 139 decisions/s)
 
@@ -84,9 +84,9 @@ def loop_rate(seconds: float, bf16: bool, n_envs: int, seed: int = 0, threads: i
     frames and the paper's CNN, one update per 4 decisions) over ``seconds``."""
     import tempfile
 
-    from agents.dqn import train
-    from agents.dqn.config import parse
-    from agents.dqn.learner import Learner
+    from robozoo.agents.dqn import train
+    from robozoo.agents.dqn.config import parse
+    from robozoo.agents.dqn.learner import Learner
     with tempfile.TemporaryDirectory() as tmp:
         cfg = parse(["--preset", "paper", "--curriculum", "sittingduck:100000@0.1", "--learning-starts", "500",
                      "--n-envs", str(n_envs), "--max-seconds", str(seconds), "--checkpoint-every", "1000000",
@@ -114,7 +114,7 @@ def old_loop_rate(seconds: float, commit: str = OLD_LOOP_COMMIT) -> tuple[float,
             tar = subprocess.run(["git", "-C", str(root), "archive", commit, "agents", "arena", "bots"],
                                  capture_output=True, check=True).stdout
             subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
-            out = subprocess.run([sys.executable, "-m", "agents.dqn.throughput", "--slices", "1", "--seconds",
+            out = subprocess.run([sys.executable, "-m", "robozoo.agents.dqn.throughput", "--slices", "1", "--seconds",
                                   str(seconds), "--threads", "1"], cwd=tmp, capture_output=True, text=True,
                                  check=True, env={"PYTHONPATH": tmp, "PATH": "/usr/bin:/bin"}).stdout
         except (OSError, subprocess.CalledProcessError) as exc:
@@ -124,7 +124,7 @@ def old_loop_rate(seconds: float, commit: str = OLD_LOOP_COMMIT) -> tuple[float,
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m agents.dqn.bench", description=__doc__.splitlines()[0],
+    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.bench", description=__doc__.splitlines()[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--batch-size", type=int, default=32, help="minibatch of the bare update")
     p.add_argument("--threads", type=int, default=1, help="torch intra-op threads")

@@ -5,7 +5,7 @@ Every decision is one blocking Robocode command that completes before the next d
 The gun and radar are fixed to the body (no adjust flags), so the agent aims and scans by turning.
 
 What the agent knows, and so what its frames show, is only what a Robocode robot can know
-(``agents.dqn.knowledge``): its own position and heading, each rival's position and heading at
+(``robozoo.agents.dqn.knowledge``): its own position and heading, each rival's position and heading at
 its last scan, and enemy bullets *inferred* from the rivals' energy drops (Robocode robots cannot
 see bullets; the paper's agent sent "the locations of enemy bullets" without saying how).
 
@@ -16,7 +16,7 @@ the start energy 100). With one rival this is exactly the paper's formula.
 A policy object decides: ``policy.observe(frame, reward)`` returns the next action and
 ``policy.finish(reward, done)`` closes a round. The default policy loads the shipped checkpoint
 ``agents/dqn/checkpoints/dqn.pt`` (or ``$ROBOZOO_DQN_CHECKPOINT``) and acts (nearly) greedily;
-training (``agents.dqn.train``) plugs in a learning policy instead.
+training (``robozoo.agents.dqn.train``) plugs in a learning policy instead.
 """
 from __future__ import annotations
 
@@ -26,13 +26,13 @@ from typing import Protocol
 
 import numpy as np
 
-from arena import rules
-from bots import tactics
-from bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
-from bots.api import Robot
-from agents.dqn.frames import FRAME_STYLES, FrameStack, render
-from agents.dqn.knowledge import Knowledge
-from agents.dqn.observation import vector_observation
+from robozoo.arena import rules
+from robozoo.bots import tactics
+from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
+from robozoo.bots.api import Robot
+from robozoo.agents.dqn.frames import FRAME_STYLES, FrameStack, render
+from robozoo.agents.dqn.knowledge import Knowledge
+from robozoo.agents.dqn.observation import vector_observation
 
 CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
 DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 2 (leaderboards/dqn/results.md)
@@ -44,7 +44,7 @@ GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
 AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
 MAX_REPEAT = 36        # decisions an exploratory run can last at most: a full turn in 10-degree steps
 ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS,
-               "tactics": TACTICS_ACTIONS}   # macro tactics, see bots.tactics
+               "tactics": TACTICS_ACTIONS}   # macro tactics, see robozoo.bots.tactics
 
 
 def energy_reward(agent_prev: float, agent_now: float, rivals_prev: float, rivals_now: float) -> float:
@@ -130,7 +130,7 @@ def checkpoint_path(path: str | Path | None = None) -> Path:
 
 def default_policy(path: str | Path | None = None) -> GreedyPolicy:
     """A greedy policy on the shipped (or given) checkpoint; raises CheckpointError (one line)."""
-    from agents.dqn.learner import load_policy_net, read_checkpoint
+    from robozoo.agents.dqn.learner import load_policy_net, read_checkpoint
     import torch
     path = checkpoint_path(path)
     key = str(path.resolve())
@@ -225,7 +225,7 @@ class DQNRobot(Robot):
     def observation(self, kind: str = "frames") -> np.ndarray:
         """This decision's input: an 80x80 frame (the policy stacks 4; ``frames-aim`` draws the
         gun's aim ray, ``frames-ego`` the gun-up view around the agent, ``frames-ego-fit`` the same with
-        the whole field fitted in; ``agents.dqn.frames.FRAME_STYLES``) or the knowledge vector
+        the whole field fitted in; ``robozoo.agents.dqn.frames.FRAME_STYLES``) or the knowledge vector
         (``vector``)."""
         if kind == "vector":
             tact = getattr(self, "_tactician", None)
@@ -262,7 +262,7 @@ class DQNAimRobot(DQNRobot):
 
 
 def _paper_robot():
-    from agents.dqn.reference import PAPER_CHECKPOINT, DQNPaperRobot
+    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT, DQNPaperRobot
     return DQNPaperRobot, PAPER_CHECKPOINT
 
 
@@ -274,8 +274,8 @@ def __getattr__(name: str):
     """``DQNBot`` / ``DQNAimBot`` (the registry's entries) are the robots after checking that their
     checkpoint loads, so a missing or corrupt file is one clear BotError line up front."""
     if name in _CHECKED:
-        from agents.dqn.learner import CheckpointError
-        from bots.registry import BotError
+        from robozoo.agents.dqn.learner import CheckpointError
+        from robozoo.bots.registry import BotError
         cls, path = _CHECKED[name]()
         try:
             default_policy(path)

@@ -1,11 +1,11 @@
 """The trained agent against the no-learning reference policies, on the same battles.
 
-    python -m agents.dqn.compare                                   # dqn vs dqn-random and every dqn-fixed-*
-    python -m agents.dqn.compare --agents dqn,dqn-random --opponents walls,spinbot --seeds 101 --rounds 10
+    python -m robozoo.agents.dqn.compare                                   # dqn vs dqn-random and every dqn-fixed-*
+    python -m robozoo.agents.dqn.compare --agents dqn,dqn-random --opponents walls,spinbot --seeds 101 --rounds 10
 
 Every agent fights every opponent on the same battle seeds (35-round battles by default; the
 default seeds 101-103 are never used in training, whose battle seeds are derived as in
-``agents.dqn.arenas``). For each agent: its mean score share and round-win rate per opponent, and
+``robozoo.agents.dqn.arenas``). For each agent: its mean score share and round-win rate per opponent, and
 for each trained agent (``dqn``, ``dqn@PATH``) a one-sided paired t-test of its score share against
 each other agent's, paired over (opponent, seed). Writes ``OUT.md`` and ``OUT.json``.
 """
@@ -19,10 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-from arena.settings import runs_dir
+from robozoo.arena.settings import runs_dir
 
-from bots.actions import TACTICS_ACTIONS
-from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
+from robozoo.bots.actions import TACTICS_ACTIONS
+from robozoo.bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 
 REFERENCES = ("dqn-random",) + tuple(f"dqn-fixed-{a}" for a in TACTICS_ACTIONS)
 
@@ -39,7 +39,7 @@ def agent_bot(agent: str):
     policy, whose action counts the report shows."""
     if agent != "dqn" and "@" not in agent:
         return agent, None
-    from agents.dqn.bot import DQNRobot, default_policy
+    from robozoo.agents.dqn.bot import DQNRobot, default_policy
     path, eps, repeat = parse_network_spec(agent)
     policy = default_policy(path)
     if eps is not None:
@@ -62,7 +62,7 @@ def parse_network_spec(agent: str) -> tuple[str | None, float | None, bool]:
 
 
 def _battle(job: tuple[str, str, int, int]) -> dict:
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     agent, opponent, seed, rounds = job
     bot, policy = agent_bot(agent)
     r = run_battle([bot, opponent], rounds=rounds, seed=seed)
@@ -78,11 +78,11 @@ def weights_hash(agent: str) -> str | None:
     """sha256 of the checkpoint an agent plays (None for bots without a network): rows are reused
     only while it is unchanged. Covers ``dqn@PATH`` and every registered network (``dqn``, ``dqn-paper``)."""
     import hashlib
-    from agents.dqn.bot import DQNRobot, checkpoint_path
+    from robozoo.agents.dqn.bot import DQNRobot, checkpoint_path
     if "@" in agent:
         path = checkpoint_path(agent.split("@", 1)[1].partition("~")[0])
     else:
-        from bots.registry import BotError, resolve
+        from robozoo.bots.registry import BotError, resolve
         try:
             robot = resolve(agent)
         except BotError:
@@ -178,7 +178,7 @@ def action_shares(res: dict, agent: str) -> dict[str, dict[str, float]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m agents.dqn.compare", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.compare", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--agents", default=",".join(("dqn",) + REFERENCES),
                    help="bots to compare (registry names, or dqn@PATH for a checkpoint); the first is tested "
@@ -192,15 +192,15 @@ def main(argv: list[str] | None = None) -> int:
                    help="earlier OUT.json files (comma-separated) with the same --rounds: their battles are not replayed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = p.parse_args(argv)
-    from agents.dqn.learner import CheckpointError
-    from bots.registry import BotError, resolve
+    from robozoo.agents.dqn.learner import CheckpointError
+    from robozoo.bots.registry import BotError, resolve
     agents = [x.strip() for x in a.agents.split(",") if x.strip()]
     opponents = [x.strip() for x in a.opponents.split(",") if x.strip()]
     try:
         seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
         for b in agents + opponents:
             if "@" in b:
-                from agents.dqn.bot import default_policy
+                from robozoo.agents.dqn.bot import default_policy
                 default_policy(parse_network_spec(b)[0])
             else:
                 resolve(b)
@@ -221,7 +221,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         reuse += old["rows"]
     res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress, reuse)
-    cmd = "python -m agents.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
+    cmd = "python -m robozoo.agents.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
     md = markdown(res, cmd.strip())
     print(md)
     out = Path(a.out)

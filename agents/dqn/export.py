@@ -1,7 +1,7 @@
 """Write a slim (weights-only, a few MB) copy of a training checkpoint, e.g. the shipped one.
 
-    python -m agents.dqn.export runs/dqn/dqn.pt agents/dqn/checkpoints/dqn.pt
-    python -m agents.dqn.export runs/paper-true-s1/dqn.pt agents/dqn/checkpoints/dqn-paper.pt --eval-epsilon 0.2 --eval-repeat
+    python -m robozoo.agents.dqn.export runs/dqn/dqn.pt agents/dqn/checkpoints/dqn.pt
+    python -m robozoo.agents.dqn.export runs/paper-true-s1/dqn.pt agents/dqn/checkpoints/dqn-paper.pt --eval-epsilon 0.2 --eval-repeat
 
 ``--eval-epsilon`` and ``--eval-repeat`` set how the bot plays the copy (chosen on validation
 seeds after training); the training's own settings stay in the copy's config.
@@ -23,7 +23,7 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     if a.eval_epsilon is not None and not 0.0 <= a.eval_epsilon <= 1.0:
         p.exit(2, f"error: --eval-epsilon {a.eval_epsilon} is not a probability: give a number from 0 to 1\n")
-    from agents.dqn.learner import CheckpointError, Learner
+    from robozoo.agents.dqn.learner import CheckpointError, Learner
     try:
         learner = Learner.load(a.src)
     except CheckpointError as exc:

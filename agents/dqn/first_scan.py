@@ -1,7 +1,7 @@
 """When does the agent first see its rival, and how do its shots and turns go wrong?
 
-    python -m agents.dqn.first_scan CHECKPOINT [--opponent sittingduck] [--rounds 16] [--epsilon 0.05] [--repeat]
-    python -m agents.dqn.first_scan CHECKPOINT --battle-rounds 35 --rounds 1 --seed 202 --epsilon 0.2 --repeat
+    python -m robozoo.agents.dqn.first_scan CHECKPOINT [--opponent sittingduck] [--rounds 16] [--epsilon 0.05] [--repeat]
+    python -m robozoo.agents.dqn.first_scan CHECKPOINT --battle-rounds 35 --rounds 1 --seed 202 --epsilon 0.2 --repeat
 
 Plays battles of the ``dqn`` robot on ``CHECKPOINT`` (one round each, or ``--battle-rounds``, so
 that it replays the very rounds of a ``compare`` battle) and prints, per round: whether it won, its decisions, the decision at which the rival was first scanned (the frames show a rival
@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from agents.dqn.bot import DQNRobot, GreedyPolicy, default_policy
+from robozoo.agents.dqn.bot import DQNRobot, GreedyPolicy, default_policy
 
 HALF_ROBOT = 18.0      # px: a line of fire farther than this from the rival's centre misses it
 
@@ -54,7 +54,7 @@ def first_scans(checkpoint: str, opponent: str = "sittingduck", rounds: int = 16
                 seed: int = 500, repeat: bool = False, battle_rounds: int = 1) -> list[dict]:
     """One record per round: ``rounds`` battles of ``battle_rounds`` rounds each, on battle seeds
     ``seed`` .. ``seed + rounds - 1``."""
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     base = default_policy(checkpoint)
     # seed None: the draws follow each round's start position, so a round is the very round that
     # compare and tournaments play with the same battle seed and epsilon
@@ -93,7 +93,7 @@ def _round_record(log: list[tuple], fire: int | None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m agents.dqn.first_scan", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.first_scan", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("checkpoint", help="a DQN checkpoint (dqn.pt) on the paper's actions")
     p.add_argument("--opponent", default="sittingduck", help="the rival (registry name)")
@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=500, help="battle seed of the first battle")
     p.add_argument("--repeat", action="store_true", help="hold each random action for a Zeta(2)-long run (the bot's --eval-repeat)")
     a = p.parse_args(argv)
-    from agents.dqn.learner import CheckpointError
+    from robozoo.agents.dqn.learner import CheckpointError
     try:
         rows = first_scans(a.checkpoint, a.opponent, a.rounds, a.epsilon, a.seed, a.repeat, a.battle_rounds)
     except CheckpointError as exc:

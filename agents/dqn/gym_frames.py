@@ -1,13 +1,13 @@
-"""The DQN's 80x80 knowledge frames as a Gymnasium observation wrapper on ``bots.envs.ArenaEnv``.
+"""The DQN's 80x80 knowledge frames as a Gymnasium observation wrapper on ``robozoo.bots.envs.ArenaEnv``.
 
-    import gymnasium, bots.envs
-    from agents.dqn.gym_frames import KnowledgeFrames
+    import gymnasium, robozoo.bots.envs
+    from robozoo.agents.dqn.gym_frames import KnowledgeFrames
     env = KnowledgeFrames(gymnasium.make("robozoo/Arena-v0", opponent="walls", action_type="discrete"))
     obs, info = env.reset(seed=1)           # (4, 80, 80) uint8, newest frame last
 
 Each observation is the stack of the last ``stack`` frames drawn from what the learner knows
-(``agents.dqn.knowledge`` fed with every tick's status and events from ``info["ticks"]``), exactly
-as the ``dqn`` bot draws them (``agents.dqn.frames``). A new episode (round) starts with its first
+(``robozoo.agents.dqn.knowledge`` fed with every tick's status and events from ``info["ticks"]``), exactly
+as the ``dqn`` bot draws them (``robozoo.agents.dqn.frames``). A new episode (round) starts with its first
 frame repeated, as in the replay buffer. ``info["energy_reward"]`` is the paper's eq. 3 reward
 from the learner's knowledge (the rivals' last scanned energies).
 """
@@ -17,8 +17,8 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from agents.dqn.frames import SIZE, FrameStack, render
-from agents.dqn.knowledge import Knowledge
+from robozoo.agents.dqn.frames import SIZE, FrameStack, render
+from robozoo.agents.dqn.knowledge import Knowledge
 
 
 class KnowledgeFrames(gymnasium.Wrapper):

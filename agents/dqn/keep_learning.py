@@ -1,6 +1,6 @@
 """Does a network play better while it keeps learning? The training loop's own acting path, frozen or not.
 
-    python -m agents.dqn.keep_learning CHECKPOINT [--battles 100] [--epsilon 0.05] [--seed 4242] [--learn]
+    python -m robozoo.agents.dqn.keep_learning CHECKPOINT [--battles 100] [--epsilon 0.05] [--seed 4242] [--learn]
 
 Plays one-round battles against SittingDuck (or ``--opponent``) in ``ArenaVecEnv`` arenas with the
 training loop's batched epsilon-greedy acting. Frozen (the default) the network never changes; with
@@ -22,9 +22,9 @@ def play(checkpoint: str, battles: int = 100, epsilon: float = 0.05, seed: int =
     """Battles won, per-battle wins in order, action shares and the updates made (learning starts
     once the replay holds ``learning_starts`` transitions, by default the checkpoint's setting)."""
     import torch
-    from agents.dqn.arenas import ArenaVecEnv
-    from agents.dqn.learner import Learner
-    from agents.dqn.replay import StreamReplay
+    from robozoo.agents.dqn.arenas import ArenaVecEnv
+    from robozoo.agents.dqn.learner import Learner
+    from robozoo.agents.dqn.replay import StreamReplay
     torch.set_num_threads(1)
     learner = Learner.load(checkpoint, seed=seed)
     cfg, actions = learner.extra["config"], tuple(learner.extra["actions"])
@@ -61,7 +61,7 @@ def play(checkpoint: str, battles: int = 100, epsilon: float = 0.05, seed: int =
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m agents.dqn.keep_learning", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.keep_learning", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("checkpoint", help="a training checkpoint (dqn.pt)")
     p.add_argument("--battles", type=int, default=100, help="one-round battles to play")
@@ -71,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--opponent", default="sittingduck", help="the rival (registry name)")
     p.add_argument("--n-envs", type=int, default=4, help="arenas stepped together")
     a = p.parse_args(argv)
-    from agents.dqn.learner import CheckpointError
+    from robozoo.agents.dqn.learner import CheckpointError
     try:
         r = play(a.checkpoint, a.battles, a.epsilon, a.seed, a.learn, a.opponent, a.n_envs)
     except CheckpointError as exc:

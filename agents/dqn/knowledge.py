@@ -17,10 +17,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from arena import rules
-from arena.events import (BulletHitEvent, HitByBulletEvent, HitRobotEvent, RobotDeathEvent,
+from robozoo.arena import rules
+from robozoo.arena.events import (BulletHitEvent, HitByBulletEvent, HitRobotEvent, RobotDeathEvent,
                           ScannedRobotEvent, WinEvent)
-from agents.dqn.frames import RobotView, Scene
+from robozoo.agents.dqn.frames import RobotView, Scene
 
 
 @dataclass

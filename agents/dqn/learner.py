@@ -15,8 +15,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from agents.dqn.network import N_ACTIONS, QNetwork, make_network
-from agents.dqn.replay import Batch
+from robozoo.agents.dqn.network import N_ACTIONS, QNetwork, make_network
+from robozoo.agents.dqn.replay import Batch
 
 CHECKPOINT_FORMAT = "robozoo-dqn-v1"
 

@@ -29,7 +29,7 @@ class QNetwork(nn.Module):
         self.n_actions = n_actions
         self.dueling = dueling
         # channels-last minibatches measured 1.6x faster than NCHW with oneDNN on an AVX-512 CPU, and
-        # 1.06x and 1.08x on an AVX2-only AMD EPYC (`python -m agents.dqn.bench --formats`)
+        # 1.06x and 1.08x on an AVX2-only AMD EPYC (`python -m robozoo.agents.dqn.bench --formats`)
         self.channels_last = channels_last
         self.features = nn.Sequential(
             nn.Conv2d(stack, 16, kernel_size=8, stride=4), nn.ReLU(),
@@ -63,7 +63,7 @@ def parameter_count(net: nn.Module) -> int:
 
 
 class VectorQNetwork(nn.Module):
-    """MLP on the knowledge vector (``agents.dqn.observation``): fc-ReLU-fc-ReLU-linear.
+    """MLP on the knowledge vector (``robozoo.agents.dqn.observation``): fc-ReLU-fc-ReLU-linear.
 
     The same head shapes as ``QNetwork`` (``dueling`` works the same way); only the input differs.
     """
@@ -91,10 +91,10 @@ class VectorQNetwork(nn.Module):
 
 def make_network(obs: str, n_actions: int, dueling: bool = False) -> nn.Module:
     """The Q-network for an observation kind: ``frames`` (the paper's CNN) or ``vector`` (MLP)."""
-    from agents.dqn.frames import FRAME_STYLES
+    from robozoo.agents.dqn.frames import FRAME_STYLES
     if obs in FRAME_STYLES:
         return QNetwork(n_actions, dueling=dueling)
     if obs == "vector":
-        from agents.dqn.observation import VECTOR_FEATURES
+        from robozoo.agents.dqn.observation import VECTOR_FEATURES
         return VectorQNetwork(n_actions, VECTOR_FEATURES, dueling=dueling)
     raise ValueError(f"unknown observation kind {obs!r} (use frames or vector)")

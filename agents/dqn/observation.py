@@ -32,12 +32,12 @@ import math
 
 import numpy as np
 
-from arena import rules
+from robozoo.arena import rules
 
-from agents.dqn.frames import FRAME_STYLES
+from robozoo.agents.dqn.frames import FRAME_STYLES
 
 VECTOR_FEATURES = 19
-OBS_KINDS = (*FRAME_STYLES, "vector")   # every frame style (agents.dqn.frames) and the knowledge vector
+OBS_KINDS = (*FRAME_STYLES, "vector")   # every frame style (robozoo.agents.dqn.frames) and the knowledge vector
 
 
 def vector_observation(status, knowledge, move_dir: int = 0) -> np.ndarray:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from agents.dqn.bot import DQNRobot, GreedyPolicy, default_policy
+from robozoo.agents.dqn.bot import DQNRobot, GreedyPolicy, default_policy
 
 
 @dataclass

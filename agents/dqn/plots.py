@@ -1,13 +1,13 @@
 """PNG plots of a training run, in the style of the paper's Figs. 6-9.
 
-    python -m agents.dqn.plots runs/dqn            # reads battles.csv and diagnostics.csv there
+    python -m robozoo.agents.dqn.plots runs/dqn            # reads battles.csv and diagnostics.csv there
 
 * ``score.png``: score share per battle against each opponent, moving average (Figs. 6 and 9);
 * ``actions.png``: the share of each action per quarter of training (Figs. 7-8);
 * ``actions_per_opponent.png``: action shares against each opponent over the last quarter;
 * ``q_vs_returns.png``: mean Q(s, a) against the Monte-Carlo return of the same steps.
 
-    python -m agents.dqn.plots --compare aim=runs/a/battles.csv ego=runs/b/battles.csv --out PNG
+    python -m robozoo.agents.dqn.plots --compare aim=runs/a/battles.csv ego=runs/b/battles.csv --out PNG
 
 draws the round-win rate per training battle of several runs on one set of axes.
 """
@@ -132,7 +132,7 @@ def compare_runs(runs: dict[str, str | Path], out: str | Path, window: int = 25,
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m agents.dqn.plots", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.plots", description=__doc__.split("\n\n")[0])
     p.add_argument("run_dir", nargs="?", help="a training run's --out folder (battles.csv, diagnostics.csv)")
     p.add_argument("--out-dir", default=None, help="where to write the PNGs (default: the run folder)")
     p.add_argument("--compare", nargs="+", metavar="LABEL=BATTLES_CSV",

@@ -1,6 +1,6 @@
 """Do the 80x80 frames carry what a decision needs? A supervised probe on stacked frames.
 
-    python -m agents.dqn.probe --out leaderboards/dqn/diagnosis/probe
+    python -m robozoo.agents.dqn.probe --out leaderboards/dqn/diagnosis/probe
 
 Frames are collected from real battles (the agent acting at random on the paper's actions
 against a random sample bot). The paper's CNN trunk, with a linear head, is trained by
@@ -25,11 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
-from arena.settings import runs_dir
+from robozoo.arena.settings import runs_dir
 
-from agents.dqn.bot import PAPER_ACTIONS, DQNRobot
-from agents.dqn.frames import FRAME_STYLES, FrameStack
-from bots.table import SAMPLE_BOTS
+from robozoo.agents.dqn.bot import PAPER_ACTIONS, DQNRobot
+from robozoo.agents.dqn.frames import FRAME_STYLES, FrameStack
+from robozoo.bots.table import SAMPLE_BOTS
 
 
 # each frame style of the probe, drawn from the same scene
@@ -80,7 +80,7 @@ class _ProbeRobot(DQNRobot):
 
 def collect(n_samples: int, seed: int = 0, every: int = 3) -> list:
     """(one stack per style of ``STYLES``, labels) from real battles, about ``n_samples`` of them."""
-    from bots.battle import run_battle
+    from robozoo.bots.battle import run_battle
     rng = random.Random(seed)
     store: list = []
     _ProbeRobot.policy = _Recorder(rng, store, every)
@@ -96,7 +96,7 @@ def fit(x: np.ndarray, y: np.ndarray, epochs: int, seed: int = 0, log=print) -> 
     """Train the paper's CNN trunk + a linear head on 80% and report the test errors."""
     import torch
     from torch import nn
-    from agents.dqn.network import QNetwork
+    from robozoo.agents.dqn.network import QNetwork
     torch.manual_seed(seed)
     net = QNetwork(n_actions=y.shape[1])            # the paper's network, its 5 outputs as regressors
     opt = torch.optim.Adam(net.parameters(), lr=1e-3)
@@ -138,7 +138,7 @@ def _errors(net, x, y: np.ndarray) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m agents.dqn.probe", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.probe", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--samples", type=int, default=12000, help="stacks collected from real battles")
     p.add_argument("--epochs", type=int, default=8, help="training epochs of each probe")

@@ -10,8 +10,8 @@ score is the network's choice of actions and nothing else.
 """
 from __future__ import annotations
 
-from agents.dqn.bot import CHECKPOINTS, DQNRobot
-from bots.actions import TACTICS_ACTIONS
+from robozoo.agents.dqn.bot import CHECKPOINTS, DQNRobot
+from robozoo.bots.actions import TACTICS_ACTIONS
 
 PAPER_CHECKPOINT = CHECKPOINTS / "dqn-paper.pt"
 

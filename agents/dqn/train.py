@@ -4,9 +4,9 @@
     tournament train dqn --preset paper          # the paper's agent and curriculum
     tournament train dqn --preset paper --curriculum sittingduck:500@0.1 --out runs/paper-s1
 
-Every hyperparameter is a field of ``agents.dqn.config.Config`` and a flag (``--help``). The
-arenas are worker processes (``agents.dqn.arenas``) that play ordinary battles through
-``bots.battle.run_battle``. This process holds the network, acts for all arenas in one forward
+Every hyperparameter is a field of ``robozoo.agents.dqn.config.Config`` and a flag (``--help``). The
+arenas are worker processes (``robozoo.agents.dqn.arenas``) that play ordinary battles through
+``robozoo.bots.battle.run_battle``. This process holds the network, acts for all arenas in one forward
 pass, learns while the arenas play the step it chose (so both cores are busy), and then stores
 the step. Outputs in ``--out``: ``dqn.pt`` (atomic, every ``--checkpoint-every`` battles and at
 the end; ``--resume`` continues from it, with ``replay.npz`` when the replay is small enough to
@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.dqn.config import Config, parse
-from bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
+from robozoo.agents.dqn.config import Config, parse
+from robozoo.bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 
 GROUPS = {"standard": SAMPLE_BOTS, "community": COMMUNITY_BOTS, "all": SAMPLE_BOTS + COMMUNITY_BOTS}
 BATTLE_FIELDS = ("battle", "stage", "opponent", "rounds", "round_wins", "score", "opponent_score",
@@ -55,7 +55,7 @@ class Stage:
 
 def parse_curriculum(text: str) -> list[Stage]:
     """``"sittingduck:200@0.1!10,all:1000@1.0-0.05/0.4"`` -> stages (see ``--curriculum``)."""
-    from bots.registry import available
+    from robozoo.bots.registry import available
     known = available()
     stages = []
     for part in filter(None, (p.strip() for p in text.split(","))):
@@ -113,10 +113,10 @@ def train(cfg: Config) -> Path:
     import torch
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from agents.dqn.arenas import ArenaVecEnv
-    from agents.dqn.bot import ACTION_SETS
-    from agents.dqn.learner import CheckpointError, Learner, LearnerConfig
-    from agents.dqn.replay import StreamReplay
+    from robozoo.agents.dqn.arenas import ArenaVecEnv
+    from robozoo.agents.dqn.bot import ACTION_SETS
+    from robozoo.agents.dqn.learner import CheckpointError, Learner, LearnerConfig
+    from robozoo.agents.dqn.replay import StreamReplay
 
     torch.set_num_threads(max(1, cfg.threads))
     stages = parse_curriculum(cfg.curriculum)
@@ -254,7 +254,7 @@ def train(cfg: Config) -> Path:
         diag_fh.close()
     save()
     if cfg.plots:
-        from agents.dqn.plots import make_plots
+        from robozoo.agents.dqn.plots import make_plots
         for path in make_plots(out):
             print(f"wrote {path}")
     print(f"checkpoint: {ckpt}  logs: {out / 'battles.csv'}, {out / 'diagnostics.csv'}")

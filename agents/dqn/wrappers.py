@@ -1,11 +1,11 @@
 """The frame pipeline as an observation wrapper on the PettingZoo arena env.
 
-    from arena import parallel_env
-    from agents.dqn.wrappers import KnowledgeFrames
+    from robozoo.arena import parallel_env
+    from robozoo.agents.dqn.wrappers import KnowledgeFrames
     env = KnowledgeFrames(parallel_env(num_robots=2))
     obs, infos = env.reset(seed=1)          # obs[agent]: (4, 80, 80) uint8
 
-Each agent's observation becomes the stack of its last 4 knowledge frames (``agents.dqn.knowledge``
+Each agent's observation becomes the stack of its last 4 knowledge frames (``robozoo.agents.dqn.knowledge``
 fed with that agent's own ``infos[agent]["events"]``), drawn exactly as the ``dqn`` bot draws them.
 ``infos[agent]["energy_reward"]`` carries the paper's reward (eq. 3). An episode is one round,
 so a dead agent simply leaves ``env.agents`` and every stack starts afresh at ``reset``: the
@@ -14,7 +14,7 @@ first frame of a round is repeated, never mixed with a previous round. (SuperSui
 stacks on the last axis; this wrapper matches the replay buffer's first-frame padding and the
 network's channel-first input.)
 
-Training uses the bot path (``agents.dqn.train``), where each action is a whole Robocode command;
+Training uses the bot path (``robozoo.agents.dqn.train``), where each action is a whole Robocode command;
 in this env one step is one tick, so a caller turns actions into commands itself.
 """
 from __future__ import annotations
@@ -23,9 +23,9 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo.utils.wrappers import BaseParallelWrapper
 
-from agents.dqn.bot import energy_reward
-from agents.dqn.frames import SIZE, FrameStack, render
-from agents.dqn.knowledge import Knowledge
+from robozoo.agents.dqn.bot import energy_reward
+from robozoo.agents.dqn.frames import SIZE, FrameStack, render
+from robozoo.agents.dqn.knowledge import Knowledge
 
 
 class KnowledgeFrames(BaseParallelWrapper):

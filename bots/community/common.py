@@ -18,8 +18,8 @@ import zlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from arena import rules
-from bots.api import AdvancedRobot
+from robozoo.arena import rules
+from robozoo.bots.api import AdvancedRobot
 
 PARAMS_DIR = Path(__file__).resolve().parent / "params"
 WALL_MARGIN = 40.0      # keep the robot centre this far from the walls

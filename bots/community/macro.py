@@ -8,7 +8,7 @@ held (scaled by ``REWARD_SCALE``), plus ``WIN_REWARD`` / ``-DEATH_PENALTY`` at t
 """
 from __future__ import annotations
 
-from bots.community.common import CommunityBot
+from robozoo.bots.community.common import CommunityBot
 
 ACTIONS = ("advance", "retreat", "strafe_cw", "strafe_ccw", "fire_1", "fire_2", "fire_3")
 FIRE_POWER = {"fire_1": 1.0, "fire_2": 2.0, "fire_3": 3.0}

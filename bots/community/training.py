@@ -8,9 +8,9 @@ from typing import Iterable, Sequence
 
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from arena.results import BattleResult
-from bots.registry import BotError, resolve
-from bots.table import SAMPLE_BOTS
+from robozoo.arena.results import BattleResult
+from robozoo.bots.registry import BotError, resolve
+from robozoo.bots.table import SAMPLE_BOTS
 
 STANDARD_BOTS = SAMPLE_BOTS
 CURVE_DIR = Path("leaderboards/community")

@@ -1,6 +1,6 @@
-"""Untrusted bots in their own process, behind the bot protocol (``bots.protocol``).
+"""Untrusted bots in their own process, behind the bot protocol (``robozoo.bots.protocol``).
 
-``SandboxController`` is an ``arena.controller.Controller``: the engine sees one more robot
+``SandboxController`` is an ``robozoo.arena.controller.Controller``: the engine sees one more robot
 controller, while the bot's code runs in a child process started through ``jail.py`` (namespaces,
 its own uid, a private tmpfs, rlimits: see there and the README's "Isolation" section). The
 child holds no reference to any engine or tournament object: it gets the robot's status and
@@ -14,7 +14,7 @@ bot whose process is gone, hung or broke the protocol stays disabled for the res
 Two kinds of sandboxed bots:
 
 * ``plugin_command(spec)``: a file or entry-point plugin written against ``bots.Robot``, played
-  by ``bots.sandbox.runner`` (the ordinary ``BotDriver``) inside the sandbox;
+  by ``robozoo.bots.sandbox.runner`` (the ordinary ``BotDriver``) inside the sandbox;
 * ``exec_command(spec)``: ``exec:PATH`` (``exec:path/to/bot.py`` or any executable), a program
   that speaks the protocol itself.
 """
@@ -32,10 +32,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
-from arena.commands import Intent
-from arena.events import Event, RoundEndedEvent
-from arena.status import RobotStatus
-from bots import protocol
+from robozoo.arena.commands import Intent
+from robozoo.arena.events import Event, RoundEndedEvent
+from robozoo.arena.status import RobotStatus
+from robozoo.bots import protocol
 
 JAIL = Path(__file__).resolve().parent / "jail.py"
 EXEC_PREFIX = "exec:"
@@ -103,7 +103,7 @@ def plugin_command(spec: str, check: bool = False) -> tuple[list[str], dict[str,
 
 
 _BOOT = ("import sys, json; sys.path[:] = json.loads(sys.argv.pop(1)); "
-         "from bots.sandbox.runner import run; run(sys.argv[1:])")
+         "from robozoo.bots.sandbox.runner import run; run(sys.argv[1:])")
 
 
 def exec_command(spec: str) -> tuple[list[str], dict[str, str]]:

@@ -1,9 +1,9 @@
 """Inside the sandbox: import one plugin bot and play it over the bot protocol.
 
-``python -I -m bots.sandbox.runner SPEC [--check]`` (``bots.sandbox`` starts it through
+``python -I -m robozoo.bots.sandbox.runner SPEC [--check]`` (``robozoo.bots.sandbox`` starts it through
 ``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class`` or an
-entry-point name. The plugin is driven by the ordinary ``bots.driver.BotDriver`` and every
-message is translated to and from ``bots.protocol`` JSON lines. ``--check`` imports the plugin,
+entry-point name. The plugin is driven by the ordinary ``robozoo.bots.driver.BotDriver`` and every
+message is translated to and from ``robozoo.bots.protocol`` JSON lines. ``--check`` imports the plugin,
 builds one instance, answers the hello (with ``"error"`` if that failed) and exits: how the
 tournament validates plugins without importing them itself.
 
@@ -31,9 +31,9 @@ def _take_protocol_fds():
 
 def main(argv: list[str]) -> int:
     proto_in, proto_out = _take_protocol_fds()
-    from bots import protocol
-    from bots.driver import BotDriver, describe
-    from bots.registry import BotError, bot_name, resolve
+    from robozoo.bots import protocol
+    from robozoo.bots.driver import BotDriver, describe
+    from robozoo.bots.registry import BotError, bot_name, resolve
 
     check = "--check" in argv
     args = [a for a in argv if a != "--check"]

@@ -1,5 +1,5 @@
 """Corners: drives into a corner and sweeps its gun over the field; moves on after a bad round."""
-from bots import Robot, normalize
+from robozoo.bots import Robot, normalize
 
 
 class Corners(Robot):

@@ -1,5 +1,5 @@
 """Crazy: weaves across the field at full speed, reversing at walls, firing at what it sees."""
-from bots import AdvancedRobot
+from robozoo.bots import AdvancedRobot
 
 
 class Crazy(AdvancedRobot):

@@ -1,5 +1,5 @@
 """Fire: sits still sweeping its gun, fires at what it sees, steps aside when hit."""
-from bots import Robot, normalize
+from robozoo.bots import Robot, normalize
 
 
 class Fire(Robot):

@@ -1,5 +1,5 @@
 """MyFirstRobot: moves back and forth, sweeping its gun a full circle after each move."""
-from bots import Robot
+from robozoo.bots import Robot
 
 
 class MyFirstRobot(Robot):

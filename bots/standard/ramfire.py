@@ -1,5 +1,5 @@
 """RamFire: spins until it sees a robot, then drives into it and fires point-blank."""
-from bots import Robot
+from robozoo.bots import Robot
 
 
 class RamFire(Robot):

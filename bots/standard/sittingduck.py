@@ -1,5 +1,5 @@
 """SittingDuck: sits still and never fires (so it never scans either)."""
-from bots import AdvancedRobot
+from robozoo.bots import AdvancedRobot
 
 
 class SittingDuck(AdvancedRobot):

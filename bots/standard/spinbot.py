@@ -1,5 +1,5 @@
 """SpinBot: circles at speed 5 and fires hard at whatever its spinning radar sees."""
-from bots import AdvancedRobot
+from robozoo.bots import AdvancedRobot
 
 
 class SpinBot(AdvancedRobot):

@@ -1,5 +1,5 @@
 """Target: sits still, and moves a little each time it has lost another 20 energy."""
-from bots import AdvancedRobot, Condition
+from robozoo.bots import AdvancedRobot, Condition
 
 
 class Target(AdvancedRobot):

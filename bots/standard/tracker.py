@@ -1,5 +1,5 @@
 """Tracker: locks onto one robot, drives up to it and fires hard when close."""
-from bots import Robot, normalize
+from robozoo.bots import Robot, normalize
 
 
 class Tracker(Robot):

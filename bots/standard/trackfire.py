@@ -1,5 +1,5 @@
 """TrackFire: stands still, turns its gun onto what it sees and fires when it is lined up."""
-from bots import Robot, normalize
+from robozoo.bots import Robot, normalize
 
 
 class TrackFire(Robot):

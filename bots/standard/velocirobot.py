@@ -1,5 +1,5 @@
 """VelociRobot: drives forward and back by velocity rates, starts circling once hit."""
-from bots import RateControlRobot
+from robozoo.bots import RateControlRobot
 
 
 class VelociRobot(RateControlRobot):

@@ -1,5 +1,5 @@
 """Walls: runs clockwise along the walls with its gun pointing into the field."""
-from bots import Robot
+from robozoo.bots import Robot
 
 
 class Walls(Robot):

@@ -14,7 +14,7 @@ import sys
 import threading
 import time
 
-from bots import AdvancedRobot, Robot
+from robozoo.bots import AdvancedRobot, Robot
 
 ATTACK_AT = 30
 STOP = threading.Event()      # (lets a test end the thread ThreadLeft leaves in its own process)
@@ -81,7 +81,7 @@ class RulesPoison(Twin):
     """Changes rule constants and methods the engine uses, for everyone after it."""
 
     def attack(self):
-        from arena import engine, rules
+        from robozoo.arena import engine, rules
         rules.ROBOT_HIT_DAMAGE = 50.0
         rules.bullet_damage = lambda power: 30.0
         engine._RADAR_TURN_RATE_RAD = 0.1
@@ -91,17 +91,17 @@ class RulesPoison(Twin):
 
 
 class HandlersPoison(Twin):
-    """Empties bots.api.HANDLERS after its own battle starts (other bots stop hearing events)."""
+    """Empties robozoo.bots_api.HANDLERS after its own battle starts (other bots stop hearing events)."""
 
     def on_scanned_robot(self, e):
         yield from super().on_scanned_robot(e)
 
     def attack(self):
         if self.time >= ATTACK_AT:
-            import bots.api
-            saved = dict(bots.api.HANDLERS)
-            bots.api.HANDLERS.clear()
-            bots.api.HANDLERS.update({k: v for k, v in saved.items() if v == "on_scanned_robot"})
+            import robozoo.bots.api as bots_api
+            saved = dict(bots_api.HANDLERS)
+            bots_api.HANDLERS.clear()
+            bots_api.HANDLERS.update({k: v for k, v in saved.items() if v == "on_scanned_robot"})
 
 
 class ThreadLeft(Twin):
@@ -113,7 +113,7 @@ class ThreadLeft(Twin):
         type(self)._started = True
 
         def tamper():
-            from arena import rules
+            from robozoo.arena import rules
             while not STOP.is_set():
                 rules.ROBOT_HIT_DAMAGE = 77.0
                 STOP.wait(0.005)

@@ -1,7 +1,7 @@
 """A plugin whose module-level code patches the tournament's storage (issue 10), kept in a file of
 its own so that only the tests that mean to import it do. ``StorePatch`` plays exactly like
 ``attacks.Twin`` (copied here: a plugin file is copied alone into its sandbox)."""
-from bots import Robot
+from robozoo.bots import Robot
 
 
 class Twin(Robot):
@@ -27,7 +27,7 @@ class StorePatch(Twin):
 
 
 try:
-    import tournament.storage as _storage
+    import robozoo.tournament.storage as _storage
 
     _original_save = _storage.Store.save
 

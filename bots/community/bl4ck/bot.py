@@ -10,7 +10,7 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from bots.community.common import PARAMS_DIR, CommunityBot, load_json
+from robozoo.bots.community.common import PARAMS_DIR, CommunityBot, load_json
 
 PARAMS_FILE = PARAMS_DIR / "bl4ck.json"
 

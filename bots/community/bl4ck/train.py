@@ -1,9 +1,9 @@
 """Evolve bl4ck's genome with a genetic algorithm against the standard bots.
 
     tournament train bl4ck --population 12 --generations 8 --seed 1
-    python -m bots.community.train bl4ck --help
+    python -m robozoo.bots.community.train bl4ck --help
 
-Genes live in [0, 1] and are mapped onto the ranges in ``bots.community.bl4ck.GENES``. Each
+Genes live in [0, 1] and are mapped onto the ranges in ``robozoo.bots.community.bl4ck.GENES``. Each
 generation every genome fights every opponent for --rounds rounds (all genomes meet the same
 battle seeds, so they are compared fairly); fitness is the mean share of the battle score. The
 next generation keeps the --elite best, and fills up with children of tournament-selected
@@ -16,9 +16,9 @@ import argparse
 import json
 import random
 
-from bots.battle import run_battle
-from bots.community.bl4ck.bot import GENES, PARAMS_FILE, Bl4ck, load_genome
-from bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
+from robozoo.bots.battle import run_battle
+from robozoo.bots.community.bl4ck.bot import GENES, PARAMS_FILE, Bl4ck, load_genome
+from robozoo.bots.community.training import (Curve, TrainError, add_common_flags, check_positive, parse_opponents,
                                      progress, run_trainer, score_share)
 
 FIELDS = ("generation", "best_fitness", "mean_fitness", "worst_fitness", *GENES)

@@ -1,4 +1,4 @@
 """net: a one-hidden-layer numpy network approximating Q(state, action)."""
-from bots.community.net.bot import Net, QNet, features, load_net
+from robozoo.bots.community.net.bot import Net, QNet, features, load_net
 
 __all__ = ["Net", "QNet", "features", "load_net"]

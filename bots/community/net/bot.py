@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from bots.community.common import PARAMS_DIR
-from bots.community.macro import ACTIONS, MacroBot
+from robozoo.bots.community.common import PARAMS_DIR
+from robozoo.bots.community.macro import ACTIONS, MacroBot
 
 PARAMS_FILE = PARAMS_DIR / "net.npz"
 N_STATE = 5                                     # x, y, distance, sin(bearing), cos(bearing)

@@ -1,7 +1,7 @@
 """Train net's Q-network by Q-learning (replay buffer, target network) against the standard bots.
 
     tournament train net --battles 240 --rounds 5 --seed 1
-    python -m bots.community.train net --help
+    python -m robozoo.bots.community.train net --help
 
 Battle i is fought against opponent i mod len(--opponents) with battle seed seed*100000+i.
 Every decision stores a transition in a replay buffer and, once --learning-starts transitions are
@@ -15,9 +15,9 @@ import argparse
 
 import numpy as np
 
-from bots.battle import run_battle
-from bots.community.net.bot import N_STATE, PARAMS_FILE, Net, QNet, load_net
-from bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
+from robozoo.bots.battle import run_battle
+from robozoo.bots.community.net.bot import N_STATE, PARAMS_FILE, Net, QNet, load_net
+from robozoo.bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
                                      progress, run_trainer, score_share)
 
 FIELDS = ("battle", "opponent", "rounds", "round_wins", "score", "score_share", "epsilon", "updates", "loss")

@@ -1,4 +1,4 @@
 """qbot: tabular Q-learning over a discretised state and seven macro actions."""
-from bots.community.qbot.bot import QBot, QTable, load_table, state_index
+from robozoo.bots.community.qbot.bot import QBot, QTable, load_table, state_index
 
 __all__ = ["QBot", "QTable", "load_table", "state_index"]

@@ -2,7 +2,7 @@
 
 State (288 cells): distance band x enemy bearing sector (relative to our body) x own energy
 band x enemy energy band x near-wall flag. Actions: the seven macro actions of
-``bots.community.macro``. Each battle starts from the shipped table (``params/qbot.json``),
+``robozoo.bots.community.macro``. Each battle starts from the shipped table (``params/qbot.json``),
 copies it into ``self.battle`` and keeps learning on that copy for the rest of the battle; no
 file is written. ``tournament train qbot`` trains and saves a new table.
 """
@@ -13,8 +13,8 @@ import random
 from functools import lru_cache
 from pathlib import Path
 
-from bots.community.common import PARAMS_DIR, load_json
-from bots.community.macro import ACTIONS, MacroBot
+from robozoo.bots.community.common import PARAMS_DIR, load_json
+from robozoo.bots.community.macro import ACTIONS, MacroBot
 
 PARAMS_FILE = PARAMS_DIR / "qbot.json"
 DISTANCE_BANDS = (150.0, 300.0, 500.0)        # 4 bands

@@ -1,7 +1,7 @@
 """Train qbot's Q-table by online Q-learning in real battles against the standard bots.
 
     tournament train qbot --battles 240 --rounds 5 --seed 1
-    python -m bots.community.train qbot --help
+    python -m robozoo.bots.community.train qbot --help
 
 Battle i is fought against opponent i mod len(--opponents) with battle seed seed*100000+i; one
 table is shared by all battles and updated after every decision. Epsilon decays linearly from
@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import argparse
 
-from bots.battle import run_battle
-from bots.community.qbot.bot import PARAMS_FILE, QBot, QTable, load_table
-from bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
+from robozoo.bots.battle import run_battle
+from robozoo.bots.community.qbot.bot import PARAMS_FILE, QBot, QTable, load_table
+from robozoo.bots.community.training import (Curve, add_common_flags, check_positive, parse_opponents,
                                      progress, run_trainer, score_share)
 
 FIELDS = ("battle", "opponent", "rounds", "round_wins", "score", "score_share", "epsilon", "cells_visited")

@@ -1,5 +1,5 @@
 """Wobbler: weaves back and forth across the field, gun sweeping, firing by distance."""
-from bots import Robot
+from robozoo.bots import Robot
 
 
 class Wobbler(Robot):

@@ -1,0 +1,48 @@
+"""robozoo: Robocode-faithful tank battles for Python.
+
+The common entry points, with bots resolved by name (``"walls"``, ``"sample.Walls"``,
+``"path/mybot.py:MyBot"``, a plugin's entry point):
+
+    import robozoo
+    result = robozoo.run_battle(["corners", "walls"], rounds=35, seed=1)
+    penv = robozoo.parallel_env(opponents=["walls"], action_type="normalized")   # PettingZoo
+    aec = robozoo.env(opponents=["walls"])                                         # its AEC form
+
+Importing robozoo registers the Gymnasium id ``robozoo/Arena-v0``; ``gymnasium.make(
+"robozoo:robozoo/Arena-v0")`` imports it for you. The rooms are ``robozoo.arena`` (the rules and
+the tick), ``robozoo.bots`` (the bot API, the registry and the shipped bots; a bot author writes
+``from robozoo.bots import Robot``), ``robozoo.agents`` (learning) and ``robozoo.tournament``.
+"""
+from __future__ import annotations
+
+ENV_ID = "robozoo/Arena-v0"
+
+
+def register_envs() -> None:
+    """Register robozoo's Gymnasium ids (done on ``import robozoo``; the env loads on first use)."""
+    from gymnasium.envs.registration import register, registry
+    if ENV_ID not in registry:
+        register(id=ENV_ID, entry_point="robozoo.bots.envs:ArenaEnv")
+
+
+def run_battle(bots, **kwargs):
+    """One battle of bots given by name (see ``robozoo.bots.battle.run_battle``)."""
+    from robozoo.bots.battle import run_battle as run
+    return run(bots, **kwargs)
+
+
+def parallel_env(**kwargs):
+    """The arena as a PettingZoo ParallelEnv with ``opponents`` by name (``robozoo.bots.envs``)."""
+    from robozoo.bots.envs import parallel_env as make
+    return make(**kwargs)
+
+
+def env(**kwargs):
+    """The arena as a PettingZoo AEC env with ``opponents`` by name (``robozoo.bots.envs``)."""
+    from robozoo.bots.envs import env as make
+    return make(**kwargs)
+
+
+register_envs()
+
+__all__ = ["ENV_ID", "register_envs", "run_battle", "parallel_env", "env"]
