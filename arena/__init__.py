@@ -6,7 +6,8 @@
 Gymnasium env and bots by name are in ``robozoo.bots.envs`` (the bots layer sits above the arena).
 """
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.engines import Arena
 
 
 def parallel_env(**kwargs):

@@ -13,7 +13,8 @@ from collections import Counter
 from typing import Callable, Sequence
 
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.engines import Arena, arena_class, engine_name
 from robozoo.arena.events import RoundEndedEvent, SkippedTurnEvent
 from robozoo.arena.results import BattleResult, RoundResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
@@ -43,7 +44,7 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
                 config: ArenaConfig, seed: int = 0, turn_budget_ms: float | None = None,
                 max_skipped_turns: int = MAX_SKIPPED_TURNS, hang_timeout_s: float = 10.0,
                 on_tick: Callable[[Arena], None] | None = None, labels: Sequence[str] | None = None,
-                start_positions=None) -> BattleResult:
+                start_positions=None, engine: str | None = None) -> BattleResult:
     """Fight ``config.num_rounds`` rounds between ``controllers`` (robot ``names``, unique).
 
     ``turn_budget_ms`` is the time a controller may use per tick (None: unlimited). A slower tick
@@ -53,14 +54,17 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     on even without a budget). ``on_tick(arena)`` is called after every tick (for recording or
     rendering). ``start_positions`` (one ``(x, y, heading_deg)`` per robot) starts every round
     there instead of at the seeded random placement, as a ``.battle`` file's initialPositions.
+    ``engine`` picks the engine ("native" or "python"; None: ``robozoo.arena.engines.ENGINE``).
     """
     if config.num_rounds < 1:
         raise ValueError("rounds must be at least 1")
     if len(controllers) < 2:
         raise ValueError("a battle needs at least two bots")
-    arena = Arena(list(names), list(advanced), config, seed)
+    arena_cls = arena_class(engine)
+    arena = arena_cls(list(names), list(advanced), config, seed)
     result = BattleResult(names=list(names), bots=list(labels or names), seed=seed,
-                          crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0))
+                          crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0),
+                          engine=engine_name(arena_cls))
     with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s) as guard:
         _play_rounds(arena, list(controllers), guard, result, config.num_rounds, on_tick, start_positions)
     return result
@@ -102,10 +106,8 @@ class RoundLoop:
         arena.start_round(start_positions)
         bodies = arena.bodies
         guard.start_round(len(bodies))
-        guard.arm(len(bodies))
         self.intents = [None if d is None else guard.call(i, d.start_round, arena.status(b))
                         for i, (d, b) in enumerate(zip(self.drivers, bodies))]
-        guard.disarm()
         self.dead = [False] * len(bodies)
         self.crashed = [False] * len(bodies)
 
@@ -115,7 +117,6 @@ class RoundLoop:
         dead, crashed, drivers = self.dead, self.crashed, self.drivers
         events = arena.tick(intents)
         bodies = arena.bodies
-        guard.arm(len(bodies))
         for i, b in enumerate(bodies):
             d = drivers[i]
             if d is None:
@@ -137,18 +138,15 @@ class RoundLoop:
                 dead[i] = True
                 intents[i] = None
                 guard.protect(d, d.died, arena.status(b), events[i])
-        guard.disarm()
         return events
 
     def finish(self, total_turns: int) -> RoundResult:
         """The round is over: tell the controllers and record the round's scores."""
         arena, result, guard = self.arena, self.result, self.guard
-        guard.arm(len(self.drivers))    # on_round_ended and the bots' finally blocks are bot code too
         for d in self.drivers:
             if d is not None:
                 guard.protect(d, d.end_round, RoundEndedEvent(round=arena.round_num, turns=arena.time,
                                                               total_turns=total_turns, time=arena.time))
-        guard.disarm()
         bodies = arena.bodies
         rnd = RoundResult(scores=arena.result_scores(), ticks=arena.time,   # as frozen at the last death
                           survivors=[b.name for b in bodies if b.alive])
@@ -165,9 +163,12 @@ def _copy(score: Score) -> Score:
 class _TickGuard:
     """Times each bot's tick against its budget and interrupts a bot that hangs.
 
-    One SIGALRM timer is armed per tick (not per bot call): a bot whose code never returns is
-    interrupted inside its own frame, so the exception lands on the right bot. Without a
-    budget only the generous ``hang_timeout_s`` applies, so results never depend on timing.
+    A watchdog, not a timer per call: while the guard is entered, SIGALRM comes every quarter of
+    the hard limit, and a bot call that has run for the hard limit (``hang_timeout_s``, or 100x the
+    budget) gets ``BotTimeout`` raised inside its own frame, so the exception lands on the right
+    bot (again each quarter, so a bot that hangs in its cleanup is cut off too). A call costs two
+    clock reads instead of two timer syscalls. Without a budget only the generous hard limit
+    applies, so results never depend on timing.
     """
 
     def __init__(self, budget_ms: float | None, max_skipped: int, hang_timeout_s: float):
@@ -177,24 +178,25 @@ class _TickGuard:
         self.use_alarm = (self.hard > 0 and hasattr(signal, "setitimer")
                           and threading.current_thread() is threading.main_thread())
         self._old_handler = None
+        self._since: float | None = None     # when the bot call now running began (None: no bot code runs)
 
     def __enter__(self) -> "_TickGuard":
         if self.use_alarm:
-            self._old_handler = signal.signal(signal.SIGALRM, _raise_timeout)
+            self._old_handler = signal.signal(signal.SIGALRM, self._on_alarm)
+            signal.setitimer(signal.ITIMER_REAL, self.hard / 4, self.hard / 4)
         return self
 
     def __exit__(self, *exc) -> None:
         if self.use_alarm:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, self._old_handler)
+        self._since = None
 
-    def arm(self, calls: int) -> None:
-        if self.use_alarm:   # it fires again every ``hard`` s, so a bot that hangs in its cleanup is cut off too
-            signal.setitimer(signal.ITIMER_REAL, self.hard * max(1, calls), self.hard)
-
-    def disarm(self) -> None:
-        if self.use_alarm:
-            signal.setitimer(signal.ITIMER_REAL, 0)
+    def _on_alarm(self, signum, frame) -> None:
+        since = self._since
+        if since is not None and time.monotonic() - since >= self.hard:
+            self._since = time.monotonic()
+            raise BotTimeout("the bot's code did not return within its tick budget")
 
     def start_round(self, n: int) -> None:
         self.consecutive = [0] * n
@@ -202,9 +204,9 @@ class _TickGuard:
         self.skipped_total = [0] * n
         self.disabled = [False] * n
 
-    @staticmethod
-    def protect(controller, fn, *args):
+    def protect(self, controller, fn, *args):
         """Call into a controller: whatever it raises (BaseException too) disables it, never the battle."""
+        self._since = time.monotonic()
         try:
             return fn(*args)
         except BaseException as exc:
@@ -214,6 +216,8 @@ class _TickGuard:
             except BaseException:
                 pass
             return None
+        finally:
+            self._since = None
 
     def call(self, i: int, fn, *args):
         if self.budget is None:
@@ -234,5 +238,3 @@ class _TickGuard:
         return None
 
 
-def _raise_timeout(signum, frame):
-    raise BotTimeout("the bot's code did not return within its tick budget")

@@ -8,46 +8,34 @@ from __future__ import annotations
 
 import math
 import random
-import struct
 from dataclasses import dataclass, replace as _replace
 
-from robozoo.arena import rules
-from robozoo.arena.commands import MAX_AMOUNT as _MAX_AMOUNT, Intent, flag as _flag, heading as _heading, number as _number
+from robozoo.arena import geometry, libm, rules, values
+from robozoo.arena.commands import MAX_AMOUNT as _MAX_AMOUNT, Intent
 from robozoo.arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent,
                           DeathEvent, Event, HitByBulletEvent, HitRobotEvent, HitWallEvent,
                           RobotDeathEvent, ScannedRobotEvent, WinEvent)
-from robozoo.arena.geometry import box_intersects_segment, boxes_overlap, segments_intersect, sector_intersects_box
 from robozoo.arena.scoring import Score
 from robozoo.arena.settings import DEFAULT, BattleSettings, check_field, check_rules
 from robozoo.arena.status import RobotStatus
 
-_sin = math.sin
-_cos = math.cos
-_rad = math.radians
-_inf = math.inf
-normalize = rules.normalize
-normalize_absolute = rules.normalize_absolute
 
 # Robocode keeps every angle in radians and converts at the API: toRadians(deg) on the way in,
 # 180 * rad / PI on the way out. Doing the same keeps robozoo's rounding identical to the real
 # engine's (a 360-degree gun turn is 19 ticks there, not 18; headings snap to exact axes; ...).
-_PI = math.pi
-_TWO_PI = 2.0 * math.pi
-_HALF_PI = math.pi / 2.0
-_MAX_TURN_RATE_RAD = math.radians(rules.MAX_TURN_RATE)
-_GUN_TURN_RATE_RAD = math.radians(rules.GUN_TURN_RATE)
-_RADAR_TURN_RATE_RAD = math.radians(rules.RADAR_TURN_RATE)
-_fmod = math.fmod
-_atan2 = math.atan2
-_F32 = struct.Struct("f")
-_f32_pack, _f32_unpack = _F32.pack, _F32.unpack
+_PI = libm.pi
+_TWO_PI = 2.0 * libm.pi
+_HALF_PI = libm.pi / 2.0
+_MAX_TURN_RATE_RAD = libm.radians(rules.MAX_TURN_RATE)
+_GUN_TURN_RATE_RAD = libm.radians(rules.GUN_TURN_RATE)
+_RADAR_TURN_RATE_RAD = libm.radians(rules.RADAR_TURN_RATE)
 _HALF = rules.HALF_ROBOT
 
 
 def _box(c: float) -> float:
     """Centre of Robocode's hit box around ``c``: the box is a ``Rectangle2D.Float``, so its corner
     c - 18 is rounded to single precision (and the far corner is that float + 36)."""
-    return _f32_unpack(_f32_pack(c - _HALF))[0] + _HALF
+    return libm.single(c - _HALF) + _HALF
 
 
 def _deg(rad: float) -> float:
@@ -67,13 +55,13 @@ def _deg_abs(rad: float) -> float:
 
 def _abs_angle(a: float) -> float:
     """Utils.normalAbsoluteAngle: [0, 2 pi)."""
-    a = _fmod(a, _TWO_PI)
+    a = libm.fmod(a, _TWO_PI)
     return a if a >= 0.0 else a + _TWO_PI
 
 
 def _rel_angle(a: float) -> float:
     """Utils.normalRelativeAngle: [-pi, pi)."""
-    a = _fmod(a, _TWO_PI)
+    a = libm.fmod(a, _TWO_PI)
     if a >= 0.0:
         return a if a < _PI else a - _TWO_PI
     return a if a >= -_PI else a + _TWO_PI
@@ -135,15 +123,15 @@ class Body:
         self.index = index
         self.name = name
         self.advanced = advanced
-        self.events: list[Event] = []
+        self.events = []
         self.score = Score()
-        self.damage_to: dict[str, float] = {}
-        self.scanned_headings: list[float] = []
+        self.damage_to = {}
+        self.scanned_headings = []
 
     def reset(self, x: float, y: float, heading: float) -> None:
         self.x, self.y = x, y
         self.box_x, self.box_y = _box(x), _box(y)
-        self.heading_rad = self.gun_heading_rad = self.radar_heading_rad = self.last_heading_rad = self.last_gun_heading_rad = self.last_radar_heading_rad = math.radians(heading)
+        self.heading_rad = self.gun_heading_rad = self.radar_heading_rad = self.last_heading_rad = self.last_gun_heading_rad = self.last_radar_heading_rad = libm.radians(heading)
         self.heading = self.gun_heading = self.radar_heading = _deg_abs(self.heading_rad)
         self.last_heading = self.last_gun_heading = self.last_radar_heading = self.heading
         self.body_turn_rad = self.gun_turn_rad = self.radar_turn_rad = 0.0
@@ -182,8 +170,8 @@ class Bullet:
         self.x = self.last_x = owner.x
         self.y = self.last_y = owner.y
         speed = rules.bullet_speed(power)
-        self.dx = speed * _sin(heading_rad)
-        self.dy = speed * _cos(heading_rad)
+        self.dx = speed * libm.sin(heading_rad)
+        self.dy = speed * libm.cos(heading_rad)
         self.active = True
         self.info = BulletInfo(owner.name, power, self.heading, self.x, self.y)
 
@@ -213,12 +201,12 @@ class Arena:
         self.rng = random.Random(seed)
         self.bodies = [Body(i, n, a) for i, (n, a) in enumerate(zip(names, advanced))]
         self.by_name = {b.name: b for b in self.bodies}
-        self.bullets: list[Bullet] = []
+        self.bullets = []
         self.time = 0
         self.round_num = -1
         self.round_over = True
         self.end_timer = 0
-        self.final_scores: dict[str, Score] | None = None
+        self.final_scores = None
         self.inactive_turns = 0
         self.inactivity_energy = 0.0
 
@@ -231,7 +219,7 @@ class Arena:
         self.bullets = []
         self.round_over = False
         self.end_timer = 0
-        self.final_scores: dict[str, Score] | None = None
+        self.final_scores = None
         self.inactive_turns = 0
         # not self.inactivity_energy: Battle.initializeRound resets only the inactive-turn count, so
         # the energy spent toward the next 10 carries over from round to round for the whole battle
@@ -244,7 +232,7 @@ class Arena:
                 for _ in range(1000):
                     x = rules.ROBOT_SIZE + rand() * (cfg.width - 2 * rules.ROBOT_SIZE)
                     y = rules.ROBOT_SIZE + rand() * (cfg.height - 2 * rules.ROBOT_SIZE)
-                    if not any(boxes_overlap(x, y, px, py) for px, py in placed):
+                    if not any(geometry.boxes_overlap(x, y, px, py) for px, py in placed):
                         break
                 heading = _deg(_TWO_PI * rand())
             placed.append((x, y))
@@ -260,7 +248,7 @@ class Arena:
         for b in bodies:
             b.events = []
         order = bodies[:]
-        self.rng.shuffle(order)
+        _shuffle(self.rng, order)
         for b in order:                              # 1. load commands, create shots
             if b.alive and not b.halted:
                 intent = intents[b.index]
@@ -271,11 +259,11 @@ class Arena:
         if self.bullets:                             # 2. bullets
             self._move_bullets()
         zap = rules.INACTIVITY_ZAP if self.inactive_turns > self.config.inactivity_time else 0.0
-        self.rng.shuffle(order)
+        _shuffle(self.rng, order)
         for b in order:                              # 3. robots
             if b.alive:
                 self._move_robot(b, zap)
-        self.rng.shuffle(order)
+        _shuffle(self.rng, order)
         for b in order:                              # 4. radar
             if b.alive:
                 b.turned_radar_with_gun = False
@@ -290,29 +278,29 @@ class Arena:
 
     def _load(self, b: Body, c: Intent) -> None:
         # the engine's input boundary: every field is checked by robozoo.arena.commands (type, NaN, range)
-        b.distance = _number(c.distance, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT, True)
+        b.distance = values.number(c.distance, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT, True)
         # a command equal to the remaining amount the robot was told keeps the exact radians
-        turn = _number(c.body_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
+        turn = values.number(c.body_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
         if turn != b.body_turn:
-            b.body_turn, b.body_turn_rad = turn, math.radians(turn)
-        turn = _number(c.gun_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
+            b.body_turn, b.body_turn_rad = turn, libm.radians(turn)
+        turn = values.number(c.gun_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
         if turn != b.gun_turn:
-            b.gun_turn, b.gun_turn_rad = turn, math.radians(turn)
-        turn = _number(c.radar_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
+            b.gun_turn, b.gun_turn_rad = turn, libm.radians(turn)
+        turn = values.number(c.radar_turn, 0.0, -_MAX_AMOUNT, _MAX_AMOUNT)
         if turn != b.radar_turn:
-            b.radar_turn, b.radar_turn_rad = turn, math.radians(turn)
-        b.max_velocity = abs(_number(c.max_velocity, rules.MAX_VELOCITY, -rules.MAX_VELOCITY, rules.MAX_VELOCITY))
-        rate = abs(_number(c.max_turn_rate, rules.MAX_TURN_RATE, -rules.MAX_TURN_RATE, rules.MAX_TURN_RATE))
+            b.radar_turn, b.radar_turn_rad = turn, libm.radians(turn)
+        b.max_velocity = abs(values.number(c.max_velocity, rules.MAX_VELOCITY, -rules.MAX_VELOCITY, rules.MAX_VELOCITY))
+        rate = abs(values.number(c.max_turn_rate, rules.MAX_TURN_RATE, -rules.MAX_TURN_RATE, rules.MAX_TURN_RATE))
         if rate != b.max_turn_rate:
-            b.max_turn_rate, b.max_turn_rate_rad = rate, min(math.radians(rate), _MAX_TURN_RATE_RAD)
-        b.adjust_gun = _flag(c.adjust_gun_for_body)
-        b.adjust_radar_body = _flag(c.adjust_radar_for_body)
-        b.adjust_radar_gun = _flag(c.adjust_radar_for_gun)
-        b.scan = _flag(c.scan)
-        b.fire_power = _number(c.fire_power, 0.0, 0.0, rules.MAX_BULLET_POWER)
-        b.fire_assist_heading = _heading(c.fire_assist_heading)
+            b.max_turn_rate, b.max_turn_rate_rad = rate, min(libm.radians(rate), _MAX_TURN_RATE_RAD)
+        b.adjust_gun = values.flag(c.adjust_gun_for_body)
+        b.adjust_radar_body = values.flag(c.adjust_radar_for_body)
+        b.adjust_radar_gun = values.flag(c.adjust_radar_for_gun)
+        b.scan = values.flag(c.scan)
+        b.fire_power = values.number(c.fire_power, 0.0, 0.0, rules.MAX_BULLET_POWER)
+        b.fire_assist_heading = values.heading(c.fire_assist_heading)
         if b.energy == 0.0:                          # disabled: nothing moves
-            self._disable(b)
+            _disable(b)
 
     def _fire(self, b: Body) -> None:
         requested = b.fire_power
@@ -327,7 +315,7 @@ class Arena:
         # (only toward a robot that scan saw: the heading is the one bots.Robot computes from the
         # ScannedRobotEvent, so a forged heading, e.g. a lead-aimed one, is ignored)
         if assist is not None and not b.advanced and b.turned_radar_with_gun and assist in b.scanned_headings:
-            heading = _abs_angle(math.radians(assist))
+            heading = _abs_angle(libm.radians(assist))
         self._set_energy(b, b.energy - power, counts_as_activity=True)
         b.gun_heat += rules.gun_heat(power)
         self.bullets.append(Bullet(b, power, heading))
@@ -336,7 +324,7 @@ class Arena:
     def _move_bullets(self) -> None:
         cfg = self.config
         bullets = self.bullets[:]
-        self.rng.shuffle(bullets)
+        _shuffle(self.rng, bullets)
         r = rules.BULLET_RADIUS
         for bl in bullets:
             if not bl.active:
@@ -350,7 +338,7 @@ class Arena:
                 continue
             victim = None
             for b in self.bodies:
-                if b is not bl.owner and b.alive and box_intersects_segment(
+                if b is not bl.owner and b.alive and geometry.box_intersects_segment(
                         b.box_x, b.box_y, bl.last_x, bl.last_y, bl.x, bl.y):
                     victim = b
                     break
@@ -359,7 +347,7 @@ class Arena:
                 continue
             for other in bullets:
                 if (other is not bl and other.active and other.owner is not bl.owner
-                        and segments_intersect(other.last_x, other.last_y, other.x, other.y,
+                        and geometry.segments_intersect(other.last_x, other.last_y, other.x, other.y,
                                                bl.last_x, bl.last_y, bl.x, bl.y)):
                     bl.active = other.active = False
                     bl.x, bl.y, other.x, other.y = bl.last_x, bl.last_y, other.last_x, other.last_y
@@ -458,8 +446,8 @@ class Arena:
         b.distance = distance - v
         if v != 0.0:
             h = b.heading_rad
-            b.x += v * _sin(h)
-            b.y += v * _cos(h)
+            b.x += v * libm.sin(h)
+            b.y += v * libm.cos(h)
             b.box_x, b.box_y = _box(b.x), _box(b.y)
 
     def _check_walls(self, b: Body) -> None:
@@ -479,9 +467,9 @@ class Arena:
         if not hit:
             return
         b.events.append(HitWallEvent(_deg(bearing), time=self.time))
-        if _fmod(b.heading_rad, _HALF_PI) != 0.0:
+        if libm.fmod(b.heading_rad, _HALF_PI) != 0.0:
             # push back along the heading line, not just perpendicular to the wall
-            tan_h = math.tan(b.heading_rad)
+            tan_h = libm.tan(b.heading_rad)
             if fix_x == 0.0:
                 fix_x = fix_y * tan_h
             elif fix_y == 0.0:
@@ -501,9 +489,9 @@ class Arena:
     def _check_rams(self, b: Body) -> None:
         b.in_collision = False
         for other in self.bodies:
-            if other is b or not other.alive or not boxes_overlap(b.box_x, b.box_y, other.box_x, other.box_y):
+            if other is b or not other.alive or not geometry.boxes_overlap(b.box_x, b.box_y, other.box_x, other.box_y):
                 continue
-            angle = _atan2(other.x - b.x, other.y - b.y)
+            angle = libm.atan2(other.x - b.x, other.y - b.y)
             bearing = _rel_angle(angle - b.heading_rad)
             v = b.velocity
             if not ((v > 0.0 and -_HALF_PI < bearing < _HALF_PI)
@@ -513,8 +501,8 @@ class Arena:
             # moved back by its step, but (as in RobotPeer) the hit box stays where the ram happened
             # until the robot next moves: bullets, rams and radar use that box
             h = b.heading_rad
-            b.x -= v * _sin(h)
-            b.y -= v * _cos(h)
+            b.x -= v * libm.sin(h)
+            b.y -= v * libm.cos(h)
             b.velocity = 0.0
             b.distance = 0.0
             b.score.ram_damage += rules.ROBOT_HIT_BONUS
@@ -535,7 +523,7 @@ class Arena:
         b.energy -= amount
         if b.energy < rules.INACTIVITY_ZAP:
             b.energy = 0.0
-            self._disable(b)
+            _disable(b)
 
     # ------------------------------------------------------------------ energy and death
     def _set_energy(self, b: Body, energy: float, counts_as_activity: bool) -> None:
@@ -547,12 +535,7 @@ class Arena:
         b.energy = energy
         if energy < rules.DISABLED_ENERGY:
             b.energy = 0.0
-            self._disable(b)
-
-    @staticmethod
-    def _disable(b: Body) -> None:
-        b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
-        b.body_turn_rad = b.gun_turn_rad = b.radar_turn_rad = 0.0
+            _disable(b)
 
     def _kill(self, b: Body) -> None:
         self.inactive_turns = 0
@@ -579,7 +562,7 @@ class Arena:
             for other in alive:
                 other.events.append(RobotDeathEvent(d.name, time=self.time))
 
-    def _shutdown_turn(self, alive: list[Body]) -> None:
+    def _shutdown_turn(self, alive: list) -> None:
         if self.end_timer == 0:
             for b in alive:
                 b.score.last_survivor_bonus += rules.LAST_SURVIVOR_BONUS_PER_ROBOT * (len(self.bodies) - 1)
@@ -609,30 +592,34 @@ class Arena:
         for other in self.bodies:
             if other is b or not other.alive:
                 continue
-            if not sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.box_x, other.box_y):
+            if not geometry.sector_intersects_box(b.x, b.y, rules.RADAR_SCAN_RADIUS, start, extent, other.box_x, other.box_y):
                 continue
             dx, dy = other.x - b.x, other.y - b.y
-            bearing = _deg(_rel_angle(_atan2(dx, dy) - b.heading_rad))
+            bearing = _deg(_rel_angle(libm.atan2(dx, dy) - b.heading_rad))
             b.events.append(ScannedRobotEvent(other.name, bearing, math.hypot(dx, dy),
                                               other.energy, _deg(other.heading_rad), other.velocity, time=self.time))
             if not b.advanced:
-                seen.append(normalize_absolute(b.heading + bearing))
+                seen.append(rules.normalize_absolute(b.heading + bearing))
 
     def drain(self, index: int) -> None:
         """Set a robot's energy to 0 (disabled), as Robocode does to a robot whose code failed."""
         b = self.bodies[index]
         if b.alive:
             b.energy = 0.0
-            self._disable(b)
+            _disable(b)
 
     # ------------------------------------------------------------------ views
     def status(self, b: Body) -> RobotStatus:
         """What robot ``b`` knows about itself now."""
         cfg = self.config
+        others = 0
+        for o in self.bodies:
+            if o.alive and o is not b:
+                others += 1
         return RobotStatus(
             b.name, b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.velocity, b.energy,
             b.gun_heat, b.distance, b.body_turn, b.gun_turn, b.radar_turn,
-            sum(1 for o in self.bodies if o.alive and o is not b), self.time, self.round_num,
+            others, self.time, self.round_num,
             cfg.num_rounds, cfg.width, cfg.height, cfg.gun_cooling_rate, b.alive)
 
     def round_scores(self) -> dict[str, Score]:
@@ -644,6 +631,25 @@ class Arena:
         (Robocode's ``generateTotals``), or the current ones while the round still runs."""
         frozen = self.final_scores
         return {b.name: _replace((frozen or {}).get(b.name, b.score)) for b in self.bodies}
+
+
+def _shuffle(rng: random.Random, items: list) -> None:
+    """``rng.shuffle(items)``, step for step (CPython's Fisher-Yates over ``getrandbits``), without
+    the pure-Python ``random`` module in between: the same draws give the same order."""
+    getrandbits = rng.getrandbits
+    for i in range(len(items) - 1, 0, -1):
+        n = i + 1
+        k = n.bit_length()
+        j = getrandbits(k)
+        while j >= n:
+            j = getrandbits(k)
+        items[i], items[j] = items[j], items[i]
+
+
+def _disable(b: Body) -> None:
+    """A disabled robot (energy 0) keeps nothing to do: every remaining amount is dropped."""
+    b.distance = b.body_turn = b.gun_turn = b.radar_turn = 0.0
+    b.body_turn_rad = b.gun_turn_rad = b.radar_turn_rad = 0.0
 
 
 def _limited(remaining: float, rate: float) -> float:

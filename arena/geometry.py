@@ -1,16 +1,12 @@
 """Hit tests on the robots' 36x36 axis-aligned boxes: bullets, rams and radar sweeps."""
 from __future__ import annotations
 
-import math
-
-from robozoo.arena.rules import HALF_ROBOT, ROBOT_SIZE, normalize
-
-_isfinite = math.isfinite
+from robozoo.arena import libm, rules
 
 
 def boxes_overlap(x1: float, y1: float, x2: float, y2: float) -> bool:
     """Two robot boxes centred at (x1, y1) and (x2, y2) overlap (touching is not overlap)."""
-    return abs(x1 - x2) < ROBOT_SIZE and abs(y1 - y2) < ROBOT_SIZE
+    return abs(x1 - x2) < rules.ROBOT_SIZE and abs(y1 - y2) < rules.ROBOT_SIZE
 
 
 def box_intersects_segment(cx: float, cy: float, x1: float, y1: float, x2: float, y2: float) -> bool:
@@ -19,10 +15,10 @@ def box_intersects_segment(cx: float, cy: float, x1: float, y1: float, x2: float
     NaN-safe: a segment or box with a NaN (or infinite) coordinate touches nothing. (Every
     comparison with NaN is False, so without this check NaN fell through to "hit".)
     """
-    if not _isfinite(x1 + y1 + x2 + y2 + cx + cy):
+    if not libm.isfinite(x1 + y1 + x2 + y2 + cx + cy):
         return False
-    xmin, xmax = cx - HALF_ROBOT, cx + HALF_ROBOT
-    ymin, ymax = cy - HALF_ROBOT, cy + HALF_ROBOT
+    xmin, xmax = cx - rules.HALF_ROBOT, cx + rules.HALF_ROBOT
+    ymin, ymax = cy - rules.HALF_ROBOT, cy + rules.HALF_ROBOT
     if max(x1, x2) < xmin or min(x1, x2) > xmax or max(y1, y2) < ymin or min(y1, y2) > ymax:
         return False
     dx, dy = x2 - x1, y2 - y1
@@ -65,11 +61,11 @@ def segments_intersect(ax: float, ay: float, bx: float, by: float,
 
 
 def _heading_to(x: float, y: float, px: float, py: float) -> float:
-    return math.degrees(math.atan2(px - x, py - y))
+    return libm.degrees(libm.atan2(px - x, py - y))
 
 
 def _within_sweep(heading: float, start: float, extent: float) -> bool:
-    rel = normalize(heading - start)
+    rel = rules.normalize(heading - start)
     if extent >= 0.0:
         return -1e-12 <= rel <= extent + 1e-12
     return extent - 1e-12 <= rel <= 1e-12
@@ -83,17 +79,17 @@ def sector_intersects_box(x: float, y: float, radius: float, start: float, exten
     ``extent`` degrees (clockwise positive), plus its starting ray, so that a radar that did not
     turn still sees along its line (as Robocode's scan does).
     """
-    hs = math.radians(start)
-    if box_intersects_segment(cx, cy, x, y, x + radius * math.sin(hs), y + radius * math.cos(hs)):
+    hs = libm.radians(start)
+    if box_intersects_segment(cx, cy, x, y, x + radius * libm.sin(hs), y + radius * libm.cos(hs)):
         return True
     if extent == 0.0:
         return False
-    he = math.radians(start + extent)
-    if box_intersects_segment(cx, cy, x, y, x + radius * math.sin(he), y + radius * math.cos(he)):
+    he = libm.radians(start + extent)
+    if box_intersects_segment(cx, cy, x, y, x + radius * libm.sin(he), y + radius * libm.cos(he)):
         return True
     r2 = radius * radius
-    corners = ((cx - HALF_ROBOT, cy - HALF_ROBOT), (cx + HALF_ROBOT, cy - HALF_ROBOT),
-               (cx + HALF_ROBOT, cy + HALF_ROBOT), (cx - HALF_ROBOT, cy + HALF_ROBOT))
+    corners = ((cx - rules.HALF_ROBOT, cy - rules.HALF_ROBOT), (cx + rules.HALF_ROBOT, cy - rules.HALF_ROBOT),
+               (cx + rules.HALF_ROBOT, cy + rules.HALF_ROBOT), (cx - rules.HALF_ROBOT, cy + rules.HALF_ROBOT))
     for px, py in corners:
         if (px - x) ** 2 + (py - y) ** 2 <= r2 and _within_sweep(_heading_to(x, y, px, py), start, extent):
             return True
@@ -115,5 +111,5 @@ def _circle_segment_points(x: float, y: float, r: float, ax: float, ay: float, b
     disc = b * b - 4 * a * c
     if a == 0.0 or disc < 0.0:
         return ()
-    s = math.sqrt(disc)
+    s = libm.sqrt(disc)
     return tuple((ax + t * dx, ay + t * dy) for t in ((-b - s) / (2 * a), (-b + s) / (2 * a)) if 0.0 <= t <= 1.0)

@@ -99,7 +99,8 @@ from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 from robozoo.arena import rules
 from robozoo.arena.battle import RoundLoop, _TickGuard, robot_names
 from robozoo.arena.commands import Intent, action_values
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.engines import Arena
 from robozoo.arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
                           HitWallEvent, RobotDeathEvent, ScannedRobotEvent)
 from robozoo.arena.results import BattleResult

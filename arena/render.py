@@ -14,7 +14,7 @@ import os
 import cv2
 import numpy as np
 
-from robozoo.arena.engine import Arena
+from robozoo.arena.engines import Arena
 from robozoo.arena.rules import HALF_ROBOT
 
 _COLORS = [(66, 135, 245), (245, 87, 66), (80, 200, 120), (240, 200, 60), (190, 90, 230),

@@ -37,6 +37,7 @@ class BattleResult:
     rounds: list[RoundResult] = field(default_factory=list)
     crashes: dict[str, int] = field(default_factory=dict)        # rounds a bot's code raised
     skipped_turns: dict[str, int] = field(default_factory=dict)  # ticks lost to the time budget
+    engine: str = "python"            # the engine that played: "native" or "python" (robozoo.arena.engines)
 
     @property
     def totals(self) -> dict[str, Score]:
@@ -74,7 +75,7 @@ class BattleResult:
     def as_dict(self) -> dict:
         return {
             "names": self.names, "bots": self.bots, "seed": self.seed,
-            "crashes": self.crashes, "skipped_turns": self.skipped_turns,
+            "crashes": self.crashes, "skipped_turns": self.skipped_turns, "engine": self.engine,
             "rounds": [{"ticks": r.ticks, "survivors": r.survivors,
                         "scores": {n: s.as_dict() for n, s in r.scores.items()}}
                        for r in self.rounds],
@@ -84,6 +85,6 @@ class BattleResult:
     def from_dict(cls, d: dict) -> "BattleResult":
         return cls(names=list(d["names"]), bots=list(d["bots"]), seed=d["seed"],
                    crashes=dict(d.get("crashes", {})), skipped_turns=dict(d.get("skipped_turns", {})),
-                   rounds=[RoundResult(scores={n: Score.from_dict(s) for n, s in r["scores"].items()},
+                   engine=d.get("engine", "python"), rounds=[RoundResult(scores={n: Score.from_dict(s) for n, s in r["scores"].items()},
                                        ticks=r["ticks"], survivors=list(r["survivors"]))
                            for r in d["rounds"]])

@@ -5,8 +5,7 @@ grows clockwise; the origin is the bottom-left corner.
 """
 from __future__ import annotations
 
-import math
-
+from robozoo.arena import libm
 from robozoo.arena import settings as _settings
 
 ACCELERATION = 1.0          # px/tick^2
@@ -46,7 +45,7 @@ RAM_KILL_BONUS_FRACTION = 0.30
 def normalize(angle: float) -> float:
     """Wrap an angle to [-180, 180), exactly as Robocode's ``Utils.normalRelativeAngleDegrees``
     (so 180 becomes -180: Corners facing south turns left, not right, toward its corner 0)."""
-    a = math.fmod(angle, 360.0)
+    a = libm.fmod(angle, 360.0)
     if a >= 0.0:
         return a if a < 180.0 else a - 360.0
     return a if a >= -180.0 else a + 360.0
@@ -55,7 +54,7 @@ def normalize(angle: float) -> float:
 def normalize_absolute(angle: float) -> float:
     """Wrap an angle to [0, 360), exactly as Robocode's ``Utils.normalAbsoluteAngleDegrees``
     (which can give 360.0 for a tiny negative angle)."""
-    a = math.fmod(angle, 360.0)
+    a = libm.fmod(angle, 360.0)
     return a if a >= 0.0 else a + 360.0
 
 
@@ -98,10 +97,10 @@ def gun_heat(power: float) -> float:
 
 def max_stopping_speed(distance: float) -> float:
     """Fastest speed from which a robot can still stop exactly after ``distance`` px."""
-    root = math.sqrt(4.0 * distance + 1.0)
-    if root == math.inf:        # RobotPeer.getMaxVelocity: an endless (or overflowing) move
+    root = libm.sqrt(4.0 * distance + 1.0)
+    if root == libm.inf:        # RobotPeer.getMaxVelocity: an endless (or overflowing) move
         return MAX_VELOCITY
-    t = max(1, math.ceil((root - 1.0) / 2.0))
+    t = max(1, libm.ceil((root - 1.0) / 2.0))
     s = t * (t - 1)
     return 2.0 * (t - 1) + (distance - s) / t
 
@@ -110,7 +109,7 @@ def new_velocity(velocity: float, distance: float, max_velocity: float) -> float
     """Robocode's velocity rule: next tick's speed from the current speed and distance left."""
     if distance < 0.0:
         return -new_velocity(-velocity, -distance, max_velocity)
-    if distance == math.inf:
+    if distance == libm.inf:
         goal = max_velocity
     else:
         goal = min(max_stopping_speed(distance), max_velocity)

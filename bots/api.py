@@ -206,7 +206,8 @@ class _Peer:
             yield from body
         while True:                 # run() returned: the robot idles, still handling events
             yield
-            yield from self.process_events()
+            if self.queue or self.conditions:
+                yield from self.process_events()
 
     def process_events(self) -> Blocking:
         """Robocode's EventManager.processEvents: dispatch by time, then priority."""
@@ -279,7 +280,9 @@ class Robot:
         # The blocking calls use this, not ``execute``: in Robocode they tick the peer directly,
         # so a subclass's ``execute`` override (RateControlRobot) only runs when the robot calls it.
         yield
-        yield from self._peer.process_events()
+        peer = self._peer
+        if peer.queue or peer.conditions:    # nothing to dispatch: process_events would do nothing
+            yield from peer.process_events()
 
     @blocking
     def ahead(self, distance: float) -> Blocking:

@@ -12,7 +12,8 @@ from __future__ import annotations
 from typing import Callable, Sequence
 
 from robozoo.arena.battle import play_battle, robot_names
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.engines import Arena
 from robozoo.arena.results import BattleResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
 from robozoo.arena.settings import DEFAULT
@@ -44,13 +45,15 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
                turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
                hang_timeout_s: float = 10.0, on_tick: Callable[[Arena], None] | None = None,
                start_positions: list[tuple[float, float, float]] | None = None,
-               isolate: bool = True, trusted: Sequence[str] = (), limits=None) -> BattleResult:
+               isolate: bool = True, trusted: Sequence[str] = (), limits=None,
+               engine: str | None = None) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
 
     The battle settings' defaults and limits are ``robozoo.arena.settings``'s (``**settings.run_kwargs()``
     passes a ``BattleSettings``). The guard and its arguments are ``robozoo.arena.battle.play_battle``'s. ``isolate``/``trusted``:
     see ``sandboxed``; ``limits`` (a ``robozoo.bots.sandbox.Limits``) caps the sandboxed bots. A plugin
-    that cannot start in its sandbox plays disabled (every round counts as a crash).
+    that cannot start in its sandbox plays disabled (every round counts as a crash). ``engine``:
+    "native" or "python" (None: the one ``ROBOZOO_ENGINE`` picks, ``robozoo.arena.engines``).
     """
     if rounds < 1:
         raise ValueError("rounds must be at least 1")
@@ -73,7 +76,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
         return play_battle(controllers, names, [c.advanced for c in controllers], config,
                            seed, turn_budget_ms, max_skipped_turns, hang_timeout_s, on_tick,
                            labels=[b if isinstance(b, str) else b.__name__ for b in bots],
-                           start_positions=start_positions)
+                           start_positions=start_positions, engine=engine)
     finally:
         for c in boxes:
             c.close()

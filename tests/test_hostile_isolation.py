@@ -82,8 +82,12 @@ def test_no_files_no_shell_no_network(tmp_path, monkeypatch, twin):
     server.close()
 
 
-def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other):
-    poisoned = worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"])
+def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other, twin):
+    # the native core keeps its rules in C: patching the Python modules does not reach it
+    assert scores(worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"], engine="native")) == twin
+    assert not hygiene.baseline().restore()
+    # the Python engine reads them: there the poison bites, and the worker must undo it
+    poisoned = worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"], engine="python")
     assert scores(poisoned) != scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED))  # it did bite
     from robozoo.arena import engine, rules
     assert rules.ROBOT_HIT_DAMAGE == 0.6 and rules.bullet_damage(1) == 4.0

@@ -1,93 +1,192 @@
-"""Benchmark the arena: ticks per second and seconds per battle, optionally beside real Robocode.
+"""Benchmark the engines side by side in one run: native core, Python engine and real Robocode.
 
-    python -m tools.bench                      # corners vs walls, 35 rounds
-    python -m tools.bench --real               # the same battle in Debian's robocode, side by side
-    python -m tools.bench --profile            # where the time of a tick goes
+    python -m tools.bench                  # everything below, 5 alternating runs of each whole process
+    python -m tools.bench --runs 3 --no-real
+    python -m tools.bench --profile        # where the time of a native tick goes
+
+Printed, each as a median of alternating runs on this machine, with the ratios beside them:
+
+* the kept bar: ``tournament run --bots corners,walls --mode series --rounds 35`` as a whole
+  process (start-up, storage and tables included), native and Python, against real Robocode's
+  whole process on the same battle (Debian's robocode, JVM start included);
+* the same battle in-process (``run_battle``), native and Python, in ticks/s;
+* a 10-bot melee in-process, native and Python;
+* a sandboxed bot against the same bot in-process (Corners as a file plugin), per tick;
+* the start-up of ``tournament run``: the imports before the first battle.
+
+Run it with nothing else running: two cores, and every number here is a wall time.
 """
 from __future__ import annotations
 
 import argparse
-import cProfile
-import io
-import pstats
+import os
+import statistics
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 from robozoo.arena.settings import DEFAULT
 
+ROOT = Path(__file__).resolve().parent.parent
+MELEE = ["corners", "walls", "spinbot", "tracker", "ramfire", "crazy", "fire", "trackfire", "velocirobot",
+         "myfirstrobot"]
+HEAVY = ("torch", "cv2", "matplotlib", "ray", "scipy", "rich", "pygame", "numpy", "gymnasium", "pettingzoo")
 
-def robozoo_in_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int]:
+
+def _env(engine: str, runs: Path) -> dict[str, str]:
+    return {**os.environ, "ROBOZOO_ENGINE": engine, "ROBOZOO_RUNS": str(runs)}
+
+
+def tournament_process(engine: str, bots: list[str], rounds: int, seed: int) -> float:
+    """Wall time of ``tournament run`` as a new user runs it, in a fresh process and a fresh database."""
+    with tempfile.TemporaryDirectory(prefix="robozoo-bench-") as tmp:
+        exe = Path(sys.executable).with_name("tournament")
+        cmd = [str(exe) if exe.exists() else sys.executable, *([] if exe.exists() else ["-m", "robozoo.tournament"]),
+               "run", "--bots", ",".join(bots), "--mode", "series", "--rounds", str(rounds), "--seed", str(seed),
+               "--db", str(Path(tmp) / "t.sqlite")]
+        start = time.perf_counter()
+        subprocess.run(cmd, check=True, cwd=tmp, env=_env(engine, Path(tmp)), stdout=subprocess.DEVNULL)
+        return time.perf_counter() - start
+
+
+def in_process(engine: str, bots: list[str], rounds: int, seed: int, **kw) -> tuple[float, int]:
     from robozoo.bots.battle import run_battle
     start = time.perf_counter()
-    result = run_battle(bots, rounds=rounds, seed=seed)
+    result = run_battle(bots, rounds=rounds, seed=seed, engine=engine, **kw)
     return time.perf_counter() - start, result.ticks
 
 
-def robozoo_whole_process(bots: list[str], rounds: int, seed: int) -> float:
-    """Wall time of a fresh Python process that imports robozoo and runs the battle."""
-    code = (f"from robozoo.bots.battle import run_battle; run_battle({bots!r}, rounds={rounds}, seed={seed}); "
-            "import sys; assert 'torch' not in sys.modules")
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], check=True)
-    return time.perf_counter() - start
-
-
-def real_whole_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int] | str:
+def real_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int] | str:
     """Wall time and ticks of Debian's robocode running the same battle headless, or why not."""
-    import tempfile
-    from pathlib import Path
-
     from tools.fidelity import FidelityError, find_engine, prepare_workdir, run_real_battle
     try:
         engine = find_engine()
         wd = prepare_workdir(engine, Path(tempfile.gettempdir()) / "robozoo-bench-robocode")
-        entry = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=True)
-        # the tick count needs -recordXML, which slows the engine: time a second, unrecorded run
-        timed = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)
+        entry = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)
     except FidelityError as exc:
         return str(exc)
-    return timed["wall_s"], sum(entry["ticks_per_round"])
+    return entry["wall_s"], 0
+
+
+def startup() -> tuple[float, list[str]]:
+    """Seconds to import the ``tournament`` command (the imports before the first battle), and
+    which of the heavy libraries that pulled in."""
+    code = ("import sys, time; t = time.perf_counter(); import robozoo.tournament.cli; "
+            "print(time.perf_counter() - t); print(','.join(sorted({m.split('.')[0] for m in sys.modules} & set(%r))))"
+            % (HEAVY,))
+    times, heavy = [], ""
+    for _ in range(3):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+        times.append(float(out[0]))
+        heavy = out[1]
+    return statistics.median(times), [h for h in heavy.split(",") if h]
+
+
+def alternate(fns: dict[str, callable], runs: int) -> dict[str, list]:
+    """Call each function ``runs`` times, alternating, so drift of the machine hits all alike."""
+    out: dict[str, list] = {k: [] for k in fns}
+    for _ in range(runs):
+        for k, fn in fns.items():
+            out[k].append(fn())
+    return out
+
+
+def _med(xs) -> float:
+    return statistics.median(x[0] if isinstance(x, tuple) else x for x in xs)
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.bench", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--bots", default="corners,walls", help="comma-separated bots of the 1v1 (default corners,walls)")
-    p.add_argument("--rounds", type=int, default=DEFAULT.rounds, help=f"rounds of the battle (default {DEFAULT.rounds})")
-    p.add_argument("--seed", type=int, default=1, help="battle seed (default 1)")
-    p.add_argument("--repeat", type=int, default=3, help="in-process repetitions, best is reported (default 3)")
-    p.add_argument("--real", action="store_true", help="also time real Robocode on the same battle")
-    p.add_argument("--profile", action="store_true", help="print the top functions of a cProfile run")
-    args = p.parse_args(argv)
-    bots = [b.strip() for b in args.bots.split(",")]
+    p.add_argument("--bots", default="corners,walls", help="the 1v1 (default corners,walls)")
+    p.add_argument("--rounds", type=int, default=DEFAULT.rounds, help=f"rounds (default {DEFAULT.rounds})")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--runs", type=int, default=5, help="alternating runs of each measurement (default 5)")
+    p.add_argument("--no-real", action="store_true", help="leave real Robocode out")
+    p.add_argument("--profile", action="store_true", help="print the top functions of a native battle")
+    a = p.parse_args(argv)
+    bots = [b.strip() for b in a.bots.split(",")]
+    from robozoo.arena.engines import native_engine
+    if native_engine() is None:
+        print("the native core is not built (pip install -e . builds it); only the Python engine is timed")
+    rows: list[tuple[str, float, str]] = []
 
-    runs = [robozoo_in_process(bots, args.rounds, args.seed) for _ in range(args.repeat)]
-    best, ticks = min(runs)
-    whole = robozoo_whole_process(bots, args.rounds, args.seed)
-    print(f"battle: {' vs '.join(bots)}, {args.rounds} rounds, seed {args.seed}: {ticks} ticks "
-          f"({ticks / args.rounds:.0f} per round)")
-    print(f"robozoo in-process : {best:7.2f} s/battle  {ticks / best:9.0f} ticks/s  "
-          f"{1e6 * best / ticks:6.1f} us/tick")
-    print(f"robozoo whole proc : {whole:7.2f} s/battle  {ticks / whole:9.0f} ticks/s (python start + imports included)")
-    if args.real:
-        real = real_whole_process(bots, args.rounds, args.seed)
-        if isinstance(real, str):
-            print(f"real Robocode      : not available ({real})")
+    procs = {"native": lambda: tournament_process("native", bots, a.rounds, a.seed),
+             "python": lambda: tournament_process("python", bots, a.rounds, a.seed)}
+    real_note = "left out (--no-real)"
+    if not a.no_real:
+        first = real_process(bots, a.rounds, a.seed)
+        if isinstance(first, str):
+            real_note = f"not available: {first}"
         else:
-            wall, real_ticks = real
-            print(f"real Robocode      : {wall:7.2f} s/battle  {real_ticks / wall:9.0f} ticks/s (JVM start "
-                  f"included; {real_ticks} ticks, {real_ticks / args.rounds:.0f} per round)")
-            print(f"speed-up, whole process: {wall / whole:.2f}x per battle")
-    if args.profile:
+            procs["real"] = lambda: real_process(bots, a.rounds, a.seed)[0]
+    whole = alternate(procs, a.runs)
+    inproc = alternate({"native": lambda: in_process("native", bots, a.rounds, a.seed),
+                        "python": lambda: in_process("python", bots, a.rounds, a.seed)}, a.runs)
+    ticks = inproc["native"][0][1]
+    melee_rounds = max(1, a.rounds // 7)
+    melee = alternate({"native": lambda: in_process("native", MELEE, melee_rounds, a.seed),
+                       "python": lambda: in_process("python", MELEE, melee_rounds, a.seed)}, max(1, a.runs // 2))
+    plugin = [f"{ROOT / 'bots/standard' / bots[0]}.py:{bots[0].capitalize()}", *bots[1:]]
+    start_s = min(_sandbox_start(plugin[0]) for _ in range(2))
+    box = alternate({"in-process": lambda: in_process("native", plugin, a.rounds, a.seed, isolate=False),
+                     "sandboxed": lambda: in_process("native", plugin, a.rounds, a.seed, isolate=True)},
+                    max(1, a.runs // 2))
+    imports_s, heavy = startup()
+
+    print(f"battle: {' vs '.join(bots)}, {a.rounds} rounds, seed {a.seed}: {ticks} ticks; "
+          f"medians of {a.runs} alternating runs; {os.cpu_count()} cores")
+    print()
+    print(f"{'whole process (tournament run ... --mode series)':52s} {'s/battle':>9s} {'vs real':>8s} {'vs python':>10s}")
+    real = _med(whole["real"]) if "real" in whole else None
+    for k in ("real", "native", "python"):
+        if k not in whole:
+            continue
+        t = _med(whole[k])
+        label = {"real": "real Robocode 1.9 (JVM start included)", "native": "robozoo, native core",
+                 "python": "robozoo, Python engine"}[k]
+        vs_real = f"{real / t:7.2f}x" if real else "    n/a"
+        print(f"  {label:50s} {t:9.2f} {vs_real:>8s} {_med(whole['python']) / t:9.2f}x")
+    if "real" not in whole:
+        print(f"  real Robocode: {real_note}")
+    print()
+    print(f"{'in-process (run_battle)':52s} {'s/battle':>9s} {'ticks/s':>9s} {'us/tick':>8s} {'vs python':>10s}")
+    for k in ("native", "python"):
+        t = _med(inproc[k])
+        print(f"  {k:50s} {t:9.3f} {ticks / t:9.0f} {1e6 * t / ticks:8.1f} {_med(inproc['python']) / t:9.2f}x")
+    mticks = melee["native"][0][1]
+    print()
+    print(f"{f'10-bot melee, {melee_rounds} rounds, {mticks} ticks (in-process)':52s} {'s/battle':>9s} {'ticks/s':>9s} {'vs python':>10s}")
+    for k in ("native", "python"):
+        t = _med(melee[k])
+        print(f"  {k:50s} {t:9.3f} {mticks / t:9.0f} {_med(melee['python']) / t:9.2f}x")
+    print()
+    bticks = box["in-process"][0][1]
+    t_in, t_box = _med(box["in-process"]), _med(box["sandboxed"]) - start_s
+    print(f"{'sandbox (' + plugin[0].rsplit('/', 1)[-1] + ' as a file plugin, native core)':52s} {'us/tick':>9s} {'vs in-process':>14s}")
+    print(f"  {'in-process':50s} {1e6 * t_in / bticks:9.1f} {1.0:13.2f}x")
+    print(f"  {'sandboxed (its start, %.2f s, left out)' % start_s:50s} {1e6 * t_box / bticks:9.1f} {t_box / t_in:13.2f}x")
+    print()
+    print(f"start-up of tournament run (imports before the first battle): {imports_s:.3f} s; "
+          f"heavy libraries imported: {', '.join(heavy) or 'none'}")
+    if a.profile:
+        import cProfile
+        import pstats
         prof = cProfile.Profile()
         prof.enable()
-        robozoo_in_process(bots, max(1, args.rounds // 5), args.seed)
+        in_process("native", bots, max(1, a.rounds // 5), a.seed)
         prof.disable()
-        out = io.StringIO()
-        pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(18)
-        print(out.getvalue())
+        pstats.Stats(prof).sort_stats("tottime").print_stats(18)
     return 0
+
+
+def _sandbox_start(spec: str) -> float:
+    from robozoo.bots import sandbox
+    t0 = time.perf_counter()
+    sandbox.check(spec)
+    return time.perf_counter() - t0
 
 
 if __name__ == "__main__":

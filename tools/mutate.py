@@ -4,13 +4,20 @@ Each mutation breaks one of the real-engine details the project exists for; the 
 quirk tests must fail on every one. The file is always restored (``finally``, and a backup copy
 next to it is used if the process was killed mid-run: rerunning restores it first).
 
-    python -m tools.mutate              # all mutations; prints the score, exit 1 if any survived
+    python -m tools.mutate                    # all mutations; prints the score, exit 1 if any survived
     python -m tools.mutate --list
-    python -m tools.mutate halt aging   # some of them
+    python -m tools.mutate halt aging         # some of them
+    python -m tools.mutate --engine native    # the same on the native core: each mutated tick module
+                                              # is recompiled before the tests, and again after
+
+The native core is compiled from the very files mutated here (``setup.py``), so a mutation of
+``arena/engine.py`` is a mutation of both engines; ``--engine`` picks the one the tests play
+(``ROBOZOO_ENGINE``).
 """
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
 import shutil
 import subprocess
@@ -20,6 +27,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).absolute().parent.parent
 TESTS = ["tests/test_quirks.py", "tests/test_golden.py", "tests/test_rules.py"]
+NATIVE_SOURCES = ("arena/rules.py", "arena/geometry.py", "arena/values.py", "arena/engine.py")   # setup.py's NATIVE
 
 
 @dataclass(frozen=True)
@@ -43,14 +51,14 @@ MUTATIONS = (
              "not b.advanced and b.turned_radar_with_gun",
              "not b.advanced"),
     Mutation("ram-box", "the hit box follows the robot back after a ram", "arena/engine.py",
-             "            b.y -= v * _cos(h)\n",
-             "            b.y -= v * _cos(h); b.box_x, b.box_y = b.x, b.y\n"),
+             "            b.y -= v * libm.cos(h)\n",
+             "            b.y -= v * libm.cos(h); b.box_x, b.box_y = b.x, b.y\n"),
     Mutation("kill-bonus", "bullet kill bonus of 30 % (the ram kill fraction)", "arena/engine.py",
              "rules.BULLET_KILL_BONUS_FRACTION * owner.damage_to",
              "rules.RAM_KILL_BONUS_FRACTION * owner.damage_to"),
     # the two real-engine details ported for issue 12
     Mutation("f32-box", "double-precision hit-box corners", "arena/engine.py",
-             "    return _f32_unpack(_f32_pack(c - _HALF))[0] + _HALF\n", "    return c\n"),
+             "    return libm.single(c - _HALF) + _HALF\n", "    return c\n"),
     Mutation("interruptible", "interruptible flags reset every round", "bots/driver.py",
              "peer = _Peer(bot, status, self.interruptible, self.saved_stop)",
              "peer = _Peer(bot, status, None, self.saved_stop)"),
@@ -83,9 +91,16 @@ def restore_leftovers() -> None:
             print(f"restored {m.path} from a previous interrupted run", file=sys.stderr)
 
 
+def build_native(python: str = sys.executable) -> None:
+    """Recompile the native core from the tick modules as they are now (setup.py, in place)."""
+    proc = subprocess.run([python, "setup.py", "-q", "build_ext", "--inplace"], cwd=ROOT, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise SystemExit("the native core did not build:\n" + proc.stderr[-2000:])
+
+
 def run_one(m: Mutation, tests: list[str], python: str = sys.executable,
-            command: list[str] | None = None) -> tuple[bool, str]:
-    """Apply ``m``, run ``tests`` (or ``command``); True if a test failed (the mutation was killed)."""
+            command: list[str] | None = None, engine: str = "python") -> tuple[bool, str]:
+    """Apply ``m``, run ``tests`` (or ``command``) on ``engine``; True if a test failed (the mutation was killed)."""
     path = ROOT / m.path
     original = path.read_text()
     if original.count(m.old) != 1:
@@ -93,13 +108,18 @@ def run_one(m: Mutation, tests: list[str], python: str = sys.executable,
                          f"update tools/mutate.py")
     bak = _backup(path)
     shutil.copyfile(path, bak)
+    rebuild = engine == "native" and m.path in NATIVE_SOURCES
     try:
         path.write_text(original.replace(m.old, m.new))
+        if rebuild:
+            build_native(python)
         proc = subprocess.run(command or [python, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *tests],
-                              cwd=ROOT, capture_output=True, text=True)
+                              cwd=ROOT, capture_output=True, text=True, env={**os.environ, "ROBOZOO_ENGINE": engine})
     finally:
         path.write_text(original)
         bak.unlink(missing_ok=True)
+        if rebuild:
+            build_native(python)
     lines = proc.stdout.strip().splitlines()
     failed = [ln for ln in lines if ln.startswith(("FAILED", "ERROR")) or "DIFFERS" in ln]
     return proc.returncode != 0, failed[0] if failed else (lines[-1] if lines else "")
@@ -110,6 +130,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("names", nargs="*", help="mutations to run (default: all)")
     p.add_argument("--list", action="store_true")
     p.add_argument("--tests", default=",".join(TESTS), help="comma-separated test files")
+    p.add_argument("--engine", choices=("python", "native"), default="python",
+                   help="the engine the tests play (native: the core is rebuilt around each mutation)")
     p.add_argument("--command", default=None, help="run this shell-split command instead of pytest "
                    "(a non-zero exit kills the mutation), e.g. 'python -m tools.golden check --dir DIR'")
     args = p.parse_args(argv)
@@ -118,20 +140,22 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{m.name:12} {m.path}: {m.what}")
         return 0
     restore_leftovers()
+    if args.engine == "native":
+        build_native()           # the core of the files as they are (a killed run may have left a mutated one)
     tests = args.tests.split(",")
     command = shlex.split(args.command) if args.command else None
     base = subprocess.run(command or [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *tests],
-                          cwd=ROOT, capture_output=True, text=True)
+                          cwd=ROOT, capture_output=True, text=True, env={**os.environ, "ROBOZOO_ENGINE": args.engine})
     if base.returncode != 0:
         print("the tests fail without any mutation: fix them first\n" + base.stdout[-2000:], file=sys.stderr)
         return 2
     chosen = [m for m in MUTATIONS if not args.names or m.name in args.names]
     killed = 0
     for m in chosen:
-        dead, detail = run_one(m, tests, command=command)
+        dead, detail = run_one(m, tests, command=command, engine=args.engine)
         killed += dead
         print(f"{'killed  ' if dead else 'SURVIVED'} {m.name:12} {m.what}" + (f"\n         {detail}" if detail else ""))
-    print(f"mutation score: {killed}/{len(chosen)} killed")
+    print(f"mutation score ({args.engine} engine): {killed}/{len(chosen)} killed")
     return 0 if killed == len(chosen) else 1
 
 

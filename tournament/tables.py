@@ -75,6 +75,7 @@ class Leaderboard:
     rating_system: str
     failed_battles: list[dict] = field(default_factory=list)
     worker_retries: int = 0
+    engine: str = "python"     # the engine that played the battles ("native" or "python"; "mixed" if both did)
     extra: dict = field(default_factory=dict)
 
 
@@ -204,7 +205,18 @@ def build(mode: str, rounds: int, seed: int, names: list[str],
                        rating_system=system,
                        failed_battles=[{"index": s.index, "bots": list(s.labels), "error": e}
                                        for s, e in failed],
-                       worker_retries=worker_retries)
+                       worker_retries=worker_retries, engine=played_by(r for _, r in results))
+
+
+def played_by(results) -> str:
+    """The engine of a set of battles: "native" or "python", or "mixed" where both played."""
+    engines = {res.engine for res in results}
+    if len(engines) == 1:
+        return engines.pop()
+    if not engines:
+        from robozoo.arena.engines import ENGINE
+        return ENGINE
+    return "mixed"
 
 
 _rounded = robocode_files.rounded          # Robocode's integer display: x + 0.5 truncated
@@ -339,7 +351,8 @@ def to_json(lb: Leaderboard) -> dict:
             "survival_pct": {n: float(np.mean(p.survival[n])) for n in p.bots},
             "crashes": dict(p.crashes), "skipped_turns": dict(p.skipped_turns),
         })
-    doc = {"mode": lb.mode, "rounds": lb.rounds, "seed": lb.seed, "rating_system": lb.rating_system,
+    doc = {"mode": lb.mode, "engine": lb.engine, "rounds": lb.rounds, "seed": lb.seed,
+           "rating_system": lb.rating_system,
            "bots": bots, "pairings": pairings, "failed_battles": lb.failed_battles,
            "worker_retries": lb.worker_retries}
     doc.update(lb.extra)
@@ -383,4 +396,4 @@ def from_json(doc: dict) -> Leaderboard:
     return Leaderboard(mode=doc["mode"], rounds=doc["rounds"], seed=doc["seed"], rows=rows,
                        pairings=pairings, rating_system=doc.get("rating_system", ""),
                        failed_battles=doc.get("failed_battles", []),
-                       worker_retries=doc.get("worker_retries", 0))
+                       worker_retries=doc.get("worker_retries", 0), engine=doc.get("engine", "python"))

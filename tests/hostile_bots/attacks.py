@@ -91,7 +91,7 @@ class RulesPoison(Twin):
 
 
 class HandlersPoison(Twin):
-    """Empties robozoo.bots_api.HANDLERS after its own battle starts (other bots stop hearing events)."""
+    """Empties robozoo.bots.api.HANDLERS after its own battle starts (other bots stop hearing events)."""
 
     def on_scanned_robot(self, e):
         yield from super().on_scanned_robot(e)
