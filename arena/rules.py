@@ -1,6 +1,6 @@
 """Robocode 1.9 rules: every constant and pure formula of the physics, in one place.
 
-Reads like section 2 of ``robocode-rules.md``. Angles are degrees, heading 0 is north (+y) and
+Reads like the physics of Robocode's rules (robowiki's Game Physics page). Angles are degrees, heading 0 is north (+y) and
 grows clockwise; the origin is the bottom-left corner.
 """
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Rule tests with the numbers of robocode-rules.md, on the real engine tick."""
+"""Rule tests with the numbers of Robocode's published rules, on the real engine tick."""
 import math
 
 import pytest

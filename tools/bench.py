@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -39,16 +40,23 @@ def _env(engine: str, runs: Path) -> dict[str, str]:
     return {**os.environ, "ROBOZOO_ENGINE": engine, "ROBOZOO_RUNS": str(runs)}
 
 
-def tournament_process(engine: str, bots: list[str], rounds: int, seed: int) -> float:
-    """Wall time of ``tournament run`` as a new user runs it, in a fresh process and a fresh database."""
+def _child_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def tournament_process(engine: str, bots: list[str], rounds: int, seed: int) -> tuple[float, float]:
+    """Wall and CPU seconds of ``tournament run`` as a new user runs it, in a fresh process and database."""
     with tempfile.TemporaryDirectory(prefix="robozoo-bench-") as tmp:
         exe = Path(sys.executable).with_name("tournament")
         cmd = [str(exe) if exe.exists() else sys.executable, *([] if exe.exists() else ["-m", "robozoo.tournament"]),
                "run", "--bots", ",".join(bots), "--mode", "series", "--rounds", str(rounds), "--seed", str(seed),
                "--db", str(Path(tmp) / "t.sqlite")]
-        start = time.perf_counter()
-        subprocess.run(cmd, check=True, cwd=tmp, env=_env(engine, Path(tmp)), stdout=subprocess.DEVNULL)
-        return time.perf_counter() - start
+        start, cpu = time.perf_counter(), _child_cpu()
+        proc = subprocess.run(cmd, cwd=tmp, env=_env(engine, Path(tmp)), capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise SystemExit(f"tournament run failed ({engine}): {proc.stderr.strip()[-500:]}")
+        return time.perf_counter() - start, _child_cpu() - cpu
 
 
 def in_process(engine: str, bots: list[str], rounds: int, seed: int, **kw) -> tuple[float, int]:
@@ -58,8 +66,8 @@ def in_process(engine: str, bots: list[str], rounds: int, seed: int, **kw) -> tu
     return time.perf_counter() - start, result.ticks
 
 
-def real_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int] | str:
-    """Wall time and ticks of Debian's robocode running the same battle headless, or why not."""
+def real_process(bots: list[str], rounds: int, seed: int) -> tuple[float, float] | str:
+    """Wall and CPU seconds of Debian's robocode running the same battle headless, or why not."""
     from tools.fidelity import FidelityError, find_engine, prepare_workdir, run_real_battle
     try:
         engine = find_engine()
@@ -67,7 +75,7 @@ def real_process(bots: list[str], rounds: int, seed: int) -> tuple[float, int] |
         entry = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)
     except FidelityError as exc:
         return str(exc)
-    return entry["wall_s"], 0
+    return entry["wall_s"], entry["cpu_s"]
 
 
 def startup() -> tuple[float, list[str]]:
@@ -121,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         if isinstance(first, str):
             real_note = f"not available: {first}"
         else:
-            procs["real"] = lambda: real_process(bots, a.rounds, a.seed)[0]
+            procs["real"] = lambda: real_process(bots, a.rounds, a.seed)
     whole = alternate(procs, a.runs)
     inproc = alternate({"native": lambda: in_process("native", bots, a.rounds, a.seed),
                         "python": lambda: in_process("python", bots, a.rounds, a.seed)}, a.runs)
@@ -139,16 +147,21 @@ def main(argv: list[str] | None = None) -> int:
     print(f"battle: {' vs '.join(bots)}, {a.rounds} rounds, seed {a.seed}: {ticks} ticks; "
           f"medians of {a.runs} alternating runs; {os.cpu_count()} cores")
     print()
-    print(f"{'whole process (tournament run ... --mode series)':52s} {'s/battle':>9s} {'vs real':>8s} {'vs python':>10s}")
-    real = _med(whole["real"]) if "real" in whole else None
+    print(f"{'whole process (tournament run ... --mode series)':48s} {'wall s':>7s} {'CPU s':>6s} "
+          f"{'vs real, wall':>14s} {'vs real, CPU':>13s} {'vs python':>10s}")
+    cpu = lambda k: statistics.median(x[1] for x in whole[k])   # noqa: E731
     for k in ("real", "native", "python"):
         if k not in whole:
             continue
         t = _med(whole[k])
         label = {"real": "real Robocode 1.9 (JVM start included)", "native": "robozoo, native core",
                  "python": "robozoo, Python engine"}[k]
-        vs_real = f"{real / t:7.2f}x" if real else "    n/a"
-        print(f"  {label:50s} {t:9.2f} {vs_real:>8s} {_med(whole['python']) / t:9.2f}x")
+        vs_wall = f"{_med(whole['real']) / t:13.2f}x" if "real" in whole else "           n/a"
+        vs_cpu = f"{cpu('real') / cpu(k):12.2f}x" if "real" in whole else "          n/a"
+        print(f"  {label:46s} {t:7.2f} {cpu(k):6.2f} {vs_wall} {vs_cpu} {_med(whole['python']) / t:9.2f}x")
+    if "real" in whole:
+        print(f"  (each real run, wall s: {', '.join(f'{x[0]:.2f}' for x in whole['real'])}; "
+              f"CPU s: {', '.join(f'{x[1]:.2f}' for x in whole['real'])})")
     if "real" not in whole:
         print(f"  real Robocode: {real_note}")
     print()

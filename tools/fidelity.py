@@ -67,7 +67,7 @@ def battle_file_text(classes: Sequence[str], rounds: int, width: int = DEFAULT.w
                                       positions, comment="Battle Properties (written by tools.fidelity)")
 
 
-java_command = robocode_engine.java_command   # the headless command line (robocode-rules.md section 1)
+java_command = robocode_engine.java_command   # the headless command line
 
 
 def parse_results(text: str) -> list[dict]:

@@ -2,7 +2,7 @@
 
 Shared by ``tournament robocode`` (``robozoo.tournament.robocode_bridge``) and the research tools
 (``tools.fidelity``, ``tools.golden``, ``tools.replay_real``), which import it from here.
-Section 1 of ``robocode-rules.md`` is the reference: Java 17 needs ``--add-opens`` for the jar
+Robocode 1.9 headless, as its own documentation gives it: Java 17 needs ``--add-opens`` for the jar
 URL handler, the CPU constant is pinned so that a loaded machine skips no turns, and
 ``-tps 10000`` runs unthrottled.
 """
@@ -86,7 +86,7 @@ def prepare_workdir(engine: RealEngine, wd: Path, cpu_constant_ns: int = CPU_CON
 
 def java_command(engine: RealEngine, wd: Path, battle: Path, results: Path, seed: int,
                  record_xml: Path | None = None, jvm_args: Sequence[str] = ()) -> list[str]:
-    """The headless command line (section 1 of robocode-rules.md); ``jvm_args`` go before the class."""
+    """The headless command line (Robocode's -battle -nodisplay -nosound -tps -results); ``jvm_args`` go before the class."""
     cmd = [engine.java, "-Xmx512M", "-Djava.awt.headless=true", ADD_OPENS, *jvm_args,
            f"-DWORKINGDIRECTORY={wd}", f"-DRANDOMSEED={seed}", "-cp", str(engine.jar), "robocode.Robocode",
            "-battle", str(battle), "-nodisplay", "-nosound", "-tps", "10000", "-results", str(results)]

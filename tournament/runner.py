@@ -115,6 +115,12 @@ def _die_with_parent() -> None:
             pass
 
 
+# The RL envs and the drawing code play no part in a tournament battle (a bot that patches them
+# changes no later battle), and they pull in pettingzoo and OpenCV: a worker leaves them out.
+_NOT_IN_BATTLES = ("robozoo.arena.pettingzoo_env", "robozoo.arena.wrappers", "robozoo.arena.render",
+                   "robozoo.arena.replay_video", "robozoo.arena.replay_html", "robozoo.bots.envs")
+
+
 def _prepare_worker() -> None:
     """Import the engine and every built-in bot before any battle, then record the baseline that
     ``play`` restores after each battle (``robozoo.bots.hygiene``)."""
@@ -130,7 +136,7 @@ def _prepare_worker() -> None:
     # imported by a bot could be patched before it is recorded
     names = [m.name for pkg in (arena, bots)
              for m in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".")
-             if not m.name.startswith(("robozoo.bots.standard.", "robozoo.bots.community."))]
+             if not m.name.startswith(("robozoo.bots.standard.", "robozoo.bots.community.", *_NOT_IN_BATTLES))]
     names += [row.target.split(":", 1)[0] for row in BY_NAME.values()]
     for name in names:
         try:
