@@ -22,24 +22,30 @@ def box_intersects_segment(cx: float, cy: float, x1: float, y1: float, x2: float
     if max(x1, x2) < xmin or min(x1, x2) > xmax or max(y1, y2) < ymin or min(y1, y2) > ymax:
         return False
     dx, dy = x2 - x1, y2 - y1
-    t0, t1 = 0.0, 1.0
-    for p, q in ((-dx, x1 - xmin), (dx, xmax - x1), (-dy, y1 - ymin), (dy, ymax - y1)):
-        if p == 0.0:
-            if q < 0.0:
-                return False
-        else:
-            t = q / p
-            if p < 0.0:
-                if t > t1:
-                    return False
-                if t > t0:
-                    t0 = t
-            else:
-                if t < t0:
-                    return False
-                if t < t1:
-                    t1 = t
-    return True
+    ok, t0, t1 = _clip(-dx, x1 - xmin, 0.0, 1.0)        # left side
+    if ok:
+        ok, t0, t1 = _clip(dx, xmax - x1, t0, t1)       # right
+    if ok:
+        ok, t0, t1 = _clip(-dy, y1 - ymin, t0, t1)      # bottom
+    if ok:
+        ok, t0, t1 = _clip(dy, ymax - y1, t0, t1)       # top
+    return ok
+
+
+def _clip(p: float, q: float, t0: float, t1: float) -> tuple[bool, float, float]:
+    """One side of Liang-Barsky: the part [t0, t1] of the segment still inside this side's
+    half-plane (``p``: the side's share of the direction, ``q``: how far inside the start is),
+    and False when nothing is left."""
+    if p == 0.0:
+        return not q < 0.0, t0, t1
+    t = q / p
+    if p < 0.0:
+        if t > t1:
+            return False, t0, t1
+        return True, (t if t > t0 else t0), t1
+    if t < t0:
+        return False, t0, t1
+    return True, t0, (t if t < t1 else t1)
 
 
 def segments_intersect(ax: float, ay: float, bx: float, by: float,
@@ -88,21 +94,27 @@ def sector_intersects_box(x: float, y: float, radius: float, start: float, exten
     if box_intersects_segment(cx, cy, x, y, x + radius * libm.sin(he), y + radius * libm.cos(he)):
         return True
     r2 = radius * radius
-    corners = ((cx - rules.HALF_ROBOT, cy - rules.HALF_ROBOT), (cx + rules.HALF_ROBOT, cy - rules.HALF_ROBOT),
-               (cx + rules.HALF_ROBOT, cy + rules.HALF_ROBOT), (cx - rules.HALF_ROBOT, cy + rules.HALF_ROBOT))
-    for px, py in corners:
-        if (px - x) ** 2 + (py - y) ** 2 <= r2 and _within_sweep(_heading_to(x, y, px, py), start, extent):
-            return True
+    left, right = cx - rules.HALF_ROBOT, cx + rules.HALF_ROBOT
+    bottom, top = cy - rules.HALF_ROBOT, cy + rules.HALF_ROBOT
+    if (_corner_in_sweep(x, y, r2, left, bottom, start, extent) or _corner_in_sweep(x, y, r2, right, bottom, start, extent)
+            or _corner_in_sweep(x, y, r2, right, top, start, extent) or _corner_in_sweep(x, y, r2, left, top, start, extent)):
+        return True
     # the arc itself may cross a box edge while all corners lie outside the circle
-    for i in range(4):
-        (ax, ay), (bx, by) = corners[i], corners[(i + 1) % 4]
-        for px, py in _circle_segment_points(x, y, radius, ax, ay, bx, by):
-            if _within_sweep(_heading_to(x, y, px, py), start, extent):
-                return True
-    return False
+    return (_arc_crosses_edge(x, y, radius, left, bottom, right, bottom, start, extent)
+            or _arc_crosses_edge(x, y, radius, right, bottom, right, top, start, extent)
+            or _arc_crosses_edge(x, y, radius, right, top, left, top, start, extent)
+            or _arc_crosses_edge(x, y, radius, left, top, left, bottom, start, extent))
 
 
-def _circle_segment_points(x: float, y: float, r: float, ax: float, ay: float, bx: float, by: float):
+def _corner_in_sweep(x: float, y: float, r2: float, px: float, py: float, start: float, extent: float) -> bool:
+    """The box corner (px, py) lies in the swept slice (within the radius, inside the sweep)."""
+    return (px - x) ** 2 + (py - y) ** 2 <= r2 and _within_sweep(_heading_to(x, y, px, py), start, extent)
+
+
+def _arc_crosses_edge(x: float, y: float, r: float, ax: float, ay: float, bx: float, by: float,
+                      start: float, extent: float) -> bool:
+    """The radar's circle of radius ``r`` around (x, y) meets the box edge (ax, ay)-(bx, by) at
+    a point inside the sweep (the two roots of |a + t (b - a) - (x, y)| = r, in order)."""
     dx, dy = bx - ax, by - ay
     fx, fy = ax - x, ay - y
     a = dx * dx + dy * dy
@@ -110,6 +122,10 @@ def _circle_segment_points(x: float, y: float, r: float, ax: float, ay: float, b
     c = fx * fx + fy * fy - r * r
     disc = b * b - 4 * a * c
     if a == 0.0 or disc < 0.0:
-        return ()
+        return False
     s = libm.sqrt(disc)
-    return tuple((ax + t * dx, ay + t * dy) for t in ((-b - s) / (2 * a), (-b + s) / (2 * a)) if 0.0 <= t <= 1.0)
+    t = (-b - s) / (2 * a)
+    if 0.0 <= t <= 1.0 and _within_sweep(_heading_to(x, y, ax + t * dx, ay + t * dy), start, extent):
+        return True
+    t = (-b + s) / (2 * a)
+    return 0.0 <= t <= 1.0 and _within_sweep(_heading_to(x, y, ax + t * dx, ay + t * dy), start, extent)

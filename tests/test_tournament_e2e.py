@@ -85,6 +85,7 @@ def test_round_robin_writes_json_tables_results_and_db(capsys, tmp_path):
     assert "Robocode results" in out and "RoboRumble" in out
     doc = json.loads(js.read_text())
     assert doc["mode"] == "round-robin" and doc["rounds"] == 2 and doc["seed"] == 0
+    assert doc["engine"] == "native"                 # which engine played (ROBOZOO_ENGINE, robozoo.arena.engines)
     assert sorted(b["name"] for b in doc["bots"]) == ["corners", "spinbot", "walls"]
     assert len(doc["pairings"]) == 3 and all(p["battles"] == 2 and p["rounds"] == 4 for p in doc["pairings"])
     for b in doc["bots"]:

@@ -138,10 +138,11 @@ def main(argv: list[str] | None = None) -> int:
     melee = alternate({"native": lambda: in_process("native", MELEE, melee_rounds, a.seed),
                        "python": lambda: in_process("python", MELEE, melee_rounds, a.seed)}, max(1, a.runs // 2))
     plugin = [f"{ROOT / 'bots/standard' / bots[0]}.py:{bots[0].capitalize()}", *bots[1:]]
-    start_s = min(_sandbox_start(plugin[0]) for _ in range(2))
-    box = alternate({"in-process": lambda: in_process("native", plugin, a.rounds, a.seed, isolate=False),
-                     "sandboxed": lambda: in_process("native", plugin, a.rounds, a.seed, isolate=True)},
-                    max(1, a.runs // 2))
+    short = max(1, a.rounds // 7)
+    # a sandboxed tick's cost is the marginal one: (long battle - short battle) / (their tick difference),
+    # so the sandbox's start (jail, interpreter, imports) cancels out
+    box = alternate({f"{k}-{n}": (lambda k=k, n=n: in_process("native", plugin, n, a.seed, isolate=k == "sandboxed"))
+                     for k in ("in-process", "sandboxed") for n in (short, a.rounds)}, max(1, a.runs // 2))
     imports_s, heavy = startup()
 
     print(f"battle: {' vs '.join(bots)}, {a.rounds} rounds, seed {a.seed}: {ticks} ticks; "
@@ -176,11 +177,16 @@ def main(argv: list[str] | None = None) -> int:
         t = _med(melee[k])
         print(f"  {k:50s} {t:9.3f} {mticks / t:9.0f} {_med(melee['python']) / t:9.2f}x")
     print()
-    bticks = box["in-process"][0][1]
-    t_in, t_box = _med(box["in-process"]), _med(box["sandboxed"]) - start_s
+    per_tick = {}
+    for k in ("in-process", "sandboxed"):
+        long_, short_ = box[f"{k}-{a.rounds}"], box[f"{k}-{short}"]
+        per_tick[k] = (_med(long_) - _med(short_)) / (long_[0][1] - short_[0][1])
     print(f"{'sandbox (' + plugin[0].rsplit('/', 1)[-1] + ' as a file plugin, native core)':52s} {'us/tick':>9s} {'vs in-process':>14s}")
-    print(f"  {'in-process':50s} {1e6 * t_in / bticks:9.1f} {1.0:13.2f}x")
-    print(f"  {'sandboxed (its start, %.2f s, left out)' % start_s:50s} {1e6 * t_box / bticks:9.1f} {t_box / t_in:13.2f}x")
+    print(f"  {'in-process':50s} {1e6 * per_tick['in-process']:9.1f} {1.0:13.2f}x")
+    print(f"  {'sandboxed (marginal: %d- minus %d-round battle)' % (a.rounds, short):50s} "
+          f"{1e6 * per_tick['sandboxed']:9.1f} {per_tick['sandboxed'] / per_tick['in-process']:13.2f}x")
+    from tools.bench_pipe import round_trips
+    print(f"  {'floor: one bare pipe round trip (tools.bench_pipe)':50s} {round_trips(5000, 300):9.1f}")
     print()
     print(f"start-up of tournament run (imports before the first battle): {imports_s:.3f} s; "
           f"heavy libraries imported: {', '.join(heavy) or 'none'}")
@@ -193,13 +199,6 @@ def main(argv: list[str] | None = None) -> int:
         prof.disable()
         pstats.Stats(prof).sort_stats("tottime").print_stats(18)
     return 0
-
-
-def _sandbox_start(spec: str) -> float:
-    from robozoo.bots import sandbox
-    t0 = time.perf_counter()
-    sandbox.check(spec)
-    return time.perf_counter() - t0
 
 
 if __name__ == "__main__":
