@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+import warnings
 
 import cv2
 import numpy as np
@@ -35,6 +37,14 @@ class _Cache:
 _CACHE = _Cache()
 _RAD = math.pi / 180.0
 _HEADLESS = ("offscreen", "dummy")
+
+
+def _display_possible() -> bool:
+    """A window could show: not X11/Wayland (macOS, Windows), a display is named, or SDL is told
+    which video driver to use."""
+    if not sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")):
+        return True
+    return any(os.environ.get(v) for v in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER"))
 
 
 def _background(h: int, w: int) -> np.ndarray:
@@ -112,22 +122,41 @@ def render_rgb(arena: Arena, scale: float = 1.0, labels: bool = True) -> np.ndar
 
 
 class HumanWindow:
-    """A pygame window that shows rendered frames at ``fps`` (``render_mode="human"``)."""
+    """A pygame window that shows rendered frames at ``fps`` (``render_mode="human"``).
+
+    Headless by default: where no display can exist (no ``DISPLAY`` or ``WAYLAND_DISPLAY``, and no
+    ``SDL_VIDEODRIVER`` asked for), or SDL falls back to its offscreen driver, the window draws
+    offscreen: one ``RuntimeWarning`` says so and nothing is shown, so Gymnasium's ``check_env``
+    and PettingZoo's ``render_test`` pass on a server as they are. ``SDL_VIDEODRIVER=dummy`` opens
+    an invisible pygame window on purpose (tests), without the warning.
+    """
 
     def __init__(self, width: int, height: int, scale: float = 1.0, fps: int = 30):
         os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+        self.size = (int(round(width * scale)), int(round(height * scale)))
+        self.fps = fps
+        self._pygame = None
+        self._screen = None
+        self._clock = None
+        self.offscreen = False          # True once it found no display: frames are drawn, not shown
+        if not _display_possible():
+            self._go_offscreen("no display (DISPLAY and WAYLAND_DISPLAY are unset)")
+            return
         try:
             import pygame
         except ImportError:
             raise RuntimeError("render_mode='human' shows a pygame window: install it with "
-                               "`pip install pygame` (or use render_mode='rgb_array')") from None
+                               "`pip install 'robozoo[human]'` (or use render_mode='rgb_array')") from None
         self._pygame = pygame
-        self.size = (int(round(width * scale)), int(round(height * scale)))
-        self.fps = fps
-        self._screen = None
-        self._clock = None
+
+    def _go_offscreen(self, why: str) -> None:
+        self.offscreen = True
+        warnings.warn(f"render_mode='human' found {why}, so it draws offscreen and shows nothing; "
+                      f"set DISPLAY for a window, or use render_mode='rgb_array'", RuntimeWarning, stacklevel=3)
 
     def show(self, frame: np.ndarray) -> None:
+        if self.offscreen:
+            return
         pygame = self._pygame
         if self._screen is None:
             try:
@@ -141,10 +170,8 @@ class HumanWindow:
             if driver in _HEADLESS and os.environ.get("SDL_VIDEODRIVER") not in _HEADLESS:
                 pygame.display.quit()
                 self._screen = None
-                raise RuntimeError(f"render_mode='human' found no display (SDL fell back to its {driver!r} "
-                                   f"driver, which shows nothing): run it on a desktop or set DISPLAY, or use "
-                                   f"render_mode='rgb_array'; SDL_VIDEODRIVER=dummy opens an invisible window "
-                                   f"on purpose (for tests)")
+                self._go_offscreen(f"no display (SDL fell back to its {driver!r} driver)")
+                return
             pygame.display.set_caption("robozoo")
             self._clock = pygame.time.Clock()
         pygame.event.pump()

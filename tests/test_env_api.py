@@ -49,15 +49,48 @@ def test_render(monkeypatch):
     render_test(lambda render_mode=None: arena.env(max_cycles=100, render_mode=render_mode))
 
 
-def test_human_render_without_display_is_a_clear_error(monkeypatch):
-    pytest.importorskip("pygame")
-    monkeypatch.delenv("SDL_VIDEODRIVER", raising=False)
-    monkeypatch.delenv("DISPLAY", raising=False)
-    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
-    env = arena.parallel_env(render_mode="human")
-    with pytest.raises(RuntimeError, match="no display|cannot open a window"):
+def _headless(monkeypatch):
+    for var in ("SDL_VIDEODRIVER", "DISPLAY", "WAYLAND_DISPLAY"):
+        monkeypatch.delenv(var, raising=False)
+
+
+def test_human_render_without_a_display_draws_offscreen_with_one_warning(monkeypatch):
+    _headless(monkeypatch)
+    with pytest.warns(RuntimeWarning, match="draws offscreen") as caught:
+        env = arena.parallel_env(render_mode="human")
         env.reset(seed=1)
+        for _ in range(3):
+            env.step({a: env.action_space(a).sample() for a in env.agents})
+    assert len([w for w in caught if issubclass(w.category, RuntimeWarning)]) == 1
+    assert env.render() is None and env._renderer.offscreen
     env.close()
+
+
+def test_human_render_with_a_video_driver_opens_a_window_without_a_warning(monkeypatch):
+    pytest.importorskip("pygame")
+    _headless(monkeypatch)
+    monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")      # a real pygame window, invisible
+    import warnings
+    env = arena.parallel_env(render_mode="human")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        env.reset(seed=1)
+    assert not env._renderer.offscreen and env._renderer._screen is not None
+    env.close()
+
+
+def test_the_standard_checks_pass_headless(monkeypatch):
+    """Gymnasium's check_env and PettingZoo's render_test on a machine with no display, no variables set."""
+    import warnings
+    from gymnasium.utils.env_checker import check_env
+    _headless(monkeypatch)
+    import robozoo
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        render_test(lambda render_mode=None: robozoo.env(opponents=["walls"], max_cycles=60,
+                                                         render_mode=render_mode))
+        import gymnasium
+        check_env(gymnasium.make("robozoo/Arena-v0", opponent="walls", max_cycles=60).unwrapped)
 
 
 def test_render_shows_robots():

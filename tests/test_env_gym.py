@@ -19,8 +19,19 @@ def test_checkers_pass(kwargs, monkeypatch):
     sb3_check_env(env.unwrapped, warn=True)
 
 
-def test_make_without_prior_import_and_robocode_names():
-    env = gymnasium.make("robozoo.bots.envs:robozoo/Arena-v0", opponent="sample.SittingDuck", action_type="discrete")
+def test_make_with_no_import_beforehand():
+    """gymnasium.make("robozoo:robozoo/Arena-v0") in a fresh interpreter: Gymnasium imports robozoo itself."""
+    import subprocess
+    import sys
+    code = ("import sys, gymnasium; assert 'robozoo' not in sys.modules; "
+            "env = gymnasium.make('robozoo:robozoo/Arena-v0', opponent='walls'); env.reset(seed=1); "
+            "print(type(env.unwrapped).__module__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "robozoo.bots.envs"
+
+
+def test_make_with_robocode_names():
+    env = gymnasium.make("robozoo/Arena-v0", opponent="sample.SittingDuck", action_type="discrete")
     assert env.unwrapped.penv.robot_names == ["learner", "sittingduck"]
     assert env.action_space.n == len(PAPER_ACTIONS) == 5
     assert ArenaEnv(action_type="discrete", actions="tactics").action_space.n == len(TACTICS_ACTIONS) == 8
