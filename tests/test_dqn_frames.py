@@ -55,9 +55,9 @@ def test_frame_stack_repeats_first_frame_and_restarts():
 
 
 def test_pettingzoo_wrapper_gives_knowledge_stacks_and_paper_reward():
-    from robozoo.agents.dqn.wrappers import KnowledgeFrames
+    from robozoo.agents.dqn.wrappers import ParallelKnowledgeFrames
     from robozoo.arena import parallel_env
-    env = KnowledgeFrames(parallel_env(num_robots=2))
+    env = ParallelKnowledgeFrames(parallel_env(num_robots=2))
     obs, infos = env.reset(seed=1)
     assert all(o.shape == (4, 80, 80) and o.dtype == np.uint8 for o in obs.values())
     assert all(np.array_equal(o[0], o[3]) for o in obs.values())     # a round starts with 4 copies

@@ -104,3 +104,10 @@ def test_knowledge_frames_wrapper():
         if term or trunc:
             break
     assert enemy_seen and "energy_reward" in info
+
+
+def test_the_frames_wrapper_passes_check_env():
+    from robozoo.agents.dqn.gym_frames import KnowledgeFrames
+    env = KnowledgeFrames(gymnasium.make("robozoo/Arena-v0", opponent="walls", action_type="discrete", max_cycles=60))
+    check_env(env)
+    assert env.spec.additional_wrappers[-1].kwargs == {"stack": 4, "infer_bullets": True}

@@ -21,10 +21,12 @@ from robozoo.agents.dqn.frames import SIZE, FrameStack, render
 from robozoo.agents.dqn.knowledge import Knowledge
 
 
-class KnowledgeFrames(gymnasium.Wrapper):
-    """Observation wrapper: the learner's stacked knowledge frames (channel first)."""
+class KnowledgeFrames(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
+    """Observation wrapper: the learner's stacked knowledge frames (channel first). (The
+    PettingZoo form is ``robozoo.agents.dqn.wrappers.ParallelKnowledgeFrames``.)"""
 
     def __init__(self, env: gymnasium.Env, stack: int = 4, infer_bullets: bool = True) -> None:
+        gymnasium.utils.RecordConstructorArgs.__init__(self, stack=stack, infer_bullets=infer_bullets)
         super().__init__(env)
         self.stack_size = stack
         self.infer_bullets = infer_bullets

@@ -1,8 +1,8 @@
 """The frame pipeline as an observation wrapper on the PettingZoo arena env.
 
     from robozoo.arena import parallel_env
-    from robozoo.agents.dqn.wrappers import KnowledgeFrames
-    env = KnowledgeFrames(parallel_env(num_robots=2))
+    from robozoo.agents.dqn.wrappers import ParallelKnowledgeFrames
+    env = ParallelKnowledgeFrames(parallel_env(num_robots=2))
     obs, infos = env.reset(seed=1)          # obs[agent]: (4, 80, 80) uint8
 
 Each agent's observation becomes the stack of its last 4 knowledge frames (``robozoo.agents.dqn.knowledge``
@@ -28,7 +28,7 @@ from robozoo.agents.dqn.frames import SIZE, FrameStack, render
 from robozoo.agents.dqn.knowledge import Knowledge
 
 
-class KnowledgeFrames(BaseParallelWrapper):
+class ParallelKnowledgeFrames(BaseParallelWrapper):
     """Observation wrapper: per-agent stacks of frames drawn from what that agent knows."""
 
     def __init__(self, env, stack: int = 4, infer_bullets: bool = True) -> None:
