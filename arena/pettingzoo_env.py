@@ -57,6 +57,8 @@ turn_budget_ms      None        opponents' time per tick (``robozoo.arena.battle
 hang_timeout_s      10.0        an opponent tick this long is a crash
 render_mode         None        ``"rgb_array"`` (H x W x 3 uint8) or ``"human"`` (a pygame window)
 render_scale        1.0         picture px per arena px (0.5: an 800x600 field drawn 400x300)
+nan                 "raise"     a NaN in a Box action raises (``"noop"``: it means no command); every
+                                action is checked by ``robozoo.arena.validation`` (its table says how)
 ==================  ==========  ====================================================================
 
 Actions. ``"raw"``: one tick's commands, Robocode's *remaining* amounts (``ACTION_FIELDS``):
@@ -98,7 +100,8 @@ from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 
 from robozoo.arena import rules
 from robozoo.arena.battle import RoundLoop, _TickGuard, robot_names
-from robozoo.arena.commands import Intent, action_values
+from robozoo.arena import validation
+from robozoo.arena.commands import Intent
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena
 from robozoo.arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
@@ -188,7 +191,7 @@ class RobocodeParallelEnv(ParallelEnv):
                  gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE,
                  inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME,
                  turn_budget_ms: float | None = None, hang_timeout_s: float = 10.0,
-                 render_mode: str | None = None, render_scale: float = 1.0):
+                 render_mode: str | None = None, render_scale: float = 1.0, nan: str = "raise"):
         opponents = list(opponents or ())
         if names is None:
             n = num_robots if num_robots is not None else (1 if opponents else 2)
@@ -207,6 +210,9 @@ class RobocodeParallelEnv(ParallelEnv):
             raise ValueError("reward must be 'score', 'energy' or a function f(env, agent, events) -> float")
         if max_cycles is not None and max_cycles < 1:
             raise ValueError("max_cycles must be at least 1 (or None)")
+        if not render_scale > 0:
+            raise ValueError(f"render_scale must be above 0 (1.0: one picture px per arena px), got {render_scale!r}")
+        self.nan = validation.check_nan(nan)
         self.possible_agents = list(names)
         self.agents: list[str] = []
         self._opp_specs = [_resolve_opponent(o) for o in opponents]
@@ -286,8 +292,9 @@ class RobocodeParallelEnv(ParallelEnv):
         agents = self.agents
         index = self._index
         intents = rnd.intents
+        validation.action_dict(actions, agents, self.possible_agents)
         for agent in agents:
-            intents[index[agent]] = self._to_intent(agent, actions.get(agent))
+            intents[index[agent]] = self._to_intent(agent, actions[agent])
         rewards = dict.fromkeys(agents, 0.0)
         events: dict[str, list] = {a: [] for a in agents}
         mode = self.reward_mode
@@ -407,16 +414,8 @@ class RobocodeParallelEnv(ParallelEnv):
         if isinstance(action, Intent):
             return action
         if self.action_type == "discrete":
-            try:
-                return PAPER_COMMANDS[int(action)]
-            except (TypeError, ValueError, IndexError):
-                raise ValueError(f"action for {agent} must be an integer 0..{len(PAPER_ACTIONS) - 1} "
-                                 f"({', '.join(PAPER_ACTIONS)}), got {action!r}") from None
-        try:     # the engine's boundary for actions: exact shape, real dtype (robozoo.arena.commands)
-            v = action_values(action, len(ACTION_FIELDS))
-        except ValueError as exc:
-            raise ValueError(f"action for {agent} is {exc}: give {len(ACTION_FIELDS)} numbers "
-                             f"({', '.join(ACTION_FIELDS)}) or an arena.Intent") from None
+            return PAPER_COMMANDS[validation.discrete_action(agent, action, PAPER_ACTIONS)]
+        v = validation.box_action(agent, action, ACTION_FIELDS, self.nan)   # exact shape, real dtype, NaN
         if self.action_type == "normalized":
             v = [x if x != x else (-1.0 if x < -1.0 else 1.0 if x > 1.0 else x) for x in v]
             f, m, k = v[4], v[5], NORMALIZED_SCALE

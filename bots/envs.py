@@ -54,6 +54,7 @@ from gymnasium import spaces
 
 from robozoo import ENV_ID
 from robozoo.arena import pettingzoo_env as _pz
+from robozoo.arena import validation
 from robozoo.arena.commands import Intent
 from robozoo.bots import tactics
 from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
@@ -175,6 +176,8 @@ class ArenaEnv(gymnasium.Env):
             raise ValueError(f"unknown actions {unknown}: use names from {PAPER_ACTIONS + TACTICS_ACTIONS}")
         self.actions = actions
         self.action_repeat = int(action_repeat)
+        if max_cycles is not None and max_cycles < 1:
+            raise ValueError(f"max_cycles must be at least 1 (or None: the round decides), got {max_cycles!r}")
         self.max_cycles = max_cycles
         self.name = name
         self.render_mode = render_mode
@@ -212,9 +215,7 @@ class ArenaEnv(gymnasium.Env):
             ticks.append((info["status"], info["events"]))
             events = info["events"]
         else:
-            a = int(action)
-            if not 0 <= a < len(self.actions):
-                raise ValueError(f"action {action!r} is not in 0..{len(self.actions) - 1}")
+            a = validation.discrete_action(me, action, self.actions)
             intent = self._program.act(a)
             while True:
                 _, rew, terms, _, infos = penv.step({me: intent})

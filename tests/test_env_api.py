@@ -145,7 +145,7 @@ def test_same_seed_same_battle():
 
 
 def test_malformed_actions_are_clipped_or_rejected():
-    env = arena.parallel_env()
+    env = arena.parallel_env(nan="noop")
     env.reset(seed=1)
     a, b = env.agents
     obs, *_ = env.step({a: [1e9, -1e9, np.nan, np.inf, 99, -5], b: Intent(distance=np.nan, fire_power=np.nan)})
@@ -164,6 +164,42 @@ def test_malformed_actions_are_clipped_or_rejected():
     d.reset(seed=1)
     with pytest.raises(ValueError, match="integer 0..4"):
         d.step({"robot_0": 7, "robot_1": 0})
+
+
+@pytest.mark.parametrize("bad", [-1, -5, 5, 2.7, "3", True, np.array([3]), np.float64(1.0), None.__class__])
+def test_an_invalid_discrete_action_raises_naming_agent_action_and_space(bad):
+    from robozoo.arena.validation import ActionError
+    d = arena.parallel_env(action_type="discrete")
+    d.reset(seed=1)
+    with pytest.raises(ActionError, match=r"agent 'robot_0': action .* for Discrete\(5\)"):
+        d.step({"robot_0": bad, "robot_1": 0})
+    d.step({"robot_0": np.int64(4), "robot_1": np.array(0)})     # numpy integers and 0-d arrays are integers
+    from robozoo.bots.envs import ArenaEnv
+    g = ArenaEnv(opponent="sittingduck", action_type="discrete", max_cycles=20)
+    g.reset(seed=1)
+    with pytest.raises(ActionError, match=r"agent 'learner': action .* for Discrete\(5\)"):
+        g.step(bad)
+
+
+def test_nan_raises_unless_asked_for_and_every_agent_needs_one_action():
+    from robozoo.arena.validation import ActionError
+    env = arena.parallel_env()
+    env.reset(seed=1)
+    a, b = env.agents
+    with pytest.raises(ActionError, match=r"agent 'robot_0': .*NaN in fire_power .*nan='noop'"):
+        env.step({a: [0, 0, 0, 0, np.nan, 8], b: None})
+    with pytest.raises(ActionError, match="no action for 'robot_1'"):
+        env.step({a: [0] * 6})
+    with pytest.raises(ActionError, match="'robot_9', which is no agent"):
+        env.step({a: [0] * 6, b: None, "robot_9": [0] * 6})
+    env.step({a: [0] * 6, b: None})                          # None: no new command
+    with pytest.raises(ValueError, match="nan='sometimes' is not one of"):
+        arena.parallel_env(nan="sometimes")
+    with pytest.raises(ValueError, match="render_scale must be above 0"):
+        arena.parallel_env(render_mode="rgb_array", render_scale=0)
+    from robozoo.bots.envs import ArenaEnv
+    with pytest.raises(ValueError, match="max_cycles must be at least 1"):
+        ArenaEnv(opponent="walls", max_cycles=0)
 
 
 def test_observation_bounds_are_honest():
