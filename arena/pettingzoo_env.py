@@ -237,6 +237,7 @@ class RobocodeParallelEnv(ParallelEnv):
         self.render_mode = render_mode
         self.render_scale = render_scale
         self._renderer = None
+        self._closed = False
         self.arena: Arena | None = None
         self.result: BattleResult | None = None
         self.np_random, self._np_random_seed = seeding.np_random(None)
@@ -266,7 +267,22 @@ class RobocodeParallelEnv(ParallelEnv):
     def action_space(self, agent: str) -> spaces.Space:
         return self._act_space
 
+    @property
+    def observation_spaces(self) -> dict[str, spaces.Box]:
+        """Every agent's observation space, by agent (PettingZoo's dict form)."""
+        return {a: self.observation_space(a) for a in self.possible_agents}
+
+    @property
+    def action_spaces(self) -> dict[str, spaces.Space]:
+        """Every agent's action space, by agent."""
+        return {a: self.action_space(a) for a in self.possible_agents}
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RuntimeError("this env is closed: close() ends it for good, so make a new one")
+
     def reset(self, seed: int | None = None, options: dict | None = None):
+        self._check_open()
         if seed is not None or self.arena is None:
             if seed is not None:
                 self.np_random, self._np_random_seed = seeding.np_random(seed)
@@ -286,6 +302,7 @@ class RobocodeParallelEnv(ParallelEnv):
         return observations, infos
 
     def step(self, actions: dict):
+        self._check_open()
         if self.arena is None or not self.agents or self._round is None:
             raise RuntimeError("call reset() before step(): the episode is over")
         arena, rnd = self.arena, self._round
@@ -371,6 +388,8 @@ class RobocodeParallelEnv(ParallelEnv):
         return np.clip(out, self.state_space.low, self.state_space.high)
 
     def close(self) -> None:
+        """End the env: the window (if any) closes, and stepping or resetting it afterwards raises."""
+        self._closed = True
         if self._renderer is not None:
             self._renderer.close()
 

@@ -297,3 +297,22 @@ def test_black_death_keeps_dead_agents_until_the_end():
             for a in dead_before:
                 assert not obs[a].any() and rew[a] == 0 and not term[a] and not trunc[a]
     assert seen_dead and all(term.values())
+
+
+def test_space_dicts_and_close_ends_the_env():
+    env = arena.parallel_env(num_robots=3)
+    assert env.observation_spaces == {a: env.observation_space(a) for a in env.possible_agents}
+    assert set(env.action_spaces) == set(env.possible_agents)
+    env.reset(seed=1)
+    env.step({a: [0] * 6 for a in env.agents})
+    env.close()
+    with pytest.raises(RuntimeError, match="this env is closed"):
+        env.step({a: [0] * 6 for a in env.agents})
+    with pytest.raises(RuntimeError, match="this env is closed"):
+        env.reset(seed=2)
+    from robozoo.bots.envs import ArenaEnv
+    g = ArenaEnv(opponent="sittingduck")
+    g.reset(seed=1)
+    g.close()
+    with pytest.raises(RuntimeError, match="this env is closed"):
+        g.step(g.action_space.sample())
