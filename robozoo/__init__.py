@@ -43,6 +43,19 @@ def env(**kwargs):
     return make(**kwargs)
 
 
+def black_death(env):
+    """SuperSuit's ``black_death_v3`` for robozoo's parallel env, with the episode end fixed
+    (``robozoo.arena.wrappers.black_death``)."""
+    from robozoo.arena.wrappers import black_death as wrap
+    return wrap(env)
+
+
+def sb3_vec_env(venv):
+    """SuperSuit's SB3 vector-env wrapper with a working ``seed`` (``robozoo.arena.wrappers.sb3_vec_env``)."""
+    from robozoo.arena.wrappers import sb3_vec_env as wrap
+    return wrap(venv)
+
+
 register_envs()
 
-__all__ = ["ENV_ID", "register_envs", "run_battle", "parallel_env", "env"]
+__all__ = ["ENV_ID", "register_envs", "run_battle", "parallel_env", "env", "black_death", "sb3_vec_env"]

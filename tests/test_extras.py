@@ -30,7 +30,12 @@ def test_extras_hold_the_heavy_packages():
     assert any(d.startswith("torch") for d in extras["dqn"])
     assert any(d.startswith("matplotlib") for d in extras["plots"])
     assert any(d.startswith("ray") for d in extras["ray"])
-    assert any(d.startswith("robozoo[") and "dqn" in d and "plots" in d for d in extras["dev"])
+    assert any(d.startswith("stable-baselines3") for d in extras["rl"])      # the RL recipes and examples
+    assert any(d.startswith("pygame") for d in extras["human"])              # render_mode="human"
+    for heavy in ("stable-baselines3", "pygame"):
+        assert heavy not in core
+    assert any(d.startswith("robozoo[") and all(x in d for x in ("dqn", "plots", "rl", "human"))
+               for d in extras["dev"])
 
 
 def test_a_tournament_runs_without_the_extras(tmp_path):
