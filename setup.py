@@ -11,8 +11,9 @@ the ``.pxd`` beside each, into ``robozoo.arena._native``: the build copies them 
 ``build/native/`` and points their imports of each other at the compiled package, nothing more.
 The Python modules stay the reference (``ROBOZOO_ENGINE=python``), and ``tests/test_native.py``
 proves the two bit-identical. Compiled without fast-math and without FMA contraction, so every
-double is the one Python computes. No C compiler or no Cython: robozoo runs the Python engine and
-says so in one line (``robozoo.arena.core``).
+double is the one Python computes. ``ROBOZOO_BUILD_NATIVE=0``, or no Cython, skips the core: robozoo
+then runs the Python engine and says so in one line (``robozoo.arena.engines``). Building it needs
+a C compiler.
 """
 import os
 import re

@@ -166,8 +166,8 @@ class _TickGuard:
     A watchdog, not a timer per call: while the guard is entered, SIGALRM comes every quarter of
     the hard limit, and a bot call that has run for the hard limit (``hang_timeout_s``, or 100x the
     budget) gets ``BotTimeout`` raised inside its own frame, so the exception lands on the right
-    bot (again each quarter, so a bot that hangs in its cleanup is cut off too). A call costs two
-    clock reads instead of two timer syscalls. Without a budget only the generous hard limit
+    bot (again each quarter, so a bot that hangs in its cleanup is cut off too). A bot call costs two
+    clock reads, and a tick no timer syscall (it took two). Without a budget only the generous hard limit
     applies, so results never depend on timing.
     """
 

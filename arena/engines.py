@@ -6,8 +6,8 @@ beside them; the Python engine is the same file interpreted, and the reference t
 ``tests/test_native.py`` holds the core to, bit for bit.
 
 ``ROBOZOO_ENGINE=native`` (or unset) plays the core, ``ROBOZOO_ENGINE=python`` the Python
-engine. Where the core is not built (no C compiler or Cython at install time), the Python engine
-plays and one line on stderr says so. ``ENGINE`` names the engine that plays (it goes into every
+engine. Where the core is not built (``ROBOZOO_BUILD_NATIVE=0`` at install, or no Cython), the
+Python engine plays and one line on stderr says so. ``ENGINE`` names the engine that plays (it goes into every
 ``--json`` document as ``"engine"``), ``Arena`` is its arena.
 """
 from __future__ import annotations

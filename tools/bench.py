@@ -9,7 +9,8 @@ Printed, each as a median of alternating runs on this machine, with the ratios b
 * the kept bar: ``tournament run --bots corners,walls --mode series --rounds 35`` as a whole
   process (start-up, storage and tables included), native and Python, against real Robocode's
   whole process on the same battle (Debian's robocode, JVM start included);
-* the same battle in-process (``run_battle``), native and Python, in ticks/s;
+* the same battle in-process (``run_battle``), native and Python, in ticks/s, and the engine's
+  tick alone inside it (a clock read around each tick; the rest of a tick is the bots' Python);
 * a 10-bot melee in-process, native and Python;
 * a sandboxed bot against the same bot in-process (Corners as a file plugin), per tick;
 * the start-up of ``tournament run``: the imports before the first battle.
@@ -64,6 +65,29 @@ def in_process(engine: str, bots: list[str], rounds: int, seed: int, **kw) -> tu
     start = time.perf_counter()
     result = run_battle(bots, rounds=rounds, seed=seed, engine=engine, **kw)
     return time.perf_counter() - start, result.ticks
+
+
+def tick_alone(engine: str, bots: list[str], rounds: int, seed: int) -> float:
+    """Seconds a tick of the engine alone takes inside ``run_battle`` (a clock read around each tick)."""
+    import robozoo.arena.battle as battle
+    from robozoo.arena.engines import arena_class
+    base, spent = arena_class(engine), [0.0, 0]
+
+    class Timed(base):
+        def tick(self, intents):
+            t = time.perf_counter()
+            events = base.tick(self, intents)
+            spent[0] += time.perf_counter() - t
+            spent[1] += 1
+            return events
+
+    chosen = battle.arena_class
+    battle.arena_class = lambda name=None: Timed
+    try:
+        in_process(engine, bots, rounds, seed)
+    finally:
+        battle.arena_class = chosen
+    return spent[0] / spent[1]
 
 
 def real_process(bots: list[str], rounds: int, seed: int) -> tuple[float, float] | str:
@@ -134,6 +158,8 @@ def main(argv: list[str] | None = None) -> int:
     inproc = alternate({"native": lambda: in_process("native", bots, a.rounds, a.seed),
                         "python": lambda: in_process("python", bots, a.rounds, a.seed)}, a.runs)
     ticks = inproc["native"][0][1]
+    alone = alternate({"native": lambda: tick_alone("native", bots, a.rounds, a.seed),
+                       "python": lambda: tick_alone("python", bots, a.rounds, a.seed)}, a.runs)
     melee_rounds = max(1, a.rounds // 7)
     melee = alternate({"native": lambda: in_process("native", MELEE, melee_rounds, a.seed),
                        "python": lambda: in_process("python", MELEE, melee_rounds, a.seed)}, max(1, a.runs // 2))
@@ -170,6 +196,9 @@ def main(argv: list[str] | None = None) -> int:
     for k in ("native", "python"):
         t = _med(inproc[k])
         print(f"  {k:50s} {t:9.3f} {ticks / t:9.0f} {1e6 * t / ticks:8.1f} {_med(inproc['python']) / t:9.2f}x")
+    for k in ("native", "python"):
+        t = _med(alone[k])
+        print(f"  {'  its engine tick alone, ' + k:50s} {'':9s} {1 / t:9.0f} {1e6 * t:8.1f} {_med(alone['python']) / t:9.2f}x")
     mticks = melee["native"][0][1]
     print()
     print(f"{f'10-bot melee, {melee_rounds} rounds, {mticks} ticks (in-process)':52s} {'s/battle':>9s} {'ticks/s':>9s} {'vs python':>10s}")
