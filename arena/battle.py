@@ -160,12 +160,46 @@ def _copy(score: Score) -> Score:
     return Score.from_dict(score.as_dict())
 
 
+class _Watchdog:
+    """The process's one SIGALRM watchdog. Only one bot call runs at a time in a process, so one
+    clock serves every guard: the PettingZoo env's, a battle's, and all the arenas of a vector env,
+    which enters it once per step for all of them (``depth`` counts the guards entered)."""
+
+    def __init__(self) -> None:
+        self.depth = 0
+        self.since: float | None = None    # when the bot call now running began (None: no bot code runs)
+        self.hard = 0.0                    # that call's hard limit
+        self._old_handler = None
+
+    def arm(self, interval: float) -> None:
+        if self.depth == 0:
+            self._old_handler = signal.signal(signal.SIGALRM, self._on_alarm)
+            signal.setitimer(signal.ITIMER_REAL, interval, interval)
+        self.depth += 1
+
+    def disarm(self) -> None:
+        self.depth -= 1
+        if self.depth == 0:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, self._old_handler)
+            self.since = None
+
+    def _on_alarm(self, signum, frame) -> None:
+        since = self.since
+        if since is not None and time.monotonic() - since >= self.hard:
+            self.since = time.monotonic()
+            raise BotTimeout("the bot's code did not return within its tick budget")
+
+
+_WATCHDOG = _Watchdog()
+
+
 class _TickGuard:
     """Times each bot's tick against its budget and interrupts a bot that hangs.
 
-    A watchdog, not a timer per call: while the guard is entered, SIGALRM comes every quarter of
-    the hard limit, and a bot call that has run for the hard limit (``hang_timeout_s``, or 100x the
-    budget) gets ``BotTimeout`` raised inside its own frame, so the exception lands on the right
+    A watchdog, not a timer per call: while a guard is entered, SIGALRM comes every quarter of
+    the hard limit (``_Watchdog``), and a bot call that has run for the hard limit (``hang_timeout_s``,
+    or 100x the budget) gets ``BotTimeout`` raised inside its own frame, so the exception lands on the right
     bot (again each quarter, so a bot that hangs in its cleanup is cut off too). A bot call costs two
     clock reads, and a tick no timer syscall (it took two). Without a budget only the generous hard limit
     applies, so results never depend on timing.
@@ -177,26 +211,15 @@ class _TickGuard:
         self.hard = hang_timeout_s if self.budget is None else min(hang_timeout_s, max(0.5, 100 * self.budget))
         self.use_alarm = (self.hard > 0 and hasattr(signal, "setitimer")
                           and threading.current_thread() is threading.main_thread())
-        self._old_handler = None
-        self._since: float | None = None     # when the bot call now running began (None: no bot code runs)
 
     def __enter__(self) -> "_TickGuard":
         if self.use_alarm:
-            self._old_handler = signal.signal(signal.SIGALRM, self._on_alarm)
-            signal.setitimer(signal.ITIMER_REAL, self.hard / 4, self.hard / 4)
+            _WATCHDOG.arm(self.hard / 4)
         return self
 
     def __exit__(self, *exc) -> None:
         if self.use_alarm:
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, self._old_handler)
-        self._since = None
-
-    def _on_alarm(self, signum, frame) -> None:
-        since = self._since
-        if since is not None and time.monotonic() - since >= self.hard:
-            self._since = time.monotonic()
-            raise BotTimeout("the bot's code did not return within its tick budget")
+            _WATCHDOG.disarm()
 
     def start_round(self, n: int) -> None:
         self.consecutive = [0] * n
@@ -206,7 +229,9 @@ class _TickGuard:
 
     def protect(self, controller, fn, *args):
         """Call into a controller: whatever it raises (BaseException too) disables it, never the battle."""
-        self._since = time.monotonic()
+        watchdog = _WATCHDOG
+        watchdog.hard = self.hard
+        watchdog.since = time.monotonic()
         try:
             return fn(*args)
         except BaseException as exc:
@@ -217,7 +242,7 @@ class _TickGuard:
                 pass
             return None
         finally:
-            self._since = None
+            watchdog.since = None
 
     def call(self, i: int, fn, *args):
         if self.budget is None:

@@ -104,8 +104,8 @@ from robozoo.arena import validation
 from robozoo.arena.commands import Intent
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena
-from robozoo.arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
-                          HitWallEvent, RobotDeathEvent, ScannedRobotEvent)
+from robozoo.arena.observation import (AGE_SCALE, OBS_FIELDS, OBS_HIGH, OBS_LOW, TIME_SCALE,  # noqa: F401
+                                       Knowledge, clip)
 from robozoo.arena.results import BattleResult
 
 metadata = {"name": "robozoo_arena_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
@@ -115,8 +115,10 @@ ACTION_FIELDS = ("distance", "body_turn", "gun_turn", "radar_turn", "fire_power"
 ACTION_LOW = np.array([-1000, -360, -360, -360, 0, 0], dtype=np.float32)
 ACTION_HIGH = np.array([1000, 360, 360, 360, rules.MAX_BULLET_POWER, rules.MAX_VELOCITY], dtype=np.float32)
 NORMALIZED_SCALE = (100.0, rules.MAX_TURN_RATE, rules.GUN_TURN_RATE, rules.RADAR_TURN_RATE)
+_SCALE = tuple(float(k) for k in NORMALIZED_SCALE)
 _NAN_DEFAULTS = (0.0, 0.0, 0.0, 0.0, 0.0, rules.MAX_VELOCITY)
-_LOW_LIST, _HIGH_LIST = ACTION_LOW.tolist(), ACTION_HIGH.tolist()
+_LOW_F64, _HIGH_F64 = ACTION_LOW.astype(np.float64), ACTION_HIGH.astype(np.float64)
+_NAN_ROW = np.array(_NAN_DEFAULTS)
 ACTION_TYPES = ("raw", "normalized", "discrete")
 
 # the paper's five actions, as one tick's commands (the Gymnasium env runs them as blocking calls)
@@ -124,31 +126,11 @@ PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
 PAPER_COMMANDS = (Intent(body_turn=10.0), Intent(body_turn=-10.0), Intent(distance=5.0),
                   Intent(distance=-5.0), Intent(fire_power=1.0))
 
-OBS_FIELDS = (
-    "x", "y", "heading_sin", "heading_cos", "gun_sin", "gun_cos", "radar_sin", "radar_cos",
-    "velocity", "energy", "gun_heat", "distance_remaining", "turn_remaining", "gun_turn_remaining",
-    "radar_turn_remaining", "others", "time",
-    "rival_seen", "rival_age", "rival_gun_bearing_sin", "rival_gun_bearing_cos",
-    "rival_bearing_sin", "rival_bearing_cos", "rival_distance", "rival_energy",
-    "rival_heading_sin", "rival_heading_cos", "rival_velocity",
-    "hit_by_bullet", "hit_wall", "hit_robot", "bullet_hit", "bullet_missed",
-)
-_LOW = {"velocity": -1.0, "rival_velocity": -1.0, "distance_remaining": -1.0, "turn_remaining": -1.0,
-        "gun_turn_remaining": -1.0, "radar_turn_remaining": -1.0}
-_HIGH = {"energy": 2.0, "rival_energy": 2.0}
-OBS_LOW = np.array([-1.0 if f.endswith(("_sin", "_cos")) else _LOW.get(f, 0.0) for f in OBS_FIELDS],
-                   dtype=np.float32)
-OBS_HIGH = np.array([_HIGH.get(f, 1.0) for f in OBS_FIELDS], dtype=np.float32)
-TIME_SCALE = 1000.0        # time is tanh(t / TIME_SCALE)
-AGE_SCALE = 20.0           # rival_age is tanh(ticks since its scan / AGE_SCALE)
-
 STATE_FIELDS = ("x", "y", "heading_sin", "heading_cos", "gun_sin", "gun_cos", "radar_sin", "radar_cos",
                 "velocity", "energy", "gun_heat", "alive")
 _STATE_LOW = np.array([0, 0, -1, -1, -1, -1, -1, -1, -1, 0, 0, 0], dtype=np.float32)
 _STATE_HIGH = np.array([1, 1, 1, 1, 1, 1, 1, 1, 1, 2, 1, 1], dtype=np.float32)
 
-_EVENT_FLAGS = {HitByBulletEvent: 28, HitWallEvent: 29, HitRobotEvent: 30, BulletHitEvent: 31,
-                BulletMissedEvent: 32}
 _sin, _cos, _tanh, _hypot, _atan2 = math.sin, math.cos, math.tanh, math.hypot, math.atan2
 _RAD = math.pi / 180.0
 
@@ -169,13 +151,6 @@ def env(**kwargs):
     if kwargs.get("action_type") == "discrete":
         e = wrappers.AssertOutOfBoundsWrapper(e)
     return wrappers.OrderEnforcingWrapper(e)
-
-
-class _Rival:
-    __slots__ = ("x", "y", "heading", "velocity", "energy", "time")
-
-    def __init__(self, x, y, heading, velocity, energy, time):
-        self.x, self.y, self.heading, self.velocity, self.energy, self.time = x, y, heading, velocity, energy, time
 
 
 class RobocodeParallelEnv(ParallelEnv):
@@ -253,7 +228,6 @@ class RobocodeParallelEnv(ParallelEnv):
             self._act_space = spaces.Discrete(len(PAPER_ACTIONS))
         n_all = len(all_names)
         self.state_space = spaces.Box(np.tile(_STATE_LOW, n_all), np.tile(_STATE_HIGH, n_all), dtype=np.float32)
-        self._diag = math.hypot(width, height)
         if render_mode == "human":
             from robozoo.arena.render import HumanWindow
             self._renderer = HumanWindow(width, height, render_scale, metadata["render_fps"])
@@ -406,7 +380,7 @@ class RobocodeParallelEnv(ParallelEnv):
         self.result = BattleResult(names=list(self.robot_names), bots=list(self.robot_names), seed=seed,
                                    crashes=dict.fromkeys(self.robot_names, 0),
                                    skipped_turns=dict.fromkeys(self.robot_names, 0))
-        self._guard = _TickGuard(self.turn_budget_ms, 30, self.hang_timeout_s)
+        self._guard = _TickGuard(self.turn_budget_ms, rules.MAX_SKIPPED_TURNS, self.hang_timeout_s)
         self._total_turns = 0
         self._round: RoundLoop | None = None
 
@@ -415,8 +389,7 @@ class RobocodeParallelEnv(ParallelEnv):
         self._round = RoundLoop(self.arena, drivers, self._guard, self.result)
         with self._guard:
             self._round.start()
-        self._rivals = {a: {} for a in self.possible_agents}
-        self._seen = {a: None for a in self.possible_agents}
+        self._knowledge = {a: Knowledge() for a in self.possible_agents}
         self._last_score = dict.fromkeys(self.possible_agents, 0.0)
         self._last_energy = {a: self._energies(a) for a in self.possible_agents}
 
@@ -435,65 +408,19 @@ class RobocodeParallelEnv(ParallelEnv):
         if self.action_type == "discrete":
             return PAPER_COMMANDS[validation.discrete_action(agent, action, PAPER_ACTIONS)]
         v = validation.box_action(agent, action, ACTION_FIELDS, self.nan)   # exact shape, real dtype, NaN
-        if self.action_type == "normalized":
-            v = [x if x != x else (-1.0 if x < -1.0 else 1.0 if x > 1.0 else x) for x in v]
-            f, m, k = v[4], v[5], NORMALIZED_SCALE
-            v = [v[0] * k[0], v[1] * k[1], v[2] * k[2], v[3] * k[3],
-                 f if f != f else (0.0 if f <= 0 else 0.1 + 2.9 * f), m if m != m else 4.0 * (m + 1.0)]
-        clipped = [d if x != x else (lo if x < lo else hi if x > hi else x)     # NaN: no command
-                   for x, d, lo, hi in zip(v, _NAN_DEFAULTS, _LOW_LIST, _HIGH_LIST)]
         intent = self._intents[agent]
         (intent.distance, intent.body_turn, intent.gun_turn, intent.radar_turn,
-         intent.fire_power, intent.max_velocity) = clipped
+         intent.fire_power, intent.max_velocity) = box_commands(np.array([v]), self.action_type)[0].tolist()
         return intent
 
     def _know(self, agent: str, events: list) -> None:
         """What the agent learns of its rivals from one tick's events."""
-        rivals = self._rivals[agent]
-        b = None
-        for e in events:
-            if isinstance(e, ScannedRobotEvent):
-                if b is None:
-                    b = self.arena.bodies[self._index[agent]]
-                a = (b.heading + e.bearing) * _RAD
-                rivals[e.name] = _Rival(b.x + e.distance * _sin(a), b.y + e.distance * _cos(a), e.heading,
-                                        e.velocity, e.energy, e.time)
-                self._seen[agent] = e.name
-            elif isinstance(e, RobotDeathEvent):
-                rivals.pop(e.name, None)
-                if self._seen[agent] == e.name:
-                    self._seen[agent] = max(rivals, key=lambda n: rivals[n].time) if rivals else None
+        self._knowledge[agent].learn(self.arena.bodies[self._index[agent]], events)
 
     def observe(self, agent: str, events: list = ()) -> np.ndarray:
-        """``agent``'s observation now, with ``events`` as the step's event flags."""
-        arena = self.arena
-        b = arena.bodies[self._index[agent]]
-        cfg = self.config
-        hr, gr, rr = b.heading * _RAD, b.gun_heading * _RAD, b.radar_heading * _RAD
-        n_others = len(arena.bodies) - 1
-        others = sum(1 for o in arena.bodies if o.alive and o is not b)
-        seen = self._seen[agent]
-        if seen is not None:
-            r = self._rivals[agent][seen]
-            dx, dy = r.x - b.x, r.y - b.y
-            ab = _atan2(dx, dy)
-            rh = r.heading * _RAD
-            rival = (1.0, _tanh((arena.time - r.time) / AGE_SCALE), _sin(ab - gr), _cos(ab - gr),
-                     _sin(ab - hr), _cos(ab - hr), _hypot(dx, dy) / self._diag, r.energy / 100.0,
-                     _sin(rh), _cos(rh), r.velocity / rules.MAX_VELOCITY)
-        else:
-            rival = (0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
-        flags = [0.0] * 5
-        for e in events:
-            k = _EVENT_FLAGS.get(type(e))
-            if k is not None:
-                flags[k - 28] = 1.0
-        obs = np.array((b.x / cfg.width, b.y / cfg.height, _sin(hr), _cos(hr), _sin(gr), _cos(gr), _sin(rr), _cos(rr),
-                        b.velocity / rules.MAX_VELOCITY, b.energy / 100.0, b.gun_heat / rules.START_GUN_HEAT,
-                        _tanh(b.distance / 100.0), _tanh(b.body_turn / 45.0), _tanh(b.gun_turn / 45.0),
-                        _tanh(b.radar_turn / 45.0), others / n_others, _tanh(arena.time / TIME_SCALE))
-                       + rival + tuple(flags), dtype=np.float32)
-        return np.clip(obs, OBS_LOW, OBS_HIGH, out=obs)
+        """``agent``'s observation now, with ``events`` as the step's event flags (``robozoo.arena.observation``)."""
+        body = self.arena.bodies[self._index[agent]]
+        return clip(np.array(self._knowledge[agent].values(self.arena, body, events), dtype=np.float32))
 
     def _energies(self, agent: str) -> tuple[float, float]:
         me = self.arena.bodies[self._index[agent]]
@@ -504,6 +431,23 @@ class RobocodeParallelEnv(ParallelEnv):
         a0, r0 = self._last_energy[agent]
         self._last_energy[agent] = (a, r)
         return (a - a0) + (r0 - r)
+
+
+def box_commands(values: np.ndarray, action_type: str) -> np.ndarray:
+    """Box actions (float64, one row of ``ACTION_FIELDS`` per robot) as the commands they mean, in
+    Robocode units: ``"normalized"`` rows are scaled (see the module docstring), then every row is
+    clipped to ``ACTION_LOW .. ACTION_HIGH``, and a NaN field becomes that field's "no command"."""
+    v = values
+    if action_type == "normalized":
+        v = np.clip(v, -1.0, 1.0)
+        f, m = v[:, 4], v[:, 5]
+        v = np.stack((v[:, 0] * _SCALE[0], v[:, 1] * _SCALE[1], v[:, 2] * _SCALE[2], v[:, 3] * _SCALE[3],
+                      np.where(f <= 0, 0.0, 0.1 + 2.9 * f), 4.0 * (m + 1.0)), axis=1)
+    out = np.clip(v, _LOW_F64, _HIGH_F64)
+    nan = out != out
+    if nan.any():
+        out = np.where(nan, _NAN_ROW, out)
+    return out
 
 
 def _resolve_opponent(spec):

@@ -15,6 +15,8 @@ Box(6)              exactly 6 real numbers (a list, tuple or array of shape ``(6
                     (``robozoo.arena.commands``)
 ``None``            no new command this step (the robot keeps doing what it was told)
 the actions dict    every live agent once, and no key that is not an agent of the env
+a batch             the vector env's: an array of ``num_envs`` actions of the kinds above
+                    (``(n,)`` integers, ``(n, 6)`` real numbers); the error names the env index
 ==================  ============================================================================
 """
 from __future__ import annotations
@@ -85,6 +87,40 @@ def action_dict(actions: object, agents: Sequence[str], possible: Sequence[str])
         raise ActionError(f"no action for {', '.join(map(repr, missing))}: give every live agent an action "
                           f"(None: no new command)")
     return actions
+
+
+def discrete_batch(actions: object, n: int, names: Sequence[str]) -> list[int]:
+    """A vector env's ``n`` discrete actions as ints (``MultiDiscrete`` of ``len(names)``), or ActionError."""
+    arr = np.asarray(actions)
+    k = len(names)
+    if arr.dtype.kind not in "iu" or arr.shape != (n,):
+        raise ActionError(f"actions {_short(actions)} are {arr.dtype} of shape {arr.shape}; a vector env of "
+                          f"{n} envs takes an integer array of shape ({n},), each 0..{k - 1}")
+    bad = np.flatnonzero((arr < 0) | (arr >= k))
+    if bad.size:
+        i = int(bad[0])
+        discrete_action(f"env {i}", int(arr[i]), names)       # raises, naming the first bad one
+    return arr.tolist()
+
+
+def box_batch(actions: object, n: int, fields: Sequence[str], nan: str = "raise") -> np.ndarray:
+    """A vector env's ``n`` Box actions as a float64 ``(n, len(fields))`` array, or ActionError."""
+    k = len(fields)
+    try:
+        arr = np.asarray(actions)
+    except (TypeError, ValueError):
+        arr = np.asarray(None)
+    if arr.dtype.kind not in "iuf" or arr.shape != (n, k):
+        raise ActionError(f"actions {_short(actions)} are {arr.dtype} of shape {arr.shape}; a vector env of "
+                          f"{n} envs takes real numbers of shape ({n}, {k}) ({', '.join(fields)})")
+    arr = arr.astype(np.float64)
+    if nan == "raise":
+        bad = np.argwhere(arr != arr)
+        if bad.size:
+            i, f = int(bad[0][0]), int(bad[0][1])
+            raise ActionError(f"env {i}: action {_short(arr[i].tolist())} has NaN in {fields[f]} for Box({k}); "
+                              f"a diverged policy? make the env with nan='noop' to read NaN as no command")
+    return arr
 
 
 def _short(action: object) -> str:

@@ -107,7 +107,9 @@ DECIDE = object()       # what the learner's program yields when it wants the ne
 
 class _Learner(AdvancedRobot):
     """The learner's robot: each decision runs one action, a blocking call or a tactics macro
-    (``robozoo.bots.tactics``, the same macros the ``dqn`` bot plays)."""
+    (``robozoo.bots.tactics``, the same macros the ``dqn`` bot plays). ``decide()`` is where the
+    action comes from: the env's step (it yields ``DECIDE`` and is sent the action), or a
+    subclass's own choice (a recorded sequence, a policy)."""
 
     actions: tuple[str, ...] = PAPER_ACTIONS
 
@@ -115,41 +117,54 @@ class _Learner(AdvancedRobot):
         if any(a in TACTICS_ACTIONS for a in self.actions):
             tactics.setup(self)
         while True:
-            action = yield DECIDE
+            action = yield from self.decide()
             yield from paper_action(self, self.actions[action]) or tactics.do(self, self.actions[action])
 
+    def decide(self):
+        return (yield DECIDE)
 
-class _LearnerProgram:
-    """Runs the learner's robot program between decisions (a BotDriver that stops at DECIDE)."""
 
-    def __init__(self, actions: tuple[str, ...]):
-        self.cls = type("Learner", (_Learner,), {"actions": actions})
-        self.battle = SimpleNamespace()
+def learner_class(actions: tuple[str, ...], base: type = _Learner) -> type:
+    """The learner's robot class for one action set."""
+    return type("Learner", (base,), {"actions": tuple(actions)})
+
+
+class _LearnerProgram(BotDriver):
+    """The learner's robot, driven as every bot is (``BotDriver``: the same peer and the same
+    per-battle state across rounds), stopping at each ``DECIDE`` for the env's action. Make one
+    per battle. The learner's code is robozoo's, so an error in it is raised, not scored as a crash."""
+
+    def __init__(self, actions: tuple[str, ...], name: str = "learner"):
+        super().__init__(learner_class(actions), name)
+        self.yielded = None
+
+    def _advance(self) -> Intent:
+        self.yielded = next(self._program)
+        return self.peer.cmd
 
     def start(self, status) -> None:
-        self.bot = bot = self.cls()             # attached as robozoo.bots.driver.BotDriver does
-        self.peer = _Peer(bot, status)
-        object.__setattr__(bot, "_peer", self.peer)
-        object.__setattr__(bot, "battle", self.battle)
-        self.program = self.peer.main()
-        if next(self.program) is not DECIDE:
+        """Build the round's robot and run it to its first decision."""
+        self.start_round(status)
+        if self.crashed:
+            raise RuntimeError(f"the learner's robot failed to start: {self.error}")
+        if self.yielded is not DECIDE:
             raise RuntimeError("the learner's program must start with a decision")
 
     def act(self, action: int) -> Intent:
         """Start ``action``; the commands of its first tick."""
-        if self.program.send(action) is DECIDE:
+        self.yielded = self._program.send(action)
+        if self.yielded is DECIDE:
             raise RuntimeError("an action must take at least one tick")
         return self.peer.cmd
 
     def step(self, status, events) -> Intent | None:
         """One tick's status and events in; the next tick's commands, or None when the action is done."""
         self.peer.update(status, events)
-        return None if next(self.program) is DECIDE else self.peer.cmd
+        self._advance()
+        return None if self.yielded is DECIDE else self.peer.cmd
 
     def close(self) -> None:
-        if getattr(self, "program", None) is not None:
-            self.program.close()
-            self.program = None
+        self._close()
 
 
 class ArenaEnv(gymnasium.Env):
@@ -187,7 +202,8 @@ class ArenaEnv(gymnasium.Env):
                                  reward=reward, render_mode=render_mode, **kwargs)
         self.observation_space = self.penv.observation_space(name)
         self.action_space = spaces.Discrete(len(actions)) if self.discrete else self.penv.action_space(name)
-        self._program = _LearnerProgram(actions) if self.discrete else None
+        self._program = None
+        self._battle = None
         self._done = True
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -195,8 +211,12 @@ class ArenaEnv(gymnasium.Env):
         obs, infos = self.penv.reset(seed=seed, options=options)
         info = infos[self.name]
         info["ticks"] = []
-        if self._program is not None:
-            self._program.close()
+        if self.discrete:
+            if self._battle is not self.penv.arena:      # a new battle: a new learner driver
+                if self._program is not None:
+                    self._program.close()
+                self._program = _LearnerProgram(self.actions, self.name)
+                self._battle = self.penv.arena
             self._program.start(info["status"])
         self._steps = 0
         self._done = False

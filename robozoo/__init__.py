@@ -7,6 +7,7 @@ The common entry points, with bots resolved by name (``"walls"``, ``"sample.Wall
     result = robozoo.run_battle(["corners", "walls"], rounds=35, seed=1)
     penv = robozoo.parallel_env(opponents=["walls"], action_type="normalized")   # PettingZoo
     aec = robozoo.env(opponents=["walls"])                                         # its AEC form
+    envs = robozoo.make_vec(1024, opponent="walls", action_type="normalized")       # Gymnasium VectorEnv
 
 Importing robozoo registers the Gymnasium id ``robozoo/Arena-v0``; ``gymnasium.make(
 "robozoo:robozoo/Arena-v0")`` imports it for you. The rooms are ``robozoo.arena`` (the rules and
@@ -22,7 +23,8 @@ def register_envs() -> None:
     """Register robozoo's Gymnasium ids (done on ``import robozoo``; the env loads on first use)."""
     from gymnasium.envs.registration import register, registry
     if ENV_ID not in registry:
-        register(id=ENV_ID, entry_point="robozoo.bots.envs:ArenaEnv")
+        register(id=ENV_ID, entry_point="robozoo.bots.envs:ArenaEnv",
+                 vector_entry_point="robozoo.bots.vector_env:make_vec")
 
 
 def run_battle(bots, **kwargs):
@@ -43,6 +45,14 @@ def env(**kwargs):
     return make(**kwargs)
 
 
+def make_vec(num_envs: int = 1, **kwargs):
+    """The batched vector env (``robozoo.bots.vector_env.ArenaVectorEnv``): ``num_envs`` battles in one
+    call a step; the same as ``gymnasium.make_vec("robozoo:robozoo/Arena-v0", num_envs,
+    vectorization_mode="vector_entry_point", **kwargs)``."""
+    from robozoo.bots.vector_env import make_vec as make
+    return make(num_envs, **kwargs)
+
+
 def black_death(env):
     """SuperSuit's ``black_death_v3`` for robozoo's parallel env, with the episode end fixed
     (``robozoo.arena.wrappers.black_death``)."""
@@ -58,4 +68,4 @@ def sb3_vec_env(venv):
 
 register_envs()
 
-__all__ = ["ENV_ID", "register_envs", "run_battle", "parallel_env", "env", "black_death", "sb3_vec_env"]
+__all__ = ["ENV_ID", "register_envs", "run_battle", "parallel_env", "env", "make_vec", "black_death", "sb3_vec_env"]

@@ -1,0 +1,236 @@
+"""The arena as a batched Gymnasium vector env: ``num_envs`` battles, one learner each, one call a step.
+
+    import gymnasium
+    envs = gymnasium.make_vec("robozoo:robozoo/Arena-v0", num_envs=64,
+                              vectorization_mode="vector_entry_point",
+                              opponent="walls", action_type="normalized")
+    obs, infos = envs.reset(seed=0)                    # env i plays battle seed 0 + i
+    obs, rewards, terminated, truncated, infos = envs.step(envs.action_space.sample())
+
+It takes the keyword arguments of the single env (``robozoo.bots.envs.ArenaEnv``, whose table
+says what they mean) and these:
+
+==============  ============  ==================================================================
+argument        default       meaning
+==============  ============  ==================================================================
+num_envs        1             battles stepped together
+autoreset_mode  "NextStep"    Gymnasium's ``AutoresetMode``: ``NEXT_STEP`` (the step after an
+                              episode's end resets that env and ignores its action) or
+                              ``SAME_STEP`` (it resets at once; the last observation is in
+                              ``infos["final_obs"]``, an object array, as Gymnasium's)
+infos           "stats"       ``"stats"``: flat numbers only (below); ``"rich"``: also each env's
+                              ``status`` (``RobotStatus``) and the step's ``events``
+copy            True          return copies of the observation and reward buffers (False: the
+                              env's own arrays, overwritten by the next step)
+engine          None          ``"native"`` or ``"python"`` (None: ``robozoo.arena.engines.ENGINE``)
+==============  ============  ==================================================================
+
+Spaces: ``single_observation_space`` is the single env's ``Box(33)``; ``single_action_space``
+its ``Box(6)`` (``"normalized"``, ``"raw"``) or ``Discrete`` (``"discrete"``, the paper's
+blocking calls or the tactics macros). Actions are checked as a batch by
+``robozoo.arena.validation`` (``box_batch``, ``discrete_batch``): the error names the env.
+``action_masks()`` gives the discrete modes' masks (every action is always allowed: a
+blocking call on a hot gun waits, as in Robocode), shape ``(num_envs, n)``.
+
+Episodes. One episode is one round, as in the single env; after the battle's ``num_rounds``
+rounds the env starts a new battle whose seed comes from the vector env's ``np_random``.
+``reset(seed=s)`` starts battle ``s + i`` in env ``i``; the rounds an env plays are exactly
+``run_battle``'s with the same bots, settings and seed, the learner playing the same actions
+(``tests/test_vector_env.py``).
+
+Infos (``"stats"``): when episodes end, ``infos["episode"]`` holds ``r`` (return), ``l``
+(length in steps), ``t`` (length in ticks) and ``won`` (the learner outlived every rival), each an
+array over envs, with the mask ``infos["_episode"]``, as Gymnasium's ``RecordEpisodeStatistics``
+lays it out.
+"""
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from robozoo.arena import pettingzoo_env as _pz
+from robozoo.arena import validation
+from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.observation import OBS_HIGH, OBS_LOW
+from robozoo.arena.vector import Lanes
+from robozoo.bots.envs import ACTION_SETS, _LearnerProgram, _opponents
+from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
+
+INFOS = ("stats", "rich")
+_SETTINGS = ("width", "height", "gun_cooling_rate", "inactivity_time", "num_rounds")
+
+
+class ArenaVectorEnv(VectorEnv):
+    """``num_envs`` arenas with one learner each, stepped as one batch; see the module docstring."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, num_envs: int = 1, opponent: str | Sequence = "walls", opponents: Sequence | None = None,
+                 action_type: str = "normalized", actions: str | Sequence[str] = "paper",
+                 action_repeat: int = 1, reward: str = "score", max_cycles: int | None = None,
+                 name: str = "learner", width: int = 800, height: int = 600,
+                 gun_cooling_rate: float = _pz.rules.DEFAULT_GUN_COOLING_RATE,
+                 inactivity_time: int = _pz.rules.DEFAULT_INACTIVITY_TIME, num_rounds: int = 1,
+                 finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = 10.0,
+                 nan: str = "raise", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+                 infos: str = "stats", copy: bool = True, engine: str | None = None,
+                 render_mode: str | None = None):
+        if render_mode is not None:
+            raise ValueError(f"render_mode={render_mode!r}: the vector env does not draw; render one "
+                             f"battle with gymnasium.make('robozoo:robozoo/Arena-v0', render_mode=...)")
+        if action_type not in _pz.ACTION_TYPES:
+            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(_pz.ACTION_TYPES)}")
+        if int(action_repeat) < 1:
+            raise ValueError("action_repeat must be at least 1")
+        if max_cycles is not None and max_cycles < 1:
+            raise ValueError(f"max_cycles must be at least 1 (or None: the round decides), got {max_cycles!r}")
+        if infos not in INFOS:
+            raise ValueError(f"infos={infos!r} is not one of {', '.join(map(repr, INFOS))}")
+        try:
+            self.autoreset_mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise ValueError(f"autoreset_mode={autoreset_mode!r}: use AutoresetMode.NEXT_STEP or SAME_STEP") from None
+        if self.autoreset_mode is AutoresetMode.DISABLED:
+            raise ValueError("autoreset_mode=DISABLED is not supported: use NEXT_STEP or SAME_STEP")
+        self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
+        self.nan = validation.check_nan(nan)
+        self.discrete = action_type == "discrete"
+        self.action_type = action_type
+        if isinstance(actions, str):
+            if actions not in ACTION_SETS:
+                raise ValueError(f"actions {actions!r}: choose {', '.join(ACTION_SETS)} or a tuple of names")
+            actions = ACTION_SETS[actions]
+        actions = tuple(actions)
+        unknown = [a for a in actions if a not in PAPER_ACTIONS + TACTICS_ACTIONS]
+        if unknown or not actions:
+            raise ValueError(f"unknown actions {unknown}: use names from {PAPER_ACTIONS + TACTICS_ACTIONS}")
+        self.actions = actions
+        factories = _opponents(opponents if opponents is not None else opponent)
+        names = _pz.robot_names([name] + [str(getattr(f, "name", None) or f"opponent_{i}")
+                                          for i, f in enumerate(factories)])
+        if names[0] != name:
+            raise ValueError(f"the learner's name {name!r} clashes with an opponent's")
+        config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, num_rounds=num_rounds)
+        self.num_envs = int(num_envs)
+        self.lanes = Lanes(self.num_envs, names, factories, config,
+                           program=(lambda: _LearnerProgram(actions)) if self.discrete else None,
+                           action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
+                           finish_rounds=finish_rounds, turn_budget_ms=turn_budget_ms,
+                           hang_timeout_s=hang_timeout_s, engine=engine, rich=infos == "rich")
+        self.engine = self.lanes.engine
+        self.robot_names = names
+        self.rich = infos == "rich"
+        self.copy = copy
+        self.single_observation_space = spaces.Box(OBS_LOW, OBS_HIGH, dtype=np.float32)
+        if self.discrete:
+            self.single_action_space = spaces.Discrete(len(actions))
+        elif action_type == "raw":
+            self.single_action_space = spaces.Box(_pz.ACTION_LOW, _pz.ACTION_HIGH, dtype=np.float32)
+        else:
+            self.single_action_space = spaces.Box(-1.0, 1.0, (len(_pz.ACTION_FIELDS),), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._ended = np.zeros(self.num_envs, dtype=np.bool_)       # NEXT_STEP: reset on the next step
+        self._closed = False
+        self._started = False
+
+    # ------------------------------------------------------------------ Gymnasium's VectorEnv API
+    def reset(self, *, seed: int | Sequence[int] | None = None, options: dict | None = None):
+        self._check_open()
+        super().reset(seed=seed if isinstance(seed, int) or seed is None else None)
+        n = self.num_envs
+        if seed is None:
+            seeds = [self._next_seed() for _ in range(n)]
+        elif isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(n)]
+        else:
+            seeds = [int(s) for s in seed]
+            if len(seeds) != n:
+                raise ValueError(f"reset(seed=...) got {len(seeds)} seeds for {n} envs: give one int or {n}")
+        for i, s in enumerate(seeds):
+            self.lanes.new_battle(i, s)
+        self._ended[:] = False
+        self._started = True
+        return self._out(self.lanes.obs), self._infos(None)
+
+    def step(self, actions):
+        self._check_open()
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        lanes, n = self.lanes, self.num_envs
+        if self.discrete:
+            values = validation.discrete_batch(actions, n, self.actions)
+        else:
+            arr = validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan)
+            values = _pz.box_commands(arr, self.action_type).tolist()
+        same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
+        ended = self._ended
+        if ended.any():                                   # NEXT_STEP: last step's ends reset now
+            lanes.step(values, active=~ended)
+            for i in np.flatnonzero(ended):
+                lanes.restart(int(i), self._next_seed)
+                lanes.rewards[i] = 0.0
+                lanes.terminated[i] = lanes.truncated[i] = False
+        else:
+            lanes.step(values)
+        done = lanes.terminated | lanes.truncated
+        infos = self._infos(done)
+        if same_step and done.any():
+            final = np.full(n, None, dtype=object)       # Gymnasium's layout: one array per env
+            for i in np.flatnonzero(done):
+                final[i] = lanes.obs[i].copy()
+            infos["final_obs"], infos["_final_obs"] = final, done.copy()
+            for i in np.flatnonzero(done):
+                lanes.restart(int(i), self._next_seed)
+        self._ended = done if not same_step else np.zeros(n, dtype=np.bool_)
+        return (self._out(lanes.obs), self._out(lanes.rewards), lanes.terminated.copy(),
+                lanes.truncated.copy(), infos)
+
+    def action_masks(self) -> np.ndarray:
+        """The discrete modes' action masks, ``(num_envs, n)``: every action is always allowed."""
+        if not self.discrete:
+            raise ValueError("action masks are for action_type='discrete'; a Box action has none")
+        return np.ones((self.num_envs, len(self.actions)), dtype=np.bool_)
+
+    def close_extras(self, **kwargs) -> None:
+        self._closed = True
+
+    def results(self) -> list:
+        """Each env's battle so far (``BattleResult``: its rounds' scores, as ``run_battle`` reports them)."""
+        return [lane.result for lane in self.lanes.lanes]
+
+    # ------------------------------------------------------------------ helpers
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RuntimeError("this vector env is closed: close() ends it for good, so make a new one")
+
+    def _next_seed(self) -> int:
+        return int(self.np_random.integers(2 ** 31))
+
+    def _out(self, array: np.ndarray) -> np.ndarray:
+        return array.copy() if self.copy else array
+
+    def _infos(self, done: np.ndarray | None) -> dict:
+        infos: dict = {}
+        lanes = self.lanes
+        if done is not None and done.any():
+            infos["episode"] = {"r": np.where(done, lanes.episode_return, 0.0),
+                                "l": np.where(done, lanes.episode_length, 0),
+                                "t": np.where(done, lanes.episode_ticks, 0),
+                                "won": done & lanes.won}
+            infos["_episode"] = done.copy()
+        if self.rich:
+            infos["status"] = np.array(lanes.statuses + [None], dtype=object)[:-1]
+            infos["events"] = np.array(lanes.events + [None], dtype=object)[:-1]
+            infos["_status"] = infos["_events"] = np.ones(self.num_envs, dtype=np.bool_)
+        return infos
+
+
+def make_vec(num_envs: int = 1, **kwargs) -> ArenaVectorEnv:
+    """``ArenaVectorEnv(num_envs, **kwargs)``: what ``gymnasium.make_vec("robozoo:robozoo/Arena-v0",
+    vectorization_mode="vector_entry_point", ...)`` builds."""
+    return ArenaVectorEnv(num_envs=num_envs, **kwargs)
