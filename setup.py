@@ -24,7 +24,17 @@ from setuptools import find_packages, setup
 
 ROOT = Path(__file__).resolve().parent
 ROOMS = ("arena", "bots", "agents", "tournament")
-NATIVE = ("rules", "geometry", "values", "engine")   # arena modules compiled into robozoo.arena._native
+def _compiled() -> tuple:
+    """The arena modules compiled into robozoo.arena._native: ``robozoo.arena.engines.COMPILED``."""
+    import ast
+    tree = ast.parse((ROOT / "arena" / "engines.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", None) == "COMPILED":
+            return tuple(ast.literal_eval(node.value))
+    raise RuntimeError("arena/engines.py defines no COMPILED")
+
+
+NATIVE = _compiled()
 BUILD = Path("build") / "native"
 # Exact IEEE doubles: no fast-math, no FMA contraction, and no vectorizing, because Debian's GCC 12.2
 # SLP-vectorizes (double)(float)(c - 18) + 18 into c - 18 + 18, dropping the float rounding of

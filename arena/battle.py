@@ -17,7 +17,7 @@ from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena, arena_class, engine_name
 from robozoo.arena.events import RoundEndedEvent, SkippedTurnEvent
 from robozoo.arena.results import BattleResult, RoundResult
-from robozoo.arena.rules import MAX_SKIPPED_TURNS
+from robozoo.arena import rules
 from robozoo.arena.controller import Controller
 from robozoo.arena.scoring import Score
 
@@ -42,7 +42,7 @@ def robot_names(names: Sequence[str]) -> list[str]:
 
 def play_battle(controllers: Sequence[Controller], names: Sequence[str], advanced: Sequence[bool],
                 config: ArenaConfig, seed: int = 0, turn_budget_ms: float | None = None,
-                max_skipped_turns: int = MAX_SKIPPED_TURNS, hang_timeout_s: float = 10.0,
+                max_skipped_turns: int = rules.MAX_SKIPPED_TURNS, hang_timeout_s: float = 10.0,
                 on_tick: Callable[[Arena], None] | None = None, labels: Sequence[str] | None = None,
                 start_positions=None, engine: str | None = None) -> BattleResult:
     """Fight ``config.num_rounds`` rounds between ``controllers`` (robot ``names``, unique).

@@ -65,9 +65,26 @@ def arena_class(engine: str | None = None) -> type:
     raise ValueError(f"unknown engine {engine!r}: choose 'native' or 'python'")
 
 
+# the modules setup.py compiles into the native core, in build order
+COMPILED = ("rules", "geometry", "values", "engine", "battle", "observation", "vector")
+
+
+def compiled(module: str, engine: str | None = None) -> ModuleType:
+    """``robozoo.arena.<module>`` as the engine plays it: its compiled twin in the native core when
+    ``engine`` (None: ``ENGINE``) is native, else the Python module."""
+    import importlib
+    if module not in COMPILED:
+        raise ValueError(f"robozoo.arena.{module} is not part of the native core ({', '.join(COMPILED)})")
+    arena_class(engine)                                  # refuses an engine that is not there
+    if (engine or ENGINE) == "native":
+        return importlib.import_module(f"robozoo.arena._native.{module}")
+    return importlib.import_module(f"robozoo.arena.{module}")
+
+
 def engine_name(arena_cls: type) -> str:
     """Which engine an ``Arena`` class belongs to."""
     return "python" if arena_cls is python_engine.Arena else "native"
 
 
-__all__ = ["CHOICES", "ENGINE", "Arena", "arena_class", "engine_name", "native_engine", "python_engine"]
+__all__ = ["CHOICES", "COMPILED", "ENGINE", "Arena", "arena_class", "compiled", "engine_name", "native_engine",
+           "python_engine"]

@@ -1,5 +1,5 @@
 # The C library's functions under the names arena/libm.py gives Python's (see its docstring).
-from libc.math cimport atan2, ceil, cos, fmod, isfinite, sin, sqrt, tan
+from libc.math cimport atan2, ceil, cos, fmod, isfinite, sin, sqrt, tan, tanh
 from libc.math cimport INFINITY as inf, M_PI as pi
 
 

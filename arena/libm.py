@@ -8,7 +8,7 @@ results agree for every finite argument belong here (``math.hypot`` does not: CP
 it its own way, so the engine keeps calling ``math.hypot``).
 """
 import struct
-from math import atan2, ceil, cos, degrees, fmod, inf, isfinite, pi, radians, sin, sqrt, tan
+from math import atan2, ceil, cos, degrees, fmod, inf, isfinite, pi, radians, sin, sqrt, tan, tanh
 
 _F32 = struct.Struct("f")
 
@@ -19,4 +19,4 @@ def single(x: float) -> float:
 
 
 __all__ = ["atan2", "ceil", "cos", "degrees", "fmod", "inf", "isfinite", "pi", "radians", "sin",
-           "single", "sqrt", "tan"]
+           "single", "sqrt", "tan", "tanh"]

@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from robozoo.arena import rules
+from robozoo.arena import libm, rules
 from robozoo.arena.events import (BulletHitEvent, BulletMissedEvent, HitByBulletEvent, HitRobotEvent,
                                   HitWallEvent, RobotDeathEvent, ScannedRobotEvent)
 
@@ -57,8 +57,7 @@ AGE_SCALE = 20.0           # rival_age is tanh(ticks since its scan / AGE_SCALE)
 EVENT_FLAGS = (HitByBulletEvent, HitWallEvent, HitRobotEvent, BulletHitEvent, BulletMissedEvent)
 _FLAG_OF = {cls: i for i, cls in enumerate(EVENT_FLAGS)}
 _UNSEEN = (0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
-_sin, _cos, _tanh, _hypot, _atan2 = math.sin, math.cos, math.tanh, math.hypot, math.atan2
-_RAD = math.pi / 180.0
+_RAD = libm.pi / 180.0
 
 
 class _Rival:
@@ -83,13 +82,17 @@ class Knowledge:
         for e in events:
             if isinstance(e, ScannedRobotEvent):
                 a = (body.heading + e.bearing) * _RAD
-                rivals[e.name] = _Rival(body.x + e.distance * _sin(a), body.y + e.distance * _cos(a), e.heading,
+                rivals[e.name] = _Rival(body.x + e.distance * libm.sin(a), body.y + e.distance * libm.cos(a), e.heading,
                                         e.velocity, e.energy, e.time)
                 self.seen = e.name
             elif isinstance(e, RobotDeathEvent):
                 rivals.pop(e.name, None)
-                if self.seen == e.name:
-                    self.seen = max(rivals, key=lambda n: rivals[n].time) if rivals else None
+                if self.seen == e.name:               # the most recently scanned of the rest
+                    latest = None
+                    for name, r in rivals.items():
+                        if latest is None or r.time > rivals[latest].time:
+                            latest = name
+                    self.seen = latest
 
     def values(self, arena, body, events=()) -> tuple:
         """The observation's 33 numbers (``OBS_FIELDS``, unclipped) for ``body`` in ``arena`` now,
@@ -106,11 +109,11 @@ class Knowledge:
         if seen is not None:
             r = self.rivals[seen]
             dx, dy = r.x - b.x, r.y - b.y
-            ab = _atan2(dx, dy)
+            ab = libm.atan2(dx, dy)
             rh = r.heading * _RAD
-            rival = (1.0, _tanh((arena.time - r.time) / AGE_SCALE), _sin(ab - gr), _cos(ab - gr),
-                     _sin(ab - hr), _cos(ab - hr), _hypot(dx, dy) / _hypot(cfg.width, cfg.height),
-                     r.energy / 100.0, _sin(rh), _cos(rh), r.velocity / rules.MAX_VELOCITY)
+            rival = (1.0, libm.tanh((arena.time - r.time) / AGE_SCALE), libm.sin(ab - gr), libm.cos(ab - gr),
+                     libm.sin(ab - hr), libm.cos(ab - hr), math.hypot(dx, dy) / math.hypot(cfg.width, cfg.height),
+                     r.energy / 100.0, libm.sin(rh), libm.cos(rh), r.velocity / rules.MAX_VELOCITY)
         else:
             rival = _UNSEEN
         flags = [0.0] * 5
@@ -118,10 +121,10 @@ class Knowledge:
             k = _FLAG_OF.get(type(e))
             if k is not None:
                 flags[k] = 1.0
-        return ((b.x / cfg.width, b.y / cfg.height, _sin(hr), _cos(hr), _sin(gr), _cos(gr), _sin(rr), _cos(rr),
+        return ((b.x / cfg.width, b.y / cfg.height, libm.sin(hr), libm.cos(hr), libm.sin(gr), libm.cos(gr), libm.sin(rr), libm.cos(rr),
                  b.velocity / rules.MAX_VELOCITY, b.energy / 100.0, b.gun_heat / rules.START_GUN_HEAT,
-                 _tanh(b.distance / 100.0), _tanh(b.body_turn / 45.0), _tanh(b.gun_turn / 45.0),
-                 _tanh(b.radar_turn / 45.0), others / n_others, _tanh(arena.time / TIME_SCALE))
+                 libm.tanh(b.distance / 100.0), libm.tanh(b.body_turn / 45.0), libm.tanh(b.gun_turn / 45.0),
+                 libm.tanh(b.radar_turn / 45.0), others / n_others, libm.tanh(arena.time / TIME_SCALE))
                 + rival + tuple(flags))
 
 

@@ -27,7 +27,7 @@ from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import arena_class, engine_name
 from robozoo.arena.observation import Knowledge, clip
 from robozoo.arena.results import BattleResult
-from robozoo.arena.rules import MAX_SKIPPED_TURNS
+from robozoo.arena import rules
 
 REWARDS = ("score", "energy")
 
@@ -50,7 +50,7 @@ class Lanes:
 
     def __init__(self, n: int, names: Sequence[str], opponents: Sequence[Callable[[], object]],
                  config: ArenaConfig, *, program: Callable[[], object] | None = None,
-                 action_repeat: int = 1, reward: str = "score", max_cycles: int | None = None,
+                 action_repeat: int = 1, reward="score", max_cycles: int | None = None,
                  finish_rounds: bool = True, turn_budget_ms: float | None = None,
                  hang_timeout_s: float = 10.0, engine: str | None = None, rich: bool = False,
                  on_tick: Callable[[int, object], None] | None = None):
@@ -84,7 +84,7 @@ class Lanes:
         self.statuses: list = [None] * n       # rich infos: each lane's status and the step's events
         self.events: list = [None] * n
         # one watchdog for every lane's bots (robozoo.arena.battle._Watchdog): entered once a step
-        self.guard = _TickGuard(turn_budget_ms, MAX_SKIPPED_TURNS, hang_timeout_s)
+        self.guard = _TickGuard(turn_budget_ms, rules.MAX_SKIPPED_TURNS, hang_timeout_s)
 
     # ------------------------------------------------------------------ battles and rounds
     def new_battle(self, i: int, seed: int) -> None:
@@ -98,7 +98,7 @@ class Lanes:
         lane.result = BattleResult(names=list(self.names), bots=list(self.names), seed=seed,
                                    crashes=dict.fromkeys(self.names, 0),
                                    skipped_turns=dict.fromkeys(self.names, 0), engine=self.engine)
-        lane.guard = _TickGuard(self.turn_budget_ms, MAX_SKIPPED_TURNS, self.hang_timeout_s)
+        lane.guard = _TickGuard(self.turn_budget_ms, rules.MAX_SKIPPED_TURNS, self.hang_timeout_s)
         lane.guard.use_alarm = False              # the batch's guard holds the watchdog
         lane.total_turns = 0
         lane.drivers = drivers

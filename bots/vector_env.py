@@ -23,6 +23,8 @@ infos           "stats"       ``"stats"``: flat numbers only (below); ``"rich"``
 copy            True          return copies of the observation and reward buffers (False: the
                               env's own arrays, overwritten by the next step)
 engine          None          ``"native"`` or ``"python"`` (None: ``robozoo.arena.engines.ENGINE``)
+num_workers     1             processes that step the envs (each a share of them, in shared
+                              memory; one per core pays): 1 steps them in this process
 ==============  ============  ==================================================================
 
 Spaces: ``single_observation_space`` is the single env's ``Box(33)``; ``single_action_space``
@@ -33,7 +35,8 @@ blocking calls or the tactics macros). Actions are checked as a batch by
 blocking call on a hot gun waits, as in Robocode), shape ``(num_envs, n)``.
 
 Episodes. One episode is one round, as in the single env; after the battle's ``num_rounds``
-rounds the env starts a new battle whose seed comes from the vector env's ``np_random``.
+rounds the env starts a new battle whose seed comes from that env's own generator (seeded with its
+first battle's seed, so the battles do not depend on ``num_workers``).
 ``reset(seed=s)`` starts battle ``s + i`` in env ``i``; the rounds an env plays are exactly
 ``run_battle``'s with the same bots, settings and seed, the learner playing the same actions
 (``tests/test_vector_env.py``).
@@ -56,7 +59,7 @@ from robozoo.arena import pettingzoo_env as _pz
 from robozoo.arena import validation
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.observation import OBS_HIGH, OBS_LOW
-from robozoo.arena.vector import Lanes
+from robozoo.arena.engines import compiled
 from robozoo.bots.envs import ACTION_SETS, _LearnerProgram, _opponents
 from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
 
@@ -78,7 +81,7 @@ class ArenaVectorEnv(VectorEnv):
                  finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = 10.0,
                  nan: str = "raise", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  infos: str = "stats", copy: bool = True, engine: str | None = None,
-                 render_mode: str | None = None):
+                 num_workers: int = 1, render_mode: str | None = None):
         if render_mode is not None:
             raise ValueError(f"render_mode={render_mode!r}: the vector env does not draw; render one "
                              f"battle with gymnasium.make('robozoo:robozoo/Arena-v0', render_mode=...)")
@@ -116,12 +119,30 @@ class ArenaVectorEnv(VectorEnv):
             raise ValueError(f"the learner's name {name!r} clashes with an opponent's")
         config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, num_rounds=num_rounds)
         self.num_envs = int(num_envs)
-        self.lanes = Lanes(self.num_envs, names, factories, config,
-                           program=(lambda: _LearnerProgram(actions)) if self.discrete else None,
-                           action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
-                           finish_rounds=finish_rounds, turn_budget_ms=turn_budget_ms,
-                           hang_timeout_s=hang_timeout_s, engine=engine, rich=infos == "rich")
+        self.num_workers = int(num_workers)
+        if not 1 <= self.num_workers <= max(1, self.num_envs):
+            raise ValueError(f"num_workers={num_workers!r}: give 1 (step in this process) up to num_envs "
+                             f"({self.num_envs}) worker processes, one per core at most")
+        if self.num_workers > 1 and infos == "rich":
+            raise ValueError("infos='rich' needs num_workers=1: Python event objects stay in the process that plays them")
+        lanes_class = compiled("vector", engine).Lanes
+        self.lanes = lanes_class(self.num_envs if self.num_workers == 1 else 1, names, factories, config,
+                                 program=(lambda: _LearnerProgram(actions)) if self.discrete else None,
+                                 action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
+                                 finish_rounds=finish_rounds, turn_budget_ms=turn_budget_ms,
+                                 hang_timeout_s=hang_timeout_s, engine=engine, rich=infos == "rich")
         self.engine = self.lanes.engine
+        self._pool = None
+        if self.num_workers > 1:
+            self.lanes = None
+            kwargs = dict(opponent=opponent, opponents=opponents, action_type=action_type, actions=actions,
+                          action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, name=name,
+                          width=width, height=height, gun_cooling_rate=gun_cooling_rate,
+                          inactivity_time=inactivity_time, num_rounds=num_rounds, finish_rounds=finish_rounds,
+                          turn_budget_ms=turn_budget_ms, hang_timeout_s=hang_timeout_s, nan=nan,
+                          autoreset_mode=self.autoreset_mode.value, engine=engine)
+            from robozoo.bots.vector_workers import WorkerPool
+            self._pool = WorkerPool(self.num_envs, self.num_workers, kwargs, self.discrete)
         self.robot_names = names
         self.rich = infos == "rich"
         self.copy = copy
@@ -135,6 +156,7 @@ class ArenaVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._ended = np.zeros(self.num_envs, dtype=np.bool_)       # NEXT_STEP: reset on the next step
+        self._lane_rng: list = []
         self._closed = False
         self._started = False
 
@@ -151,28 +173,41 @@ class ArenaVectorEnv(VectorEnv):
             seeds = [int(s) for s in seed]
             if len(seeds) != n:
                 raise ValueError(f"reset(seed=...) got {len(seeds)} seeds for {n} envs: give one int or {n}")
+        self._started = True
+        if self._pool is not None:
+            obs = self._pool.reset(seeds)
+            return self._out(obs), {}
+        self._lane_rng = [np.random.default_rng(s) for s in seeds]   # each env's later battles
         for i, s in enumerate(seeds):
             self.lanes.new_battle(i, s)
         self._ended[:] = False
-        self._started = True
         return self._out(self.lanes.obs), self._infos(None)
 
     def step(self, actions):
         self._check_open()
         if not self._started:
             raise RuntimeError("call reset() before step()")
-        lanes, n = self.lanes, self.num_envs
+        n = self.num_envs
         if self.discrete:
-            values = validation.discrete_batch(actions, n, self.actions)
+            values = np.asarray(validation.discrete_batch(actions, n, self.actions), dtype=np.int64)
         else:
-            arr = validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan)
-            values = _pz.box_commands(arr, self.action_type).tolist()
+            values = _pz.box_commands(validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan), self.action_type)
+        if self._pool is not None:
+            obs, rewards, term, trunc, infos = self._pool.step(values)
+            return self._out(obs), self._out(rewards), term, trunc, infos
+        obs, rewards, term, trunc, infos = self.step_values(values.tolist())
+        return self._out(obs), self._out(rewards), term, trunc, infos
+
+    def step_values(self, values: list):
+        """``step`` with actions already checked and converted (one ``Intent``'s six numbers or an
+        action number per env): the in-process step, also what each worker runs on its envs."""
+        lanes, n = self.lanes, self.num_envs
         same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
         ended = self._ended
         if ended.any():                                   # NEXT_STEP: last step's ends reset now
             lanes.step(values, active=~ended)
             for i in np.flatnonzero(ended):
-                lanes.restart(int(i), self._next_seed)
+                lanes.restart(int(i), self._seed_of(int(i)))
                 lanes.rewards[i] = 0.0
                 lanes.terminated[i] = lanes.truncated[i] = False
         else:
@@ -185,10 +220,9 @@ class ArenaVectorEnv(VectorEnv):
                 final[i] = lanes.obs[i].copy()
             infos["final_obs"], infos["_final_obs"] = final, done.copy()
             for i in np.flatnonzero(done):
-                lanes.restart(int(i), self._next_seed)
+                lanes.restart(int(i), self._seed_of(int(i)))
         self._ended = done if not same_step else np.zeros(n, dtype=np.bool_)
-        return (self._out(lanes.obs), self._out(lanes.rewards), lanes.terminated.copy(),
-                lanes.truncated.copy(), infos)
+        return lanes.obs, lanes.rewards, lanes.terminated.copy(), lanes.truncated.copy(), infos
 
     def action_masks(self) -> np.ndarray:
         """The discrete modes' action masks, ``(num_envs, n)``: every action is always allowed."""
@@ -198,9 +232,13 @@ class ArenaVectorEnv(VectorEnv):
 
     def close_extras(self, **kwargs) -> None:
         self._closed = True
+        if self._pool is not None:
+            self._pool.close()
 
     def results(self) -> list:
         """Each env's battle so far (``BattleResult``: its rounds' scores, as ``run_battle`` reports them)."""
+        if self._pool is not None:
+            raise ValueError("results() needs num_workers=1: the battles live in the worker processes")
         return [lane.result for lane in self.lanes.lanes]
 
     # ------------------------------------------------------------------ helpers
@@ -210,6 +248,12 @@ class ArenaVectorEnv(VectorEnv):
 
     def _next_seed(self) -> int:
         return int(self.np_random.integers(2 ** 31))
+
+    def _seed_of(self, i: int):
+        """Env ``i``'s next battle seed, from its own generator (seeded by its first battle's seed), so
+        an env plays the same battles however the envs are split among workers."""
+        rng = self._lane_rng[i]
+        return lambda: int(rng.integers(2 ** 31))
 
     def _out(self, array: np.ndarray) -> np.ndarray:
         return array.copy() if self.copy else array

@@ -208,3 +208,50 @@ def test_bad_arguments_are_one_line_errors():
         with pytest.raises(ValueError, match=text):
             ArenaVectorEnv(opponent="walls", **kwargs)
     assert DECIDE is not None
+
+
+def _outputs(env, steps=250, seed=3):
+    env.action_space.seed(seed)
+    out = [env.reset(seed=seed)[0].copy()]
+    for _ in range(steps):
+        obs, rew, term, trunc, info = env.step(env.action_space.sample())
+        out.append((obs.copy(), rew.copy(), term, trunc, info.get("_episode"),
+                    None if "episode" not in info else info["episode"]["r"].copy()))
+    return out
+
+
+def _same(a, b):
+    for x, y in zip(a, b):
+        if isinstance(x, tuple):
+            for u, v in zip(x, y):
+                np.testing.assert_array_equal(u, v)
+        else:
+            np.testing.assert_array_equal(x, y)
+
+
+def test_native_core_and_python_rules_step_the_same_batch():
+    """The compiled vector core (robozoo.arena._native.vector, with the native engine) against the
+    Python one: every observation, reward and end bit for bit."""
+    from robozoo.arena import engines
+    if engines.native_engine() is None:
+        pytest.fail("the native core is not built: reinstall with `pip install -e .`")
+    kw = dict(num_envs=4, opponent="walls", max_cycles=60, **SMALL)
+    native, python = ArenaVectorEnv(engine="native", **kw), ArenaVectorEnv(engine="python", **kw)
+    assert type(native.lanes).__module__ == "robozoo.arena._native.vector"
+    assert type(python.lanes).__module__ == "robozoo.arena.vector"
+    _same(_outputs(native), _outputs(python))
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_worker_processes_step_the_same_battles(mode):
+    """num_workers=2 splits the envs between two processes: the outputs are those of one process."""
+    kw = dict(num_envs=5, opponent="walls", max_cycles=40, autoreset_mode=mode, **SMALL)
+    one, two = ArenaVectorEnv(**kw), ArenaVectorEnv(num_workers=2, **kw)
+    try:
+        a, b = _outputs(one, 120), _outputs(two, 120)
+        _same(a, b)
+        assert any(x[4] is not None for x in b[1:])          # episodes ended (and restarted) on the way
+    finally:
+        two.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        two.step(np.zeros((5, 6)))
