@@ -37,8 +37,9 @@ def test_tiny_run_writes_checkpoint_logs_and_plots_then_resumes(tmp_path):
 
 def test_paper_preset_trains_the_cnn_on_frames(tmp_path):
     out = tmp_path / "paper"
+    # one battle of the untrained CNN lasts ~4000 decisions; one update per 50 of them is ~80 updates
     assert train.main(["--preset", "paper", "--curriculum", "sittingduck:1@0.1", "--out", str(out),
-                       "--no-plots", *TINY]) == 0
+                       "--no-plots", *TINY, "--replay-ratio", "0.02"]) == 0
     learner = Learner.load(out / "dqn.pt")
     assert learner.config.obs == "frames" and learner.config.n_actions == 5 and learner.counters.updates > 0
 
@@ -121,9 +122,10 @@ def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
     """robozoo.agents.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
     from robozoo.agents.dqn import keep_learning
     from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
-    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=2, seed=5, n_envs=2)
-    assert frozen["battles"] == 2 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
-    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=2, seed=5, n_envs=2, learn=True, learning_starts=64)
+    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=5, n_envs=1)
+    assert frozen["battles"] == 1 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
+    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=5, n_envs=1, learn=True, learning_starts=64,
+                                  replay_ratio=0.05)
     assert learning["updates"] > 0
     with pytest.raises(SystemExit) as exc:
         keep_learning.main(["no-such.pt", "--battles", "1"])

@@ -32,22 +32,32 @@ def rows(doc, *names):
             for b in sorted(doc["bots"], key=lambda b: b["name"]) if b["name"] in names]
 
 
-def test_attacking_plugins_change_nothing_but_their_own_result(capsys, tmp_path):
+@pytest.fixture(scope="module")
+def twin(tmp_path_factory):
+    """The benign tournament of Twin,walls,corners that each attacking one must equal."""
+    tmp = tmp_path_factory.mktemp("twin")
+    js = tmp / "twin.json"
+    rc = main(["run", "--bots", f"{ATTACKS}:Twin,walls,corners", "--rounds", "1", "--workers", "1",
+               "--db", str(tmp / "twin.sqlite"), "--json", str(js), "--out", "", "--quiet"])
+    assert rc == 0
+    return json.loads(js.read_text())
+
+
+@pytest.mark.parametrize("attack", ["StorePatch", "GcTamper", "RulesPoison"])
+def test_attacking_plugins_change_nothing_but_their_own_result(capsys, tmp_path, twin, attack):
     """A default tournament of X,walls,corners; X is the attacker under its twin's name, so every
     battle has the twin tournament's seed: the whole leaderboard must be the twin's."""
-    twin, _ = run(capsys, tmp_path, f"{ATTACKS}:Twin,walls,corners", name="twin")
-    for attack in ("StorePatch", "GcTamper", "RulesPoison"):
-        hostile = tmp_path / f"{attack}.py"
-        source = ATTACKS.with_name("store_patch.py") if attack == "StorePatch" else ATTACKS
-        hostile.write_text(source.read_text() + f"\n\nTwin = {attack}\n")
-        doc, _ = run(capsys, tmp_path, f"{hostile}:Twin,walls,corners", name=attack)
-        assert doc["tournament"] != twin["tournament"]          # other code, other id
-        assert doc["battles_played"] == 3 and doc["failed_battles"] == []
-        assert rows(doc, "Twin", "walls", "corners") == rows(twin, "Twin", "walls", "corners"), attack
-        assert doc["pairings"] == twin["pairings"]
-        # the stored rows were not rewritten by the patched Store (it never ran in this process)
-        db = sqlite3.connect(tmp_path / f"{attack}.sqlite")
-        assert db.execute("SELECT SUM(survival) FROM round_scores").fetchone()[0] > 0
+    hostile = tmp_path / f"{attack}.py"
+    source = ATTACKS.with_name("store_patch.py") if attack == "StorePatch" else ATTACKS
+    hostile.write_text(source.read_text() + f"\n\nTwin = {attack}\n")
+    doc, _ = run(capsys, tmp_path, f"{hostile}:Twin,walls,corners", name=attack)
+    assert doc["tournament"] != twin["tournament"]          # other code, other id
+    assert doc["battles_played"] == 3 and doc["failed_battles"] == []
+    assert rows(doc, "Twin", "walls", "corners") == rows(twin, "Twin", "walls", "corners"), attack
+    assert doc["pairings"] == twin["pairings"]
+    # the stored rows were not rewritten by the patched Store (it never ran in this process)
+    db = sqlite3.connect(tmp_path / f"{attack}.sqlite")
+    assert db.execute("SELECT SUM(survival) FROM round_scores").fetchone()[0] > 0
 
 
 def test_exit_or_hang_at_import_skips_the_plugin(capsys, tmp_path):
