@@ -141,12 +141,19 @@ def test_golden_battles_are_identical(path):
 
 
 PAIRS = list(itertools.combinations(SAMPLE_BOTS, 2))
+SIZES = [(400, 400), (800, 600), (1200, 1200)]
+CHUNK = 11      # the 66 pairings in 6 cases per size, so that pytest-xdist's workers share them
 
 
-@pytest.mark.parametrize("size", [(400, 400), (800, 600), (1200, 1200)], ids=lambda s: f"{s[0]}x{s[1]}")
-def test_every_sample_pairing_is_identical(size):
-    assert len(PAIRS) == 66
-    for i, pair in enumerate(PAIRS):
+def test_there_are_66_sample_pairings():
+    assert len(PAIRS) == 66 and len(PAIRS) % CHUNK == 0
+
+
+@pytest.mark.parametrize("first", range(0, 66, CHUNK), ids=lambda i: f"pairs{i}-{i + CHUNK - 1}")
+@pytest.mark.parametrize("size", SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
+def test_every_sample_pairing_is_identical(size, first):
+    for i in range(first, first + CHUNK):
+        pair = PAIRS[i]
         both(list(pair), f"{pair} at {size}", rounds=1, seed=100 + i, width=size[0], height=size[1])
 
 
@@ -213,6 +220,10 @@ def _fuzz_battle(engine: str, seed: int) -> Trace:
     return trace
 
 
-def test_a_thousand_fuzzed_battles_are_identical():
-    for seed in range(1000):
+FUZZ_BATTLES, FUZZ_CHUNK = 1000, 100
+
+
+@pytest.mark.parametrize("first", range(0, FUZZ_BATTLES, FUZZ_CHUNK), ids=lambda i: f"seeds{i}-{i + FUZZ_CHUNK - 1}")
+def test_a_thousand_fuzzed_battles_are_identical(first):
+    for seed in range(first, first + FUZZ_CHUNK):
         assert_same(_fuzz_battle("python", seed), _fuzz_battle("native", seed), f"fuzz seed {seed}")
