@@ -1,15 +1,22 @@
 """The `tournament` command line: help for every flag, and one-line errors for bad input."""
+import argparse
 import importlib.util
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from robozoo.tournament.cli import main
+from robozoo.tournament.cli import build_parser, main
 
-RUN_FLAGS = ["--bots", "--mode", "--rounds", "--battles", "--seed", "--workers", "--backend", "--db",
-             "--json", "--out", "--field", "--battle-file", "--results", "--turn-budget-ms",
-             "--max-skipped-turns", "--battle-timeout", "--gun-cooling-rate", "--inactivity-time"]
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def run_flags() -> list[str]:
+    """Every long option of `tournament run`, read from the real parser."""
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return [a.option_strings[-1] for a in sub.choices["run"]._actions
+            if a.option_strings and a.option_strings[-1].startswith("--") and a.option_strings[-1] != "--help"]
 
 
 def one_line_error(capsys, argv, *needles):
@@ -26,12 +33,19 @@ def one_line_error(capsys, argv, *needles):
 
 
 def test_run_help_explains_every_flag(capsys):
+    flags = run_flags()
+    assert len(flags) >= 20 and {"--bots", "--rounds", "--turn-budget-ms", "--plugin-start-timeout"} <= set(flags)
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for action in sub.choices["run"]._actions:
+        assert action.help and action.help.strip(), action.option_strings     # no flag without an explanation
     with pytest.raises(SystemExit) as e:
         main(["run", "--help"])
     assert e.value.code == 0
     out = capsys.readouterr().out
-    for flag in RUN_FLAGS:
+    readme = README.read_text()
+    for flag in flags:
         assert flag in out, flag
+        assert f"`{flag}" in readme, f"{flag} is not in the README's table of `tournament run` flags"
     assert "round-robin" in out and "RoboRumble" in out
 
 

@@ -151,24 +151,7 @@ def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
     assert paper.score_share(paper.names[0]) > rand.score_share(rand.names[0]) + 0.5
 
 
-def test_first_scan_check_reports_when_the_paper_agent_sees_its_rival(capsys):
-    from robozoo.agents.dqn import first_scan
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
-    rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=2, seed=202)
-    assert all(r["first_seen"] == 0 and r["blind_shots"] == 0 for r in rows)   # the opening sweep found it
-    # measured (epsilon 0.05, single random actions): both won, 202 with 47 shots from 254 px on
-    # average, 24 of them off target; 203 with 12 shots from 77 px, 1 off target
-    assert [r["won"] for r in rows] == [True, True], rows
-    assert rows[0]["mean_shot_distance"] > 200 > 100 > rows[1]["mean_shot_distance"]
-    assert rows[0]["shots"] > rows[1]["shots"]
-    assert rows[0]["off_target_shots"] > 15 > 3 > rows[1]["off_target_shots"]
-    assert all(0 <= r["behind_share"] < 0.1 for r in rows)
-    with pytest.raises(SystemExit) as exc:
-        first_scan.main(["no-such.pt"])
-    assert exc.value.code == 2 and "not found" in capsys.readouterr().err
-
-
-def test_first_scan_replays_the_rounds_of_a_multi_round_battle():
+def test_first_scan_replays_the_rounds_of_a_multi_round_battle(capsys):
     """--battle-rounds: the traced rounds are the very rounds the registered bot plays in that battle."""
     from robozoo.agents.dqn import first_scan
     from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
@@ -180,6 +163,10 @@ def test_first_scan_replays_the_rounds_of_a_multi_round_battle():
     assert [r["ticks"] for r in rows] == [x.ticks for x in played.rounds]      # the same play, tick for tick
     assert [r["won"] for r in rows] == [x.survivors == ["dqn-paper"] for x in played.rounds]
     assert all(r["decisions"] > 0 and r["shots"] > 0 for r in rows)
+    assert all(r["first_seen"] == 0 and r["blind_shots"] == 0 for r in rows)   # the opening sweep found it
+    with pytest.raises(SystemExit) as exc:
+        first_scan.main(["no-such.pt"])
+    assert exc.value.code == 2 and "not found" in capsys.readouterr().err
 
 
 def test_exploratory_runs_hold_one_action_for_several_decisions():

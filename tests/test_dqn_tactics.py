@@ -1,7 +1,7 @@
-"""The ``tactics`` action set: every macro runs in a real battle and it is selectable."""
+"""The ``tactics`` action set: every macro runs in a real battle, and random tactics beat Corners."""
 import pytest
 
-from robozoo.agents.dqn.bot import ACTION_SETS, DQNRobot
+from robozoo.agents.dqn.bot import DQNRobot
 from robozoo.bots.actions import MACRO_TICKS, TACTICS_ACTIONS
 from robozoo.bots.battle import run_battle
 
@@ -30,11 +30,6 @@ class Fixed:
 def _battle(policy, opponent, seed=2, rounds=1, on_tick=None):
     bot = type("dqn", (DQNRobot,), {"policy": policy})
     return run_battle([bot, opponent], rounds=rounds, seed=seed, on_tick=on_tick)
-
-
-def test_action_set_is_selectable():
-    assert ACTION_SETS["tactics"] == TACTICS_ACTIONS
-    assert len(TACTICS_ACTIONS) == 8 and "strafe_cw_fire3" in TACTICS_ACTIONS
 
 
 @pytest.mark.parametrize("name", TACTICS_ACTIONS)

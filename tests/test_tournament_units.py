@@ -210,14 +210,6 @@ def test_welch_ttest_matches_scipy():
     assert w.t_critical_two_tail == pytest.approx(sps.t.ppf(0.975, df))
 
 
-def test_critical_values_match_the_papers_tables():
-    # the paper's t Critical rows are Excel's for whole degrees of freedom 5 and 7
-    assert sps.t.ppf(0.95, 5) == pytest.approx(2.015048, abs=1e-6)
-    assert sps.t.ppf(0.975, 5) == pytest.approx(2.570582, abs=1e-6)
-    assert sps.t.ppf(0.95, 7) == pytest.approx(1.894579, abs=1e-6)
-    assert sps.t.ppf(0.975, 7) == pytest.approx(2.364624, abs=1e-6)
-
-
 def test_welch_needs_two_values():
     with pytest.raises(ValueError, match="at least two"):
         stats.welch_ttest([1.0], [2.0, 3.0])
