@@ -67,7 +67,7 @@ def test_human_render_without_a_display_draws_offscreen_with_one_warning(monkeyp
 
 
 def test_human_render_with_a_video_driver_opens_a_window_without_a_warning(monkeypatch):
-    pytest.importorskip("pygame")
+    import pygame  # noqa: F401  (the [human] extra, which [dev] pulls in)
     _headless(monkeypatch)
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")      # a real pygame window, invisible
     import warnings
@@ -263,7 +263,7 @@ def test_reward_modes():
 
 
 def test_supersuit_recipe_runs_across_round_ends():
-    ss = pytest.importorskip("supersuit")
+    import supersuit as ss
     from robozoo.arena.wrappers import black_death, sb3_vec_env
     env = black_death(arena.parallel_env(num_robots=3, action_type="normalized", max_cycles=150))
     env = ss.frame_stack_v2(env, 3)

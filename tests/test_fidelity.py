@@ -150,8 +150,7 @@ def test_report_shares_noise_and_flags():
 
 def test_committed_real_cache_covers_the_required_battles():
     """The committed cache has every pair of the 11 bots (2 seeds) and the melee."""
-    if not fd.DEFAULT_CACHE.exists():
-        pytest.skip("leaderboards/fidelity-real.json not generated yet")
+    assert fd.DEFAULT_CACHE.is_file(), f"{fd.DEFAULT_CACHE} is missing (python -m tools.fidelity writes it)"
     battles = json.loads(fd.DEFAULT_CACHE.read_text())["battles"]
     need = [fd.cache_key(p, 35, s) for p in __import__("itertools").combinations(fd.PAIR_BOTS, 2) for s in (1, 2)]
     need += [fd.cache_key(tuple(fd.MELEE_BOTS), 35, s) for s in (1, 2)]
@@ -168,13 +167,7 @@ def test_committed_real_cache_covers_the_required_battles():
 # ------------------------------------------------------------------------------------------------
 
 def _battle(a: str, b: str, rounds: int, seed: int = 1) -> dict:
-    from robozoo.bots.registry import BotError, resolve
-    for name in (a, b):
-        try:
-            resolve(name)
-        except BotError as e:  # a sample bot not ported yet is not a fidelity failure
-            pytest.skip(str(e))
-    return fd.run_robozoo_battle((a, b), rounds, seed)
+    return fd.run_robozoo_battle((a, b), rounds, seed)     # a bot missing from the registry fails (BotError)
 
 
 @pytest.mark.parametrize("winner", ["tracker", "walls", "ramfire"])

@@ -74,7 +74,7 @@ def _moving_tick(replay):
     for g in range(40, replay.ticks):
         if (replay.flags[g] & 1).all() and np.abs(replay.robots[g, :, :2] - replay.robots[g - 30, :, :2]).min() > 60:
             return g
-    pytest.skip("no tick with both robots moving")
+    pytest.fail("no tick with both robots moving: the recorded battle no longer shows what the picture tests need")
 
 
 def test_gif_and_mp4_have_the_frames_and_draw_the_robots_where_they_are(recorded, tmp_path):

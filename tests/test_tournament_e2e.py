@@ -242,8 +242,8 @@ def test_broken_plugins_are_reported_in_one_line_and_the_rest_play(capsys, tmp_p
     assert "Traceback" not in err
 
 
-@pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed (pip install 'robozoo[ray]')")
 def test_ray_backend_gives_identical_tables(capsys, tmp_path, faulty, monkeypatch):
+    assert importlib.util.find_spec("ray") is not None, "ray is not installed: pip install -e '.[dev,ray]' (.ci/run does)"
     # the Killer takes down one worker under each backend; both re-run its battle
     common = ["run", "--bots", f"corners,walls,spinbot,{faulty}:Killer", "--rounds", 2, "--workers", 2,
               "--trusted", "Killer", "--out", "", "--quiet"]
