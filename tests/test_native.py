@@ -13,6 +13,7 @@ import dataclasses
 import itertools
 import random
 import struct
+from operator import attrgetter
 
 import numpy as np
 import pytest
@@ -39,15 +40,15 @@ _BULLET = ("x", "y", "last_x", "last_y", "dx", "dy", "power", "heading", "active
 _BULLET_BITS = struct.Struct("8d?")
 _STATUS = [f.name for f in dataclasses.fields(RobotStatus) if f.name != "name"]
 _STATUS_BITS = struct.Struct(f"{len(_STATUS)}d")
+_BODY_GET, _SCORE_GET = attrgetter(*_BODY, "alive", "scan", "in_collision", "overdriving", "halted", "place"), attrgetter(*_SCORE)
+_BULLET_GET, _STATUS_GET = attrgetter(*_BULLET), attrgetter(*_STATUS)
 
 
 def snapshot(arena) -> tuple:
     """One tick of the world: the exact bits of every double, the flags, bullets, events and scores."""
-    bodies = tuple(_BODY_BITS.pack(*(getattr(b, f) for f in _BODY), b.alive, b.scan, b.in_collision,
-                                    b.overdriving, b.halted, b.place)
-                   + _SCORE_BITS.pack(*(getattr(b.score, f) for f in _SCORE)) for b in arena.bodies)
+    bodies = tuple(_BODY_BITS.pack(*_BODY_GET(b)) + _SCORE_BITS.pack(*_SCORE_GET(b.score)) for b in arena.bodies)
     events = repr([(b.events, b.fire_assist_heading) for b in arena.bodies if b.events or b.fire_assist_heading is not None])
-    bullets = b"".join(_BULLET_BITS.pack(*(getattr(bl, f) for f in _BULLET)) for bl in arena.bullets)
+    bullets = b"".join(_BULLET_BITS.pack(*_BULLET_GET(bl)) for bl in arena.bullets)
     return (arena.time, arena.inactive_turns, arena.round_over, arena.end_timer), bodies, events, bullets
 
 
@@ -75,7 +76,7 @@ class Trace:
     def __call__(self, arena, statuses: list | None = None) -> None:
         snap = snapshot(arena)
         if statuses is not None:
-            snap += (b"".join(_STATUS_BITS.pack(*(getattr(s, f) for f in _STATUS)) for s in statuses),)
+            snap += (b"".join(_STATUS_BITS.pack(*_STATUS_GET(s)) for s in statuses),)
         self.snaps.append(snap)
 
 
