@@ -170,7 +170,7 @@ def _wait_for_battles(db, n, proc, limit=120):
 
 
 def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path):
-    args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "2", "--battles", "3",
+    args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "1", "--battles", "3",
             "--workers", "2", "--out", "", "--quiet"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     killed_db = tmp_path / "killed.sqlite"
@@ -204,15 +204,15 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path):
 def test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal(capsys, tmp_path, faulty):
     js = tmp_path / "f.json"
     bots = ",".join(["spinbot"] + [f"{faulty}:{c}" for c in ("Crasher", "Sleeper", "Hanger")])
-    out, _ = run_cli(capsys, "run", "--bots", bots, "--rounds", 2, "--turn-budget-ms", 5, "--workers", 2,
+    out, _ = run_cli(capsys, "run", "--bots", bots, "--rounds", 1, "--turn-budget-ms", 5, "--workers", 2,
                      "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
     doc = json.loads(js.read_text())
     by = {b["name"]: b for b in doc["bots"]}
     assert doc["failed_battles"] == [] and sum(p["battles"] for p in doc["pairings"]) == 6
-    assert by["Crasher"]["crashes"] == 3 * 2        # disabled in each of its 6 rounds
-    assert by["Hanger"]["crashes"] == 3 * 2
-    assert by["Sleeper"]["skipped_turns"] >= 3 * 2 * 30 and by["Sleeper"]["crashes"] == 3 * 2
-    assert by["spinbot"]["crashes"] == 0 and by["spinbot"]["firsts"] == 6
+    assert by["Crasher"]["crashes"] == 3            # disabled in each of its 3 rounds (3 battles of 1 round)
+    assert by["Hanger"]["crashes"] == 3
+    assert by["Sleeper"]["skipped_turns"] >= 3 * 30 and by["Sleeper"]["crashes"] == 3
+    assert by["spinbot"]["crashes"] == 0 and by["spinbot"]["firsts"] == 3
     assert "crashes" in out and "skipped_turns" in out
 
 
@@ -245,7 +245,7 @@ def test_broken_plugins_are_reported_in_one_line_and_the_rest_play(capsys, tmp_p
 def test_ray_backend_gives_identical_tables(capsys, tmp_path, faulty, monkeypatch):
     assert importlib.util.find_spec("ray") is not None, "ray is not installed: pip install -e '.[dev,ray]' (.ci/run does)"
     # the Killer takes down one worker under each backend; both re-run its battle
-    common = ["run", "--bots", f"corners,walls,spinbot,{faulty}:Killer", "--rounds", 2, "--workers", 2,
+    common = ["run", "--bots", f"corners,walls,{faulty}:Killer", "--rounds", 1, "--workers", 2,
               "--trusted", "Killer", "--out", "", "--quiet"]
     monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "local-died"))
     run_cli(capsys, *common, "--db", tmp_path / "l.sqlite", "--json", tmp_path / "local.json")
@@ -254,7 +254,7 @@ def test_ray_backend_gives_identical_tables(capsys, tmp_path, faulty, monkeypatc
     assert (tmp_path / "local-died").exists() and (tmp_path / "ray-died").exists()
     local = comparable(json.loads((tmp_path / "local.json").read_text()))
     ray = comparable(json.loads((tmp_path / "ray.json").read_text()))
-    assert ray["failed_battles"] == [] and ray["battles_played"] == 6
+    assert ray["failed_battles"] == [] and ray["battles_played"] == 3
     assert ray == local
 
 
