@@ -18,13 +18,23 @@ from __future__ import annotations
 
 ENV_ID = "robozoo/Arena-v0"
 
+# Difficulty presets: the arena with a short field and capped rounds, where a standard PPO on the
+# normalized controls visibly learns in minutes (README, "Learnable presets"). Each is
+# robozoo/Arena-v0 with these keyword defaults; any keyword given to make() overrides them.
+PRESETS = {
+    "robozoo/Duck-v0": dict(opponent="sittingduck", width=400, height=400, max_cycles=500),
+    "robozoo/Walls-v0": dict(opponent="walls", width=400, height=400, max_cycles=1000),
+    "robozoo/Melee-v0": dict(opponents=["walls", "spinbot", "crazy"], width=600, height=600, max_cycles=1500),
+}
+
 
 def register_envs() -> None:
     """Register robozoo's Gymnasium ids (done on ``import robozoo``; the env loads on first use)."""
     from gymnasium.envs.registration import register, registry
-    if ENV_ID not in registry:
-        register(id=ENV_ID, entry_point="robozoo.bots.envs:ArenaEnv",
-                 vector_entry_point="robozoo.bots.vector_env:make_vec")
+    for env_id, kwargs in {ENV_ID: {}, **PRESETS}.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point="robozoo.bots.envs:ArenaEnv",
+                     vector_entry_point="robozoo.bots.vector_env:make_vec", kwargs=dict(kwargs))
 
 
 def run_battle(bots, **kwargs):
@@ -68,4 +78,4 @@ def sb3_vec_env(venv):
 
 register_envs()
 
-__all__ = ["ENV_ID", "register_envs", "run_battle", "parallel_env", "env", "make_vec", "black_death", "sb3_vec_env"]
+__all__ = ["ENV_ID", "PRESETS", "register_envs", "run_battle", "parallel_env", "env", "make_vec", "black_death", "sb3_vec_env"]

@@ -108,12 +108,15 @@ def test_a_lane_plays_run_battles_battle_tick_for_tick(mode):
     assert sum(map(len, worlds[:2])) == sum(r.ticks for r in battle.rounds) > 100
 
 
-@pytest.mark.parametrize("mode", MODES[:3], ids=lambda m: "-".join(map(str, m.values())))
+@pytest.mark.parametrize("mode", MODES[:3] + [dict(action_type="normalized", opponents=["walls", "spinbot", "qbot"])],
+                         ids=lambda m: "-".join(map(str, m.values())))
 def test_a_lane_is_the_single_env(mode):
-    """Env 0 of the vector env and ArenaEnv, same seed and actions: the same observations and rewards."""
+    """Env 0 of the vector env and ArenaEnv, same seed and actions: the same observations and rewards
+    (1v1, and a melee with a community bot)."""
     reward = "energy" if mode["action_type"] == "raw" else "score"
-    venv = ArenaVectorEnv(num_envs=3, opponent="spinbot", max_cycles=120, reward=reward, **SMALL, **mode)
-    single = ArenaEnv(opponent="spinbot", max_cycles=120, reward=reward, **SMALL, **mode)
+    mode = {"opponent": "spinbot", **mode}
+    venv = ArenaVectorEnv(num_envs=3, max_cycles=120, reward=reward, **SMALL, **mode)
+    single = ArenaEnv(max_cycles=120, reward=reward, **SMALL, **mode)
     obs_v, _ = venv.reset(seed=5)
     obs_s, _ = single.reset(seed=5)
     np.testing.assert_array_equal(obs_v[0], obs_s)

@@ -2,11 +2,19 @@
 
     python -m tools.env_bench                  # everything (about 20 s)
     python -m tools.env_bench --seconds 1      # shorter runs of the own measurements
+    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 2 min)
 
 Printed: PettingZoo's ``performance_benchmark`` on the AEC env (its own 5 s loop and output),
 the parallel env's steps/s and ticks/s with random actions (2 agents; 1 agent against Walls),
 the Gymnasium env's steps/s with the paper's blocking actions and with the tactics, and
 ``render()`` frames/s to ``rgb_array`` at 400x300 (``render_scale=0.5``) and 800x600.
+
+``--vector``: agent steps/s of the batched vector env (``gymnasium.make_vec(...,
+vectorization_mode="vector_entry_point")``, one-tick normalized Box steps, the Box(33)
+observation, against Walls) at 1, 64, 1,024 and 4,096 arenas in one process and split between
+two worker processes, beside today's Gym env alone and under Gymnasium's ``AsyncVectorEnv`` (2
+processes), and Gymnasium's ``CartPole-v1`` through ``make_vec`` in both its vectorization modes;
+each row's ratio to the Gym env and to CartPole alone. Run it with nothing else running.
 """
 from __future__ import annotations
 
@@ -89,13 +97,79 @@ def pettingzoo_benchmark() -> str:
     return " | ".join(line.strip() for line in out.getvalue().splitlines() if "per second" in line)
 
 
+def _batch_rate(env, seconds: float) -> float:
+    """Agent steps/s of a Gymnasium vector env with random actions (a few batches, cycled)."""
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    actions = [env.action_space.sample() for _ in range(8)]
+    warm = time.perf_counter()
+    while time.perf_counter() - warm < min(seconds, 2.0):   # past the rounds' first ticks
+        env.step(actions[0])
+    n, start = 0, time.perf_counter()
+    while True:
+        env.step(actions[n % 8])
+        n += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds:
+            env.close()
+            return n * env.num_envs / elapsed
+
+
+def vector_rows(seconds: float) -> list[tuple[str, float]]:
+    import gymnasium
+    import robozoo  # noqa: F401  (registers robozoo/Arena-v0)
+    arena = dict(opponent="walls", action_type="normalized")
+    rows = [("CartPole-v1, one env", gym_rate_cartpole(seconds)),
+            ("CartPole-v1, make_vec sync, 64 envs",
+             _batch_rate(gymnasium.make_vec("CartPole-v1", 64, vectorization_mode="sync"), seconds)),
+            ("CartPole-v1, make_vec vector_entry_point, 1024 envs",
+             _batch_rate(gymnasium.make_vec("CartPole-v1", 1024, vectorization_mode="vector_entry_point"), seconds)),
+            ("robozoo Gym env, one env", gym_rate(seconds, **arena)[0]),
+            ("robozoo Gym env, AsyncVectorEnv, 2 envs (2 processes)",
+             _batch_rate(gymnasium.make_vec("robozoo/Arena-v0", 2, vectorization_mode="async",
+                                            vector_kwargs={"shared_memory": True}, **arena), seconds))]
+    for workers in (1, 2):
+        for n in (1, 64, 1024, 4096):
+            if workers > n:
+                continue
+            env = gymnasium.make_vec("robozoo/Arena-v0", n, vectorization_mode="vector_entry_point",
+                                     num_workers=workers, copy=False, **arena)
+            rows.append((f"robozoo vector env, {n} arenas, {workers} process{'es' if workers > 1 else ''}",
+                         _batch_rate(env, seconds)))
+    return rows
+
+
+def gym_rate_cartpole(seconds: float) -> float:
+    import gymnasium
+    env = gymnasium.make("CartPole-v1")
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    n, start = 0, time.perf_counter()
+    while True:
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        if term or trunc:
+            env.reset()
+        n += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds:
+            return n / elapsed
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.env_bench", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seconds", type=float, default=2.0, help="length of each own measurement (default 2)")
     p.add_argument("--no-pettingzoo", action="store_true", help="skip PettingZoo's 5 s performance_benchmark")
+    p.add_argument("--vector", action="store_true", help="the vector env beside the Gym env and CartPole, side by side")
     args = p.parse_args(argv)
     s = args.seconds
+    if args.vector:
+        rows = vector_rows(s)
+        gym, cartpole = rows[3][1], rows[0][1]
+        print(f"{'agent steps/s (random actions, one-tick steps, vs walls)':<58} {'steps/s':>10} {'x gym env':>10} {'x CartPole':>11}")
+        for label, rate in rows:
+            print(f"{label:<58} {rate:10.0f} {rate / gym:10.1f} {rate / cartpole:11.2f}")
+        return 0
     if not args.no_pettingzoo:
         print(f"pettingzoo performance_benchmark (AEC, 2 agents, raw Box) : {pettingzoo_benchmark()}")
     rows = [
