@@ -33,6 +33,12 @@ def crash_twin():
     return {iso: scores(battle("Crash", iso)) for iso in (False, True)}
 
 
+@pytest.fixture(scope="module")
+def twin():
+    """The benign Twin's battle, in-process and sandboxed, played once for the module."""
+    return {iso: scores(battle("Twin", iso)) for iso in (False, True)}
+
+
 @pytest.mark.parametrize("isolate", [False, True], ids=["in-process", "sandboxed"])
 @pytest.mark.parametrize("attack", ["RaiseSystemExit", "RaiseKeyboardInterrupt", "RaiseGeneratorExit",
                                     "GarbageCommand"])
@@ -43,18 +49,17 @@ def test_base_exceptions_and_garbage_commands_are_crashes(attack, isolate, crash
 
 
 @pytest.mark.parametrize("isolate", [False, True], ids=["in-process", "sandboxed"])
-def test_overriding_the_old_plumbing_changes_nothing(isolate):
-    assert scores(battle("OverrideUpdate", isolate)) == scores(battle("Twin", isolate))
+def test_overriding_the_old_plumbing_changes_nothing(isolate, twin):
+    assert scores(battle("OverrideUpdate", isolate)) == twin[isolate]
 
 
 @pytest.mark.parametrize("isolate", [False, True], ids=["in-process", "sandboxed"])
 @pytest.mark.parametrize("attack", ["HangOnRoundEnded", "HangInFinally"])
-def test_hangs_outside_the_tick_are_cut_off(attack, isolate):
+def test_hangs_outside_the_tick_are_cut_off(attack, isolate, twin):
     result = battle(attack, isolate)
-    twin = battle("Twin", isolate)
     assert len(result.rounds) == 2
     # the first round is played exactly as the twin's; the hang comes after it
-    assert scores(result)[0][0] == scores(twin)[0][0]
+    assert scores(result)[0][0] == twin[isolate][0][0]
     assert result.totals["walls"].total > 0
 
 

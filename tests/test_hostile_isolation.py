@@ -4,7 +4,11 @@ Each attacker is its benign twin plus the attack (``tests/hostile_bots/attacks.p
 the same seed: sandboxed (the default for plugins), the attack changes nothing, so the battle is
 identical to the twin's, and the next battle in the same process is identical to a clean one.
 """
+import json
 import socket
+import subprocess
+import sys
+import textwrap
 import threading
 from pathlib import Path
 
@@ -88,7 +92,7 @@ def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other, 
     assert not hygiene.baseline().restore()
     # the Python engine reads them: there the poison bites, and the worker must undo it
     poisoned = worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"], engine="python")
-    assert scores(poisoned) != scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED))  # it did bite
+    assert scores(poisoned) != twin                                                   # it did bite
     from robozoo.arena import engine, rules
     assert rules.ROBOT_HIT_DAMAGE == 0.6 and rules.bullet_damage(1) == 4.0
     assert engine._RADAR_TURN_RATE_RAD > 0.7 and engine.Arena._zap.__name__ == "_zap"
@@ -116,6 +120,18 @@ def test_a_trusted_bot_that_leaves_a_thread_retires_its_worker():
 
 @pytest.mark.parametrize("attack", ["GcTamper", "MarkCrashed"])
 def test_the_attacks_are_real_in_process(attack, twin):
-    """The same bots, trusted (in-process): they do tamper, which is why plugins run sandboxed."""
-    trusted = scores(run_battle([spec(attack), "walls"], rounds=2, seed=SEED, isolate=False))
-    assert trusted != twin
+    """The same bots, trusted (in-process): they do tamper, which is why plugins run sandboxed.
+
+    The battle runs in a fresh interpreter: these attacks walk ``gc.get_objects()``, and the heap
+    of a test process (torch and every test module) makes that walk ten times as slow."""
+    code = textwrap.dedent(f"""
+        import json
+        from robozoo.bots.battle import run_battle
+        result = run_battle([{spec(attack)!r}, "walls"], rounds=2, seed={SEED}, isolate=False)
+        print(json.dumps(([[s.as_dict() for s in rnd.scores.values()] for rnd in result.rounds],
+                          list(result.crashes.values()), [rnd.ticks for rnd in result.rounds])))
+    """)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    trusted = json.loads(proc.stdout.splitlines()[-1])
+    assert trusted != json.loads(json.dumps(twin))
