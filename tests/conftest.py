@@ -1,0 +1,29 @@
+"""Test-run order only: the longest tests start first.
+
+The suite runs on pytest-xdist (``addopts`` in pyproject.toml, ``--dist worksteal``). A worker that
+finishes its share takes waiting tests from the other, so the run ends when the last long test
+ends; started first, the long ones overlap with the many short ones instead of trailing them.
+Nothing here changes what any test does.
+"""
+from __future__ import annotations
+
+# each takes 4 s or more on one core (measured with --durations); a stable sort keeps the rest in order
+LONG_FIRST = (
+    "test_examples.py::test_ppo_supersuit_learns_to_beat_sittingduck",
+    "test_tournament_e2e.py::test_ray_backend_gives_identical_tables",
+    "test_dqn_train.py::test_paper_preset_trains_the_cnn_on_frames",
+    "test_tournament_e2e.py::test_resume_after_kill_9_gives_the_uninterrupted_table",
+    "test_tournament_e2e.py::test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal",
+    "test_tournament_e2e.py::test_example_plugin_package_installs_and_plays",
+    "test_robocode_bridge.py::test_a_short_real_engine_battle",
+    "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
+    "test_replay.py::test_tournament_record_and_replay_commands",
+    "test_dqn_train.py::test_keep_learning_plays_the_training_path_frozen_or_learning",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item) -> int:
+        path = item.nodeid.split("/")[-1].split("[")[0]
+        return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
+    items.sort(key=rank)
