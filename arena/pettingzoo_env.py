@@ -85,6 +85,9 @@ what plugin bots consume, and on the agent's last step ``won`` (it outlived ever
 Episodes. A robot that dies is terminated and leaves ``agents``; at the round end (about 150
 ticks after the last death) the survivors are terminated too; ``max_cycles`` steps truncate.
 SuperSuit's ``black_death_v3`` (3.11) never ends such an episode: use ``robozoo.arena.wrappers.black_death``.
+Copies. An env that has not started a battle can be copied and pickled; mid-battle ``copy``,
+``deepcopy`` and ``pickle`` raise one ``TypeError`` saying why (the bots' programs are running
+generators) and how to branch instead (a new env, the same seed and actions).
 """
 from __future__ import annotations
 
@@ -135,6 +138,24 @@ _sin, _cos, _tanh, _hypot, _atan2 = math.sin, math.cos, math.tanh, math.hypot, m
 _RAD = math.pi / 180.0
 
 
+NO_COPY = ("robozoo envs cannot be copied or pickled: each bot's program is a running Python generator, "
+           "which cannot be copied; to branch a battle, make a new env and replay it (reset(seed=s) and the "
+           "same actions give the same battle, tick for tick)")
+
+
+class NoCopy:
+    """``copy.copy``, ``copy.deepcopy`` and ``pickle`` work on an env that has not started a battle
+    (SuperSuit clones a fresh env so), and are refused in one line mid-battle (``NO_COPY`` says why)."""
+
+    def _in_battle(self) -> bool:
+        return getattr(self, "arena", None) is not None
+
+    def __reduce_ex__(self, protocol):
+        if self._in_battle():
+            raise TypeError(NO_COPY)
+        return super().__reduce_ex__(protocol)
+
+
 def parallel_env(**kwargs) -> "RobocodeParallelEnv":
     """The arena as a PettingZoo ParallelEnv (arguments: the module docstring's table)."""
     return RobocodeParallelEnv(**kwargs)
@@ -153,7 +174,7 @@ def env(**kwargs):
     return wrappers.OrderEnforcingWrapper(e)
 
 
-class RobocodeParallelEnv(ParallelEnv):
+class RobocodeParallelEnv(NoCopy, ParallelEnv):
     """Robocode 1.9 rules as a PettingZoo ParallelEnv (one round per episode); see the module docstring."""
 
     metadata = metadata

@@ -167,7 +167,7 @@ class _LearnerProgram(BotDriver):
         self._close()
 
 
-class ArenaEnv(gymnasium.Env):
+class ArenaEnv(_pz.NoCopy, gymnasium.Env):
     """One learner against bots; see the module docstring for the arguments and spaces."""
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": _pz.metadata["render_fps"]}
@@ -205,6 +205,9 @@ class ArenaEnv(gymnasium.Env):
         self._program = None
         self._battle = None
         self._done = True
+
+    def _in_battle(self) -> bool:
+        return self.penv._in_battle()
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

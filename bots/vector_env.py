@@ -67,7 +67,7 @@ INFOS = ("stats", "rich")
 _SETTINGS = ("width", "height", "gun_cooling_rate", "inactivity_time", "num_rounds")
 
 
-class ArenaVectorEnv(VectorEnv):
+class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
     """``num_envs`` arenas with one learner each, stepped as one batch; see the module docstring."""
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -242,6 +242,9 @@ class ArenaVectorEnv(VectorEnv):
         return [lane.result for lane in self.lanes.lanes]
 
     # ------------------------------------------------------------------ helpers
+    def _in_battle(self) -> bool:
+        return self._started or self._pool is not None
+
     def _check_open(self) -> None:
         if self._closed:
             raise RuntimeError("this vector env is closed: close() ends it for good, so make a new one")

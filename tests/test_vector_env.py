@@ -258,3 +258,17 @@ def test_worker_processes_step_the_same_battles(mode):
         two.close()
     with pytest.raises(RuntimeError, match="closed"):
         two.step(np.zeros((5, 6)))
+
+
+@pytest.mark.parametrize("make", [lambda: pz.parallel_env(opponents=["walls"]), lambda: ArenaEnv(opponent="walls"),
+                                  lambda: ArenaVectorEnv(num_envs=2, opponent="walls")], ids=["parallel", "gym", "vector"])
+def test_no_mid_battle_copy_but_a_one_line_reason(make):
+    import copy
+    import pickle
+    fresh = make()
+    assert type(pickle.loads(pickle.dumps(fresh))) is type(fresh)       # before a battle: SuperSuit clones so
+    env = copy.deepcopy(fresh)
+    env.reset(seed=1)
+    for attempt in (copy.copy, copy.deepcopy, pickle.dumps):
+        with pytest.raises(TypeError, match="cannot be copied or pickled: each bot's program"):
+            attempt(env)

@@ -139,6 +139,35 @@ def vector_rows(seconds: float) -> list[tuple[str, float]]:
     return rows
 
 
+def step_breakdown(seconds: float) -> tuple[float, float]:
+    """Microseconds per tick of a 1v1 against Walls, played as the vector env plays it (the native
+    core, Walls's Python driver): the engine's tick alone, and Walls's driver with its status."""
+    from robozoo.arena.commands import Intent
+    from robozoo.arena.engine import ArenaConfig
+    from robozoo.arena.engines import Arena
+    from robozoo.bots.driver import BotDriver
+    from robozoo.bots.registry import resolve
+    walls, cfg, pc = resolve("walls"), ArenaConfig(400, 400), time.perf_counter
+    engine = driver = 0.0
+    ticks, seed, start = 0, 0, pc()
+    learner = Intent(distance=100.0, body_turn=5.0, radar_turn=45.0, fire_power=1.0)
+    while pc() - start < seconds:
+        arena, bot = Arena(["learner", "walls"], [True, False], cfg, seed), BotDriver(walls, "walls")
+        arena.start_round()
+        intents = [learner, bot.start_round(arena.status(arena.bodies[1]))]
+        while not arena.round_over:
+            t0 = pc()
+            events = arena.tick(intents)
+            t1 = pc()
+            if arena.bodies[1].alive:
+                intents[1] = bot.step(arena.status(arena.bodies[1]), events[1])
+            driver += pc() - t1
+            engine += t1 - t0
+            ticks += 1
+        seed += 1
+    return engine / ticks * 1e6, driver / ticks * 1e6
+
+
 def gym_rate_cartpole(seconds: float) -> float:
     import gymnasium
     env = gymnasium.make("CartPole-v1")
@@ -169,6 +198,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{'agent steps/s (random actions, one-tick steps, vs walls)':<58} {'steps/s':>10} {'x gym env':>10} {'x CartPole':>11}")
         for label, rate in rows:
             print(f"{label:<58} {rate:10.0f} {rate / gym:10.1f} {rate / cartpole:11.2f}")
+        best = max(rate for label, rate in rows if "1 process" in label)
+        engine, driver = step_breakdown(s)
+        print(f"one agent step in one process, at the best rate above: {1e6 / best:.1f} us; of it, the "
+              f"engine's tick {engine:.1f} us, Walls's driver and status {driver:.1f} us, the rest "
+              f"(round loop, observation, reward, buffers, round ends) {1e6 / best - engine - driver:.1f} us")
         return 0
     if not args.no_pettingzoo:
         print(f"pettingzoo performance_benchmark (AEC, 2 agents, raw Box) : {pettingzoo_benchmark()}")
