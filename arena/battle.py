@@ -99,7 +99,7 @@ class RoundLoop:
         self.drivers = list(drivers)
         self.guard = guard
         self.result = result
-        self.intents: list[Intent | None] = []
+        self.intents = []                    # each robot's next commands (None: no new command)
 
     def start(self, start_positions=None) -> None:
         arena, guard = self.arena, self.guard

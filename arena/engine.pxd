@@ -46,7 +46,8 @@ cdef class Arena:
     cdef public dict by_name
     cdef public long time, round_num, end_timer, inactive_turns
     cdef public bint round_over
-    cdef public double inactivity_energy
+    cdef public double inactivity_energy, width, height, cooling_rate
+    cdef public long inactivity_time
 
     @cython.locals(b=Body, zap=double)
     cpdef list tick(self, list intents)
@@ -54,7 +55,7 @@ cdef class Arena:
     cpdef object status(self, Body b)
     cdef void _load(self, Body b, object c)
     cdef void _fire(self, Body b)
-    @cython.locals(bl=Bullet, other=Bullet, b=Body, victim=Body, r=double)
+    @cython.locals(bl=Bullet, other=Bullet, b=Body, victim=Body, r=double, width=double, height=double)
     cdef void _move_bullets(self)
     @cython.locals(owner=Body, damage=double, dealt=double)
     cdef void _bullet_hit(self, Bullet bl, Body victim)
@@ -63,6 +64,7 @@ cdef class Arena:
     cdef void _turn_gun(self, Body b)
     cdef void _turn_radar(self, Body b)
     cdef void _move(self, Body b)
+    @cython.locals(width=double, height=double)
     cdef void _check_walls(self, Body b)
     @cython.locals(other=Body, angle=double, bearing=double, v=double, h=double)
     cdef void _check_rams(self, Body b)

@@ -198,6 +198,9 @@ class Arena:
         if len(set(names)) != len(names):
             raise ValueError(f"robot names must be unique, got {names}")
         self.config = config or ArenaConfig()
+        cfg = self.config          # the settings every tick reads, as plain fields (C fields, compiled)
+        self.width, self.height = cfg.width, cfg.height
+        self.cooling_rate, self.inactivity_time = cfg.gun_cooling_rate, cfg.inactivity_time
         self.rng = random.Random(seed)
         self.bodies = [Body(i, n, a) for i, (n, a) in enumerate(zip(names, advanced))]
         self.by_name = {b.name: b for b in self.bodies}
@@ -258,7 +261,7 @@ class Arena:
                     self._fire(b)
         if self.bullets:                             # 2. bullets
             self._move_bullets()
-        zap = rules.INACTIVITY_ZAP if self.inactive_turns > self.config.inactivity_time else 0.0
+        zap = rules.INACTIVITY_ZAP if self.inactive_turns > self.inactivity_time else 0.0
         _shuffle(self.rng, order)
         for b in order:                              # 3. robots
             if b.alive:
@@ -322,7 +325,7 @@ class Arena:
 
     # ------------------------------------------------------------------ bullets
     def _move_bullets(self) -> None:
-        cfg = self.config
+        width, height = self.width, self.height
         bullets = self.bullets[:]
         _shuffle(self.rng, bullets)
         r = rules.BULLET_RADIUS
@@ -332,7 +335,7 @@ class Arena:
             bl.last_x, bl.last_y = bl.x, bl.y
             bl.x += bl.dx
             bl.y += bl.dy
-            if bl.x - r <= 0 or bl.y - r <= 0 or bl.x + r >= cfg.width or bl.y + r >= cfg.height:
+            if bl.x - r <= 0 or bl.y - r <= 0 or bl.x + r >= width or bl.y + r >= height:
                 bl.active = False
                 bl.owner.events.append(BulletMissedEvent(bl.sync_info(), time=self.time))
                 continue
@@ -379,7 +382,7 @@ class Arena:
 
     # ------------------------------------------------------------------ robots
     def _move_robot(self, b: Body, zap: float) -> None:
-        cooled = b.gun_heat - self.config.gun_cooling_rate
+        cooled = b.gun_heat - self.cooling_rate
         b.gun_heat = cooled if cooled > 0.0 else 0.0
         b.last_heading, b.last_gun_heading, b.last_radar_heading = b.heading, b.gun_heading, b.radar_heading
         b.last_heading_rad, b.last_gun_heading_rad, b.last_radar_heading_rad = b.heading_rad, b.gun_heading_rad, b.radar_heading_rad
@@ -451,17 +454,17 @@ class Arena:
             b.box_x, b.box_y = _box(b.x), _box(b.y)
 
     def _check_walls(self, b: Body) -> None:
-        cfg = self.config
+        width, height = self.width, self.height
         half = rules.HALF_ROBOT
         fix_x = fix_y = 0.0
         bearing = 0.0
         hit = False
-        if b.x > cfg.width - half:
-            hit, fix_x, bearing = True, cfg.width - half - b.x, _rel_angle(_HALF_PI - b.heading_rad)
+        if b.x > width - half:
+            hit, fix_x, bearing = True, width - half - b.x, _rel_angle(_HALF_PI - b.heading_rad)
         if b.x < half:
             hit, fix_x, bearing = True, half - b.x, _rel_angle(3.0 * _HALF_PI - b.heading_rad)
-        if b.y > cfg.height - half:
-            hit, fix_y, bearing = True, cfg.height - half - b.y, _rel_angle(-b.heading_rad)
+        if b.y > height - half:
+            hit, fix_y, bearing = True, height - half - b.y, _rel_angle(-b.heading_rad)
         if b.y < half:
             hit, fix_y, bearing = True, half - b.y, _rel_angle(_PI - b.heading_rad)
         if not hit:
@@ -478,8 +481,8 @@ class Arena:
                 fix_y = fix_x / tan_h
             elif abs(fix_y * tan_h) > abs(fix_x):
                 fix_x = fix_y * tan_h
-        b.x = min(max(b.x + fix_x, half), cfg.width - half)
-        b.y = min(max(b.y + fix_y, half), cfg.height - half)
+        b.x = min(max(b.x + fix_x, half), width - half)
+        b.y = min(max(b.y + fix_y, half), height - half)
         b.box_x, b.box_y = _box(b.x), _box(b.y)
         if b.advanced:
             self._set_energy(b, b.energy - rules.wall_hit_damage(b.velocity), counts_as_activity=False)

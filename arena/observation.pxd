@@ -19,3 +19,7 @@ cdef class Knowledge:
     @cython.locals(b=engine.Body, o=engine.Body, r=_Rival, hr=double, gr=double, rr=double, dx=double,
                    dy=double, ab=double, rh=double, others=long, n_others=long, flags=list)
     cpdef tuple values(self, engine.Arena arena, engine.Body body, events=*)
+
+
+@cython.locals(j=Py_ssize_t, k=long, v=double, low=list, high=list)
+cpdef void store_rows(float[:, ::1] obs, list rows)

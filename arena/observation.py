@@ -128,6 +128,27 @@ class Knowledge:
                 + rival + tuple(flags))
 
 
+_LOW_LIST, _HIGH_LIST = [float(x) for x in OBS_LOW], [float(x) for x in OBS_HIGH]
+
+
+def store_rows(obs, rows) -> None:
+    """``obs[j] = rows[j]`` clipped to ``OBS_LOW .. OBS_HIGH`` (float32 rows of ``OBS_FIELDS``; a None row
+    leaves ``obs[j]`` as it is): the same floats as ``clip(np.array(rows, np.float32))``, since the
+    bounds are floats and rounding to float keeps order."""
+    low, high = _LOW_LIST, _HIGH_LIST
+    for j in range(len(rows)):
+        row = rows[j]
+        if row is None:
+            continue
+        for k in range(33):
+            v = row[k]
+            if v < low[k]:
+                v = low[k]
+            elif v > high[k]:
+                v = high[k]
+            obs[j, k] = v
+
+
 def clip(obs: np.ndarray) -> np.ndarray:
     """Observations (one row or a batch) clipped to ``OBS_LOW .. OBS_HIGH``, in place."""
     return np.clip(obs, OBS_LOW, OBS_HIGH, out=obs)

@@ -25,7 +25,7 @@ from robozoo.arena.battle import RoundLoop, _TickGuard
 from robozoo.arena.commands import Intent
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import arena_class, engine_name
-from robozoo.arena.observation import Knowledge, clip
+from robozoo.arena.observation import Knowledge, store_rows
 from robozoo.arena.results import BattleResult
 from robozoo.arena import rules
 
@@ -132,8 +132,7 @@ class Lanes:
         if lane.program is not None:
             lane.program.close()
             lane.program.start(arena.status(body))
-        self.obs[i] = lane.knowledge.values(arena, body)
-        clip(self.obs[i])
+        store_rows(self.obs[i:i + 1], [lane.knowledge.values(arena, body)])
         if self.rich:
             self.statuses[i], self.events[i] = arena.status(body), []
 
@@ -162,14 +161,12 @@ class Lanes:
         with self.guard:
             for i, lane in enumerate(self.lanes):
                 if active is not None and not active[i]:
-                    rows.append(self.obs[i])
+                    rows.append(None)                    # left as it is
                     continue
                 rows.append(self._step_lane(i, lane, actions[i]))
-        obs = self.obs
-        obs[:] = rows
-        clip(obs)
+        store_rows(self.obs, rows)
 
-    def _step_lane(self, i: int, lane: Lane, action) -> tuple:
+    def _step_lane(self, i, lane: Lane, action) -> tuple:
         arena, rnd = lane.arena, lane.round
         body = arena.bodies[0]
         know = lane.knowledge

@@ -48,6 +48,7 @@ lays it out.
 """
 from __future__ import annotations
 
+import gc
 from typing import Sequence
 
 import numpy as np
@@ -184,6 +185,15 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         return self._out(self.lanes.obs), self._infos(None)
 
     def step(self, actions):
+        collecting = gc.isenabled()
+        gc.disable()           # a step makes many short-lived objects and no lasting cycles; a collection
+        try:                   # in the middle of 1,000 battles would walk every one of them
+            return self._step(actions)
+        finally:
+            if collecting:
+                gc.enable()
+
+    def _step(self, actions):
         self._check_open()
         if not self._started:
             raise RuntimeError("call reset() before step()")

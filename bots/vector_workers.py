@@ -13,6 +13,7 @@ the env (or losing it) stops the workers and frees the memory.
 """
 from __future__ import annotations
 
+import gc
 import os
 import secrets
 import subprocess
@@ -64,8 +65,12 @@ def _worker(conn) -> None:
                     obs, _ = env.reset(seed=arg)
                     a["obs"][:] = obs
                 elif cmd == "step":
-                    values = (a["discrete"] if discrete else a["box"]).tolist()
-                    obs, rew, term, trunc, infos = env.step_values(values)
+                    gc.disable()                         # as ArenaVectorEnv.step does
+                    try:
+                        values = (a["discrete"] if discrete else a["box"]).tolist()
+                        obs, rew, term, trunc, infos = env.step_values(values)
+                    finally:
+                        gc.enable()
                     a["obs"][:], a["rewards"][:], a["terminated"][:], a["truncated"][:] = obs, rew, term, trunc
                     done = term | trunc
                     a["done"][:] = done
