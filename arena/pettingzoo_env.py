@@ -39,9 +39,11 @@ opponents           ()          bots the arena plays: controllers, factories, or
 opponent_names      None        their robot names; default the bot name (duplicates get `` (2)``)
 width, height       800, 600    battlefield, px
 advanced            True        agents are AdvancedRobots (wall damage) or basic Robots
-action_type         "raw"       ``"raw"``: ``Box(6)`` in Robocode units, ``ACTION_LOW..ACTION_HIGH``;
+action_type         "normalized"  ``"raw"``: ``Box(6)`` in Robocode units, ``ACTION_LOW..ACTION_HIGH``;
                                 ``"normalized"``: ``Box(6)`` in [-1, 1], scaled by ``NORMALIZED_SCALE``;
-                                ``"discrete"``: ``Discrete(5)``, the paper's actions ``PAPER_ACTIONS``
+                                ``"commands"``: ``Discrete(5)``, the paper's actions ``PAPER_ACTIONS`` as
+                                one-tick commands (``"discrete"``, the paper's blocking calls, is the
+                                Gymnasium and vector envs'; here it is refused with a pointer)
 action_repeat       1           ticks per step; the action is re-issued on every one of them
 reward              "score"     ``"score"``: change of the agent's Robocode score; ``"energy"``: the
                                 paper's eq. 3, own energy change minus the rivals' (true energies);
@@ -66,10 +68,10 @@ distance (px, + ahead), body, gun and radar turn (deg, + clockwise), fire power 
 0.1..3) and max velocity (0..8). Out-of-range numbers are clipped, NaN means "no command", a
 wrong shape raises ``ValueError`` naming the agent. ``"normalized"``: the same six in [-1, 1]:
 distance x100 px, turns x10/x20/x45 deg (one tick's maximum rates), fire power ``<= 0``: hold,
-else ``0.1 + 2.9 a``, max velocity ``4 (a + 1)``. ``"discrete"``: ``PAPER_ACTIONS`` (Kayakoku et
+else ``0.1 + 2.9 a``, max velocity ``4 (a + 1)``. ``"commands"``: ``PAPER_ACTIONS`` (Kayakoku et
 al.): turn right 10 deg, turn left 10 deg, ahead 5 px, back 5 px, fire power 1, each a command
 that replaces the last one and runs on as Robocode's remaining amounts. (``robozoo.bots.envs.ArenaEnv``,
-the Gymnasium env, runs discrete actions as the paper's blocking calls and adds the DQN's macro
+the Gymnasium env, runs ``"discrete"`` actions as the paper's blocking calls and adds the DQN's macro
 actions.) An ``arena.Intent`` is accepted in every mode (adjust flags, ``scan``, fire assist).
 
 Observation (``OBS_FIELDS``): the robot's own status (position as a fraction of the field,
@@ -122,7 +124,7 @@ _SCALE = tuple(float(k) for k in NORMALIZED_SCALE)
 _NAN_DEFAULTS = (0.0, 0.0, 0.0, 0.0, 0.0, rules.MAX_VELOCITY)
 _LOW_F64, _HIGH_F64 = ACTION_LOW.astype(np.float64), ACTION_HIGH.astype(np.float64)
 _NAN_ROW = np.array(_NAN_DEFAULTS)
-ACTION_TYPES = ("raw", "normalized", "discrete")
+ACTION_TYPES = ("raw", "normalized", "commands")   # the Gymnasium and vector envs: raw, normalized, discrete
 
 # the paper's five actions, as one tick's commands (the Gymnasium env runs them as blocking calls)
 PAPER_ACTIONS = ("turn_right_10", "turn_left_10", "ahead_5", "back_5", "fire_1")
@@ -169,7 +171,7 @@ def raw_env(**kwargs):
 def env(**kwargs):
     """The AEC form, wrapped as PettingZoo's own envs are."""
     e = raw_env(**kwargs)
-    if kwargs.get("action_type") == "discrete":
+    if kwargs.get("action_type") == "commands":
         e = wrappers.AssertOutOfBoundsWrapper(e)
     return wrappers.OrderEnforcingWrapper(e)
 
@@ -182,7 +184,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
     def __init__(self, num_robots: int | None = None, width: int = 800, height: int = 600,
                  names: list[str] | None = None, advanced: bool | list[bool] = True,
                  opponents=(), opponent_names: list[str] | None = None,
-                 action_type: str = "raw", action_repeat: int = 1, reward="score",
+                 action_type: str = "normalized", action_repeat: int = 1, reward="score",
                  max_cycles: int | None = None, finish_rounds: bool = True, num_rounds: int = 1,
                  gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE,
                  inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME,
@@ -198,6 +200,10 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
             raise ValueError(f"agent names must be unique, got {names}")
         if render_mode not in (None, "rgb_array", "human"):
             raise ValueError(f"render_mode {render_mode!r} is not supported: use 'rgb_array', 'human' or None")
+        if action_type == "discrete":
+            raise ValueError("action_type='discrete' means the paper's blocking calls, which the Gymnasium and "
+                             "vector envs run; here the paper's actions are one-tick commands: "
+                             "action_type='commands'")
         if action_type not in ACTION_TYPES:
             raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
         if int(action_repeat) < 1:
@@ -426,7 +432,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
             return None
         if isinstance(action, Intent):
             return action
-        if self.action_type == "discrete":
+        if self.action_type == "commands":
             return PAPER_COMMANDS[validation.discrete_action(agent, action, PAPER_ACTIONS)]
         v = validation.box_action(agent, action, ACTION_FIELDS, self.nan)   # exact shape, real dtype, NaN
         intent = self._intents[agent]

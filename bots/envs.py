@@ -63,6 +63,9 @@ from robozoo.bots.driver import BotDriver
 from robozoo.bots.registry import bot_name, resolve
 
 ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
+# the Gymnasium and vector envs' action types; "discrete" is the paper's blocking calls (or the
+# tactics macros), where the PettingZoo env's "commands" are the same actions as one-tick commands
+ACTION_TYPES = ("raw", "normalized", "discrete")
 
 
 class DriverFactory:
@@ -176,8 +179,8 @@ class ArenaEnv(_pz.NoCopy, gymnasium.Env):
                  action_type: str = "normalized", actions: str | Sequence[str] = "paper",
                  action_repeat: int = 1, reward="score", max_cycles: int | None = None,
                  name: str = "learner", render_mode: str | None = None, **kwargs):
-        if action_type not in _pz.ACTION_TYPES:
-            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(_pz.ACTION_TYPES)}")
+        if action_type not in ACTION_TYPES:
+            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
         if int(action_repeat) < 1:
             raise ValueError("action_repeat must be at least 1")
         self.discrete = action_type == "discrete"

@@ -61,7 +61,7 @@ from robozoo.arena import validation
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.observation import OBS_HIGH, OBS_LOW
 from robozoo.arena.engines import compiled
-from robozoo.bots.envs import ACTION_SETS, _LearnerProgram, _opponents
+from robozoo.bots.envs import ACTION_SETS, ACTION_TYPES, _LearnerProgram, _opponents
 from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
 
 INFOS = ("stats", "rich")
@@ -86,8 +86,8 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         if render_mode is not None:
             raise ValueError(f"render_mode={render_mode!r}: the vector env does not draw; render one "
                              f"battle with gymnasium.make('robozoo:robozoo/Arena-v0', render_mode=...)")
-        if action_type not in _pz.ACTION_TYPES:
-            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(_pz.ACTION_TYPES)}")
+        if action_type not in ACTION_TYPES:
+            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
         if int(action_repeat) < 1:
             raise ValueError("action_repeat must be at least 1")
         if max_cycles is not None and max_cycles < 1:

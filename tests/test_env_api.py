@@ -10,7 +10,7 @@ from robozoo.arena import pettingzoo_env
 from robozoo.arena.commands import Intent
 
 
-@pytest.mark.parametrize("action_type", ["raw", "normalized", "discrete"])
+@pytest.mark.parametrize("action_type", ["raw", "normalized", "commands"])
 def test_parallel_api(action_type):
     parallel_api_test(arena.parallel_env(max_cycles=300, action_type=action_type), num_cycles=300)
 
@@ -19,7 +19,7 @@ def test_parallel_api_melee():
     parallel_api_test(arena.parallel_env(num_robots=10, max_cycles=200, action_repeat=2), num_cycles=200)
 
 
-@pytest.mark.parametrize("action_type", ["raw", "discrete"])
+@pytest.mark.parametrize("action_type", ["raw", "commands"])
 def test_aec_api(action_type):
     api_test(arena.env(max_cycles=300, action_type=action_type), num_cycles=300)
 
@@ -160,7 +160,7 @@ def test_malformed_actions_are_clipped_or_rejected():
     for _ in range(50):                       # the battle goes on after a rejected action
         env.step({a: [np.nan] * 6, b: [5, 5, 5, 5, 3, 8]})
     assert all(np.isfinite(v) for v in (body.x, body.y, body.energy, body.heading))
-    d = arena.parallel_env(action_type="discrete")
+    d = arena.parallel_env(action_type="commands")
     d.reset(seed=1)
     with pytest.raises(ValueError, match="integer 0..4"):
         d.step({"robot_0": 7, "robot_1": 0})
@@ -169,7 +169,7 @@ def test_malformed_actions_are_clipped_or_rejected():
 @pytest.mark.parametrize("bad", [-1, -5, 5, 2.7, "3", True, np.array([3]), np.float64(1.0), None.__class__])
 def test_an_invalid_discrete_action_raises_naming_agent_action_and_space(bad):
     from robozoo.arena.validation import ActionError
-    d = arena.parallel_env(action_type="discrete")
+    d = arena.parallel_env(action_type="commands")
     d.reset(seed=1)
     with pytest.raises(ActionError, match=r"agent 'robot_0': action .* for Discrete\(5\)"):
         d.step({"robot_0": bad, "robot_1": 0})
@@ -229,7 +229,7 @@ def test_normalized_and_discrete_actions():
     env.step({"robot_0": [1, 1, 0, 0, -1, 1], "robot_1": [0] * 6})
     assert b.velocity == 1 and (b.heading - h0) % 360 == pytest.approx(10)
     assert env.action_space("robot_0").low.min() == -1 and env.action_space("robot_0").high.max() == 1
-    d = arena.parallel_env(action_type="discrete", action_repeat=4)
+    d = arena.parallel_env(action_type="commands", action_repeat=4)
     d.reset(seed=5)
     b = d.arena.bodies[0]
     h0, t0 = b.heading, d.arena.time
@@ -247,7 +247,7 @@ def test_reward_modes():
         return -1.0
 
     for reward in ("score", "energy", mine):
-        env = arena.parallel_env(reward=reward, action_type="discrete")
+        env = arena.parallel_env(reward=reward, action_type="commands")
         env.reset(seed=3)
         total = {a: 0.0 for a in env.agents}
         while env.agents:
@@ -284,7 +284,7 @@ def test_supersuit_recipe_runs_across_round_ends():
 
 def test_black_death_keeps_dead_agents_until_the_end():
     from robozoo.arena.wrappers import black_death
-    env = black_death(arena.parallel_env(num_robots=4, action_type="discrete"))
+    env = black_death(arena.parallel_env(num_robots=4, action_type="commands"))
     env.reset(seed=1)
     agents = list(env.agents)
     seen_dead = False
@@ -316,3 +316,18 @@ def test_space_dicts_and_close_ends_the_env():
     g.close()
     with pytest.raises(RuntimeError, match="this env is closed"):
         g.step(g.action_space.sample())
+
+
+def test_action_type_names_mean_one_thing_in_every_env():
+    """'discrete' is the paper's blocking calls (Gym and vector envs); the PettingZoo env's one-tick
+    form is 'commands', and 'discrete' there is refused with that pointer; every env defaults to normalized."""
+    import inspect
+    from robozoo.bots.envs import ArenaEnv
+    from robozoo.bots.vector_env import ArenaVectorEnv
+    with pytest.raises(ValueError, match="action_type='commands'"):
+        arena.parallel_env(action_type="discrete")
+    with pytest.raises(ValueError, match="not one of raw, normalized, discrete"):
+        ArenaEnv(action_type="commands")
+    defaults = {cls: inspect.signature(cls).parameters["action_type"].default
+                for cls in (pettingzoo_env.RobocodeParallelEnv, ArenaEnv, ArenaVectorEnv)}
+    assert set(defaults.values()) == {"normalized"}

@@ -57,7 +57,7 @@ def test_opponents_by_name_alias_file_and_controller(tmp_path):
 
 
 def test_learner_death_plays_the_round_out():
-    env = parallel_env(opponents=["walls"], action_type="discrete")
+    env = parallel_env(opponents=["walls"], action_type="commands")
     env.reset(seed=2)
     steps = 0
     while env.agents:
