@@ -124,6 +124,8 @@ def build_parser() -> Parser:
     r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
                    "(one block per battle, in schedule order)")
     r.add_argument("--quiet", action="store_true", help="no live progress view")
+    r.add_argument("--wide", action="store_true", help="every column of the tables with its full header "
+                   "(by default the tables fit the terminal: short headers with a legend, fewer columns)")
     r.add_argument("--record", action="store_true", help="keep every battle's replay in the database "
                    "(`tournament replay` draws them); battles stored without one are played again")
     r.add_argument("--trusted", metavar="A,B", default="", help="plugins to run in-process, unsandboxed "
@@ -144,6 +146,7 @@ def build_parser() -> Parser:
     s.add_argument("--json", metavar="PATH", help="a JSON document written by `tournament run --json`")
     s.add_argument("--id", help="tournament id (or prefix) in the database (default: the latest)")
     s.add_argument("--list", action="store_true", help="list the tournaments stored in the database")
+    s.add_argument("--wide", action="store_true", help="every column of the tables with its full header")
 
     t = sub.add_parser("ttest", help="the paper's t-test protocol (Tables 1 and 2)",
                        description="For each opponent and each battle count N: N battles of the opponent "
@@ -297,7 +300,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     with Store(a.db) as store:
         lb = session.play(t, store, run, command=command, live=not a.quiet, console=err)
         battles = store.results(t.id)[0] if a.results else None
-    views.show(lb)
+    views.show(lb, wide=a.wide)
     try:
         written = session.write_outputs(lb, json_path=a.json, out_dir=a.out or None, stem=a.name,
                                         results_path=a.results, battles=battles)
@@ -341,7 +344,7 @@ def cmd_show(a: argparse.Namespace) -> int:
             raise UsageError(f"cannot read {a.json}: {exc.strerror}") from None
         except (ValueError, KeyError, TypeError) as exc:
             raise UsageError(f"{a.json} is not a `tournament run --json` document ({type(exc).__name__}: {exc})") from None
-        views.show(lb)
+        views.show(lb, wide=a.wide)
         return 0
     db = a.db or DEFAULT_DB
     if not Path(db).is_file():
@@ -352,7 +355,7 @@ def cmd_show(a: argparse.Namespace) -> int:
                 print(f"{tid}  {mode:12s}  {done}/{total} battles")
             return 0
         lb = session.leaderboard(store, a.id)
-    views.show(lb)
+    views.show(lb, wide=a.wide)
     if a.json:
         session.write_outputs(lb, json_path=a.json)
         Console(stderr=True).print(f"wrote {a.json}", markup=False, highlight=False)
