@@ -215,8 +215,17 @@ def resolve(spec: str | type) -> type:
         except Exception as exc:
             raise BotError(f"plugin bot '{name}' failed to import ({type(exc).__name__}: {exc}); "
                            f"fix or uninstall the package that provides it") from None
-    raise BotError(f"unknown bot '{spec}': choose one of {', '.join(available())}, "
-                   f"or give a plugin file as path/to/file.py:ClassName")
+    raise BotError(f"unknown bot '{spec}': {did_you_mean(spec)}`tournament bots` lists every bot "
+                   f"(a plugin file is path/to/file.py:ClassName)")
+
+
+def did_you_mean(spec: str) -> str:
+    """``"did you mean walls? "`` for a near miss of a bot name or a Robocode name, else ``""``."""
+    import difflib
+    names = list(available()) + list(ROBOCODE_NAMES)
+    lowered = {n.lower(): n for n in names}
+    close = difflib.get_close_matches(spec.strip().lower(), list(lowered), n=2, cutoff=0.8)
+    return f"did you mean {' or '.join(lowered[c] for c in close)}? " if close else ""
 
 
 def _load_target(target: str, name: str) -> type:

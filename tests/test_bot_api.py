@@ -228,9 +228,11 @@ def test_per_battle_state_survives_rounds_per_round_state_resets():
 
 
 def test_unknown_and_broken_bots_give_one_line_errors(tmp_path):
-    with pytest.raises(BotError, match="unknown bot 'nosuchbot': choose one of") as err:
+    with pytest.raises(BotError, match="unknown bot 'nosuchbot': `tournament bots` lists every bot") as err:
         resolve("nosuchbot")
     assert "\n" not in str(err.value)
+    with pytest.raises(BotError, match="unknown bot 'sample.Wals': did you mean sample.Walls\\?"):
+        resolve("sample.Wals")
     bad = tmp_path / "bad.py"
     bad.write_text("import nosuchmodule\n")
     with pytest.raises(BotError, match="failed to import"):

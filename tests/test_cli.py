@@ -58,7 +58,29 @@ def test_subcommand_help(capsys, sub):
 
 def test_unknown_bot(capsys, tmp_path):
     one_line_error(capsys, ["run", "--bots", "corners,nosuchbot", "--db", str(tmp_path / "t.sqlite")],
-                   "unknown bot 'nosuchbot'", "corners", "walls")
+                   "unknown bot 'nosuchbot'", "tournament bots")
+    one_line_error(capsys, ["run", "--bots", "corners,wals", "--db", str(tmp_path / "t.sqlite")],
+                   "did you mean walls?")
+
+
+def test_unknown_flag_gets_a_did_you_mean(capsys):
+    one_line_error(capsys, ["run", "--bots", "corners,walls", "--rounsd", "3"], "unrecognized arguments",
+                   "did you mean --rounds?")
+
+
+def test_a_broken_bot_stops_the_run_unless_skip_broken(capsys, tmp_path):
+    broken = tmp_path / "broken.py"
+    broken.write_text("import nonexistent_module_xyz\n")
+    db = tmp_path / "t.sqlite"
+    rc = main(["run", "--bots", f"corners,walls,{broken}:Bot", "--db", str(db), "--quiet", "--out", ""])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 2 and "Traceback" not in "".join(err)
+    assert err[0].startswith(f"cannot play bot '{broken}:Bot'") and "failed to import" in err[0]
+    assert err[1].startswith("tournament: error: 1 of the bots cannot play") and "--skip-broken" in err[1]
+    assert not db.exists()                       # nothing was played or stored
+    rc = main(["run", "--bots", f"corners,walls,{broken}:Bot", "--db", str(db), "--quiet", "--out", "",
+               "--skip-broken", "--rounds", "1"])
+    assert rc == 0 and capsys.readouterr().err.startswith(f"skipping bot '{broken}:Bot'")
 
 
 def test_bad_mode(capsys):
@@ -123,3 +145,21 @@ def test_bots_lists_kinds(capsys):
 def test_module_entry_point_runs():
     p = subprocess.run([sys.executable, "-m", "robozoo.tournament", "--help"], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and "run" in p.stdout and "ttest" in p.stdout
+
+
+def test_show_list_gives_bots_date_mode_seed_and_battles(capsys, tmp_path):
+    import time
+    db = str(tmp_path / "t.sqlite")
+    assert main(["run", "--bots", "corners,sittingduck", "--rounds", "1", "--seed", "7", "--db", db,
+                 "--quiet", "--out", ""]) == 0
+    capsys.readouterr()
+    assert main(["show", "--db", db, "--list"]) == 0
+    out = capsys.readouterr().out
+    row = [l for l in out.splitlines() if "round-robin" in l][0]
+    assert "corners, sittingduck" in row and "│ 7 " in row and "1/1" in row
+    assert time.strftime("%Y-%m-%d", time.gmtime()) in row
+
+
+def test_terminal_text_loses_its_control_characters():
+    from robozoo.tournament.views import plain
+    assert plain("evil\x1b]52;c;aGk=\x07name\x1b[8m") == "evil?]52;c;aGk=?name?[8m"

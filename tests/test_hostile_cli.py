@@ -64,7 +64,7 @@ def test_exit_or_hang_at_import_skips_the_plugin(capsys, tmp_path):
     (tmp_path / "exits.py").write_text("import sys\nsys.exit(0)\n")
     (tmp_path / "hangs.py").write_text("while True:\n    pass\n")
     doc, err = run(capsys, tmp_path, f"{tmp_path}/exits.py:A,{tmp_path}/hangs.py:B,walls,corners",
-                   "--plugin-start-timeout", 1.5)
+                   "--plugin-start-timeout", 1.5, "--skip-broken")
     skipped = [l for l in err.splitlines() if l.startswith("skipping bot")]
     assert len(skipped) == 2 and "SystemExit" in skipped[0] and "did not start within" in skipped[1]
     assert doc["battles_played"] == 1

@@ -234,7 +234,8 @@ def test_broken_plugins_are_reported_in_one_line_and_the_rest_play(capsys, tmp_p
     broken.write_text("import nonexistent_module_xyz\n")
     js = tmp_path / "p.json"
     out, err = run_cli(capsys, "run", "--bots", f"corners,walls,{broken}:Bot,{faulty}:BadInit",
-                       "--rounds", 1, "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
+                       "--rounds", 1, "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet",
+                       "--skip-broken")
     skipped = [l for l in err.splitlines() if l.startswith("skipping bot")]
     assert len(skipped) == 2
     assert "failed to import" in skipped[0] and "failed to construct" in skipped[1]

@@ -13,6 +13,7 @@ import math
 import os
 import shlex
 import sys
+import time
 from pathlib import Path
 
 from robozoo.arena import settings as _settings
@@ -30,7 +31,23 @@ class Parser(argparse.ArgumentParser):
     """argparse with one-line errors (no usage dump)."""
 
     def error(self, message: str):
-        raise UsageError(f"{message} (see `{self.prog} --help`)")
+        hint = ""
+        if message.startswith("unrecognized arguments: "):
+            import difflib
+            flags = sorted({o for parser in self._all_parsers() for act in parser._actions for o in act.option_strings})
+            for word in message.split(": ", 1)[1].split():
+                close = difflib.get_close_matches(word.split("=", 1)[0], flags, n=1, cutoff=0.7)
+                if word.startswith("-") and close:
+                    hint = f"; did you mean {close[0]}?"
+                    break
+        raise UsageError(f"{message}{hint} (see `{self.prog} --help`)")
+
+    def _all_parsers(self):
+        yield self
+        for act in self._actions:
+            if isinstance(act, argparse._SubParsersAction):
+                for sub in act.choices.values():
+                    yield from sub._all_parsers()
 
 
 def parse_field(text: str) -> tuple[int, int]:
@@ -124,6 +141,8 @@ def build_parser() -> Parser:
     r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
                    "(one block per battle, in schedule order)")
     r.add_argument("--quiet", action="store_true", help="no live progress view")
+    r.add_argument("--skip-broken", action="store_true", help="play without the bots that cannot be imported, "
+                   "built or started (each named in one line); without it they stop the run with exit code 2")
     r.add_argument("--wide", action="store_true", help="every column of the tables with its full header "
                    "(by default the tables fit the terminal: short headers with a legend, fewer columns)")
     r.add_argument("--record", action="store_true", help="keep every battle's replay in the database "
@@ -281,7 +300,12 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     for path, flag, is_dir in ((a.json, "--json", False), (a.results, "--results", False), (a.out, "--out", True)):
         _check_output(path, flag, is_dir)
     trusted = _bot_list(a.trusted)
-    roster = _resolve_roster(bots, note, a.plugin_start_timeout)
+    roster = _resolve_roster(bots, note if a.skip_broken else
+                             (lambda line: note(line.replace("skipping bot", "cannot play bot", 1))),
+                             a.plugin_start_timeout)
+    if len(roster) < len(bots) and not a.skip_broken:
+        raise UsageError(f"{len(bots) - len(roster)} of the bots cannot play (above): fix them, or pass "
+                         f"--skip-broken to play the tournament without them")
     try:
         settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
                                      **values)
@@ -351,8 +375,17 @@ def cmd_show(a: argparse.Namespace) -> int:
         raise UsageError(f"no tournament database at {db}: run `tournament run ... --db {db}` first")
     with Store(db) as store:
         if a.list:
-            for tid, mode, done, total in store.list_tournaments():
-                print(f"{tid}  {mode:12s}  {done}/{total} battles")
+            from rich.table import Table
+
+            from robozoo.tournament.views import plain, wide_console
+            t = Table(title=f"tournaments in {db}")
+            for h in ("id", "date (UTC)", "mode", "seed", "battles", "bots"):
+                t.add_column(h, overflow="fold", no_wrap=h != "bots")
+            for row in store.list_tournaments():
+                when = time.strftime("%Y-%m-%d %H:%M", time.gmtime(row["updated"]))
+                t.add_row(row["id"][:12], when, row["mode"], str(row["seed"]), f"{row['done']}/{row['total']}",
+                          plain(", ".join(row["bots"])))
+            wide_console().print(t)
             return 0
         lb = session.leaderboard(store, a.id)
     views.show(lb, wide=a.wide)

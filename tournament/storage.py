@@ -161,12 +161,20 @@ class Store:
                 "schedule": [BattleSpec.from_dict(d) for d in json.loads(row[3])], "command": row[4]}
 
     @_guarded
-    def list_tournaments(self) -> list[tuple[str, str, int, int]]:
-        """(id, mode, battles done, battles scheduled) for every stored tournament."""
+    def list_tournaments(self) -> list[dict]:
+        """Every stored tournament, the latest first: its ``id``, ``mode``, ``seed``, ``bots`` (labels),
+        ``created`` and ``updated`` (Unix times), ``done`` and ``total`` battles."""
         rows = self.db.execute(
-            "SELECT t.id, t.mode, t.schedule, (SELECT COUNT(*) FROM battles b WHERE b.tournament = t.id) "
+            "SELECT t.id, t.mode, t.config, t.schedule, t.created, t.updated, "
+            "(SELECT COUNT(*) FROM battles b WHERE b.tournament = t.id AND b.status = 'done') "
             "FROM tournaments t ORDER BY t.updated DESC").fetchall()
-        return [(r[0], r[1], r[3], len(json.loads(r[2]))) for r in rows]
+        out = []
+        for tid, mode, config, sched, created, updated, done in rows:
+            cfg = json.loads(config)
+            out.append({"id": tid, "mode": mode, "seed": cfg.get("seed"),
+                        "bots": [e[0] if isinstance(e, list) else e for e in cfg.get("entrants", [])],
+                        "created": created, "updated": updated, "done": done, "total": len(json.loads(sched))})
+        return out
 
     # -- battles ----------------------------------------------------------------------------
     @_guarded

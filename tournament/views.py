@@ -12,6 +12,13 @@ from rich.text import Text
 from robozoo.tournament import tables
 
 
+def plain(text: object) -> str:
+    """Text made by a bot or a user (a name, an error) as it may reach a terminal: control
+    characters (ESC sequences included) become ``?``, so nothing can retitle, recolour or write to
+    the clipboard of the operator's terminal."""
+    return "".join(ch if ch.isprintable() else "?" for ch in str(text))
+
+
 def wide_console(stderr: bool = False) -> Console:
     """A console that does not squeeze tables to 80 columns when the output is a file or a pipe."""
     c = Console(stderr=stderr)
