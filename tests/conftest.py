@@ -18,7 +18,7 @@ LONG_FIRST = (
     "test_robocode_bridge.py::test_a_short_real_engine_battle",
     "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
     "test_replay.py::test_tournament_record_and_replay_commands",
-    "test_dqn_train.py::test_keep_learning_plays_the_training_path_frozen_or_learning",
+    "test_dqn_tools.py::test_keep_learning_plays_the_training_path_frozen_or_learning",
 )
 
 

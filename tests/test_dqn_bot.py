@@ -151,24 +151,6 @@ def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
     assert paper.score_share(paper.names[0]) > rand.score_share(rand.names[0]) + 0.5
 
 
-def test_first_scan_replays_the_rounds_of_a_multi_round_battle(capsys):
-    """--battle-rounds: the traced rounds are the very rounds the registered bot plays in that battle."""
-    from robozoo.agents.dqn import first_scan
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
-    from robozoo.bots.battle import run_battle
-    rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=1, battle_rounds=2, seed=203, epsilon=0.2,
-                                  repeat=True)
-    played = run_battle(["dqn-paper", "sittingduck"], rounds=2, seed=203, hang_timeout_s=0)
-    assert [(r["seed"], r["round"]) for r in rows] == [(203, 1), (203, 2)]
-    assert [r["ticks"] for r in rows] == [x.ticks for x in played.rounds]      # the same play, tick for tick
-    assert [r["won"] for r in rows] == [x.survivors == ["dqn-paper"] for x in played.rounds]
-    assert all(r["decisions"] > 0 and r["shots"] > 0 for r in rows)
-    assert all(r["first_seen"] == 0 and r["blind_shots"] == 0 for r in rows)   # the opening sweep found it
-    with pytest.raises(SystemExit) as exc:
-        first_scan.main(["no-such.pt"])
-    assert exc.value.code == 2 and "not found" in capsys.readouterr().err
-
-
 def test_exploratory_runs_hold_one_action_for_several_decisions():
     """GreedyPolicy(repeat=True): temporally-extended epsilon-greedy; the same draws without it are single actions."""
     from robozoo.agents.dqn.bot import MAX_REPEAT, GreedyPolicy

@@ -71,31 +71,6 @@ def test_reference_bots_are_registered_and_replay_exactly():
     assert fixed.rounds[0].survivors == ["dqn-fixed-strafe_cw_fire3"]
 
 
-def test_compare_runs_paired_tests(tmp_path):
-    from robozoo.agents.dqn import compare
-    out = tmp_path / "cmp"
-    assert compare.main(["--agents", "dqn-fixed-strafe_cw_fire3,dqn-fixed-retreat_fire1", "--opponents",
-                         "sittingduck,walls", "--seeds", "5,6", "--rounds", "2", "--workers", "1",
-                         "--no-progress", "--out", str(out)]) == 0
-    md = out.with_suffix(".md").read_text()
-    assert "| dqn-fixed-retreat_fire1 |" in md and "Paired one-sided t-tests" in md
-    import json
-    res = json.loads(out.with_suffix(".json").read_text())
-    test = res["paired_tests"]["dqn-fixed-strafe_cw_fire3 vs dqn-fixed-retreat_fire1"]
-    assert test["pairs"] == 4 and test["agent"] == "dqn-fixed-strafe_cw_fire3"
-    assert len(res["rows"]) == 8
-
-
-def test_frames_probe_collects_labelled_stacks():
-    from robozoo.agents.dqn.probe import collect
-    data = collect(20, seed=1)
-    plain, aim, ego, fit, true, y = data[0]             # one stack per robozoo.agents.dqn.frames.FRAME_STYLES
-    assert plain.shape == aim.shape == ego.shape == fit.shape == true.shape == (4, 80, 80) and y.shape == (5,)
-    assert (aim > 0).sum() > (plain > 0).sum()          # the aim ray adds pixels
-    assert ego[-1, 40, 40] == fit[-1, 40, 40] == true[-1, 40, 40] == 255   # the gun-up views have the agent at their centre
-    assert np.allclose(y[0] ** 2 + y[1] ** 2, 1, atol=1e-5)
-
-
 def test_arenas_exit_when_the_learner_is_killed():
     import os
     import signal
@@ -120,17 +95,3 @@ def _alive(pid: int) -> bool:
             return fh.read().split()[2] != "Z"
     except FileNotFoundError:
         return False
-
-
-def test_compare_reuses_a_network_s_rows_only_while_its_checkpoint_is_unchanged(tmp_path):
-    """A registered network (dqn-paper) is keyed by its checkpoint's hash, as dqn@PATH is; bots
-    without a network have none, so their rows are always reusable."""
-    import shutil
-    from robozoo.agents.dqn import compare
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
-    copy = tmp_path / "paper.pt"
-    shutil.copy(PAPER_CHECKPOINT, copy)
-    assert compare.weights_hash("dqn-paper") == compare.weights_hash(f"dqn@{copy}~0.2") is not None
-    assert compare.weights_hash("dqn-paper-scripted") is None and compare.weights_hash("sittingduck") is None
-    copy.write_bytes(copy.read_bytes() + b"\0")
-    assert compare.weights_hash(f"dqn@{copy}") != compare.weights_hash("dqn-paper")

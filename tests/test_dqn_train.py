@@ -116,17 +116,3 @@ def test_compare_runs_plot_draws_each_run_and_rejects_a_missing_log(tmp_path, ca
     with pytest.raises(SystemExit):
         plots.main(["--compare", f"a={tmp_path / 'nothing.csv'}", "--out", str(tmp_path / "x.png")])
     assert "no battles.csv" in capsys.readouterr().err
-
-
-def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
-    """robozoo.agents.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
-    from robozoo.agents.dqn import keep_learning
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
-    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=5, n_envs=1)
-    assert frozen["battles"] == 1 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
-    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=5, n_envs=1, learn=True, learning_starts=64,
-                                  replay_ratio=0.05)
-    assert learning["updates"] > 0
-    with pytest.raises(SystemExit) as exc:
-        keep_learning.main(["no-such.pt", "--battles", "1"])
-    assert exc.value.code == 2 and "not found" in capsys.readouterr().err

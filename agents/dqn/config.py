@@ -50,7 +50,7 @@ class Config:
     warmup_epsilon: float = _f(1.0, "epsilon while replay fills up to --learning-starts")
     eval_epsilon: float = _f(0.0, "epsilon the trained bot plays with in battles and tournaments (stored in the checkpoint)")
     eval_repeat: bool = _f(False, "the trained bot holds each exploratory action for a run of decisions (Zeta(2)-long, at most 36: temporally-extended epsilon-greedy) instead of one (stored in the checkpoint)")
-    bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m robozoo.agents.dqn.bench`)")
+    bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m tools.dqn.bench`)")
     threads: int = _f(1, "torch threads of the learner (the arenas are separate processes)")
     out: str = _f(str(runs_dir("dqn")), "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
     checkpoint_every: int = _f(100, "battles between checkpoints (and Q-vs-return checks)")
@@ -80,12 +80,12 @@ PAPER_FIXED_REASONS: list[tuple[str, str, str, str]] = [
     ("curriculum", "sittingduck until 10 wins in a row, then corners and the standard bots at eps 0.1", "sittingduck, 500 battles, eps 1.0 -> 0.05 over the first 50",
      "the goal is SittingDuck within 500 battles; a constant eps 0.1 on an untrained network explores little, so it starts at 1.0 as the paper's own later runs did (section 4.1)"),
     ("opening_scan", "off", "on",
-     "without it the agent spent whole rounds firing at a rival it had never scanned, because its radar turns only with the body: in 8 of 16 rounds of the battle-225 network the rival was first seen after decision 600 or never, and 1,310 of its 2,138 shots were fired blind (python -m robozoo.agents.dqn.first_scan, diagnosis.md section 8)"),
+     "without it the agent spent whole rounds firing at a rival it had never scanned, because its radar turns only with the body: in 8 of 16 rounds of the battle-225 network the rival was first seen after decision 600 or never, and 1,310 of its 2,138 shots were fired blind (python -m tools.dqn.first_scan, diagnosis.md section 8)"),
     ("eval_epsilon", "0", "0.2",
      "a frozen greedy network on one-command actions can loop forever, and exploration while playing breaks the loops; on the choosing battle seeds 101-103, pooled over the four networks of diagnosis.md section 8.2, epsilon 0.2 with runs won 96% of rounds and 0.05 with runs 94%"),
     ("eval_repeat", "off", "on",
      "a frozen network falls into loops (turn left, turn right; ahead, back) that single random actions only shift; held for a Zeta(2)-long run, a random action carries it out: on seeds 101-103 the fitted view's three networks won 88% of rounds at epsilon 0.2 and 96% with runs (diagnosis.md section 8.2)"),
-    ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (robozoo.agents.dqn.bench)"),
+    ("threads", "1", "2", "the learner's second torch thread uses the core the arenas leave free: 210 against 146 decisions/s (tools.dqn.bench)"),
 ]
 
 PRESET_REASONS: list[tuple[str, str, str, str]] = [

@@ -93,7 +93,7 @@ def render(scene: Scene, aim_ray: bool = False) -> np.ndarray:
     """Draw one 80x80 uint8 frame of ``scene``; ``aim_ray`` adds the gun's line of fire.
 
     Without the ray a robot is a triangle of about 4x3 pixels, so the agent's heading is legible
-    only to some tens of degrees (``robozoo.agents.dqn.probe``), far coarser than a shot needs."""
+    only to some tens of degrees (``tools.dqn.probe``), far coarser than a shot needs."""
     img = np.zeros((SIZE, SIZE), dtype=np.uint8)
     w, h = scene.width, scene.height
     if aim_ray:

@@ -29,7 +29,7 @@ class QNetwork(nn.Module):
         self.n_actions = n_actions
         self.dueling = dueling
         # channels-last minibatches measured 1.6x faster than NCHW with oneDNN on an AVX-512 CPU, and
-        # 1.06x and 1.08x on an AVX2-only AMD EPYC (`python -m robozoo.agents.dqn.bench --formats`)
+        # 1.06x and 1.08x on an AVX2-only AMD EPYC (`python -m tools.dqn.bench --formats`)
         self.channels_last = channels_last
         self.features = nn.Sequential(
             nn.Conv2d(stack, 16, kernel_size=8, stride=4), nn.ReLU(),

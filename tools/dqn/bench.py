@@ -1,7 +1,7 @@
 """Bare torch benchmark: DQN updates/s of the paper's network on random minibatches.
 
-    python -m robozoo.agents.dqn.bench [--batch-size 32] [--threads 1] [--seconds 10]
-    python -m robozoo.agents.dqn.bench --loop-seconds 60     # and the training loops beside it, in one run
+    python -m tools.dqn.bench [--batch-size 32] [--threads 1] [--seconds 10]
+    python -m tools.dqn.bench --loop-seconds 60     # and the training loop beside it, in one run
 
 This is the ceiling the training loop is measured against: the same network, batch, loss and
 optimizer as ``robozoo.agents.dqn.learner.Learner``, without replay sampling or battles. It prints the
@@ -12,15 +12,12 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import torch
 import torch.nn.functional as F
 
-from pathlib import Path
-
 from robozoo.agents.dqn.network import N_ACTIONS, QNetwork
-
-OLD_LOOP_COMMIT = "4ef70cc"   # the callback-driven loop that issue 9 measured (34 updates/s, 139 decisions/s)
 
 
 def bare_update_rate(batch_size: int = 32, seconds: float = 5.0, dueling: bool = False,
@@ -101,37 +98,15 @@ def loop_rate(seconds: float, bf16: bool, n_envs: int, seed: int = 0, threads: i
     return c.env_steps / wall, c.updates / wall
 
 
-def old_loop_rate(seconds: float, commit: str = OLD_LOOP_COMMIT) -> tuple[float, float] | str:
-    """(decisions/s, updates/s) of the training loop before this rewrite (the same network, task and
-    replay ratio), run from ``git archive COMMIT`` in a temporary folder; or why it could not run."""
-    import re
-    import subprocess
-    import sys
-    import tempfile
-    root = Path(__file__).resolve().parents[2]
-    with tempfile.TemporaryDirectory() as tmp:
-        try:
-            tar = subprocess.run(["git", "-C", str(root), "archive", commit, "agents", "arena", "bots"],
-                                 capture_output=True, check=True).stdout
-            subprocess.run(["tar", "-x", "-C", tmp], input=tar, check=True)
-            out = subprocess.run([sys.executable, "-m", "robozoo.agents.dqn.throughput", "--slices", "1", "--seconds",
-                                  str(seconds), "--threads", "1"], cwd=tmp, capture_output=True, text=True,
-                                 check=True, env={"PYTHONPATH": tmp, "PATH": "/usr/bin:/bin"}).stdout
-        except (OSError, subprocess.CalledProcessError) as exc:
-            return f"the old loop could not run ({type(exc).__name__})"
-    m = re.search(r"training loop ([\d.]+) updates/s .*?, (\d+) env steps/s", out)
-    return (float(m.group(2)), float(m.group(1))) if m else "the old loop printed no rate"
-
-
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.bench", description=__doc__.splitlines()[0],
+    p = argparse.ArgumentParser(prog="python -m tools.dqn.bench", description=__doc__.splitlines()[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--batch-size", type=int, default=32, help="minibatch of the bare update")
     p.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
     p.add_argument("--seconds", type=float, default=10.0, help="length of each bare measurement")
     p.add_argument("--loop-seconds", type=float, default=0.0,
-                   help="also time the training loop this long (new loop fp32 and bf16, and the old loop)")
-    p.add_argument("--n-envs", type=int, default=4, help="arenas of the new loop")
+                   help="also time the training loop this long (fp32 on 1 and 2 learner threads, and bf16)")
+    p.add_argument("--n-envs", type=int, default=4, help="arenas of the training loop")
     p.add_argument("--dueling", action="store_true", help="time the dueling head")
     p.add_argument("--double", action="store_true", help="time Double DQN targets (one more forward pass)")
     p.add_argument("--formats", action="store_true", help="also time the NCHW memory format (the network uses channels-last)")
@@ -162,23 +137,15 @@ def main(argv: list[str] | None = None) -> int:
         fp32_2 = bare_update_rate(a.batch_size, a.seconds, a.dueling, a.double)
         torch.set_num_threads(a.threads)
         print(f"bare fp32 with 2 threads: {fp32_2:.1f} updates/s ({fp32_2 / fp32:.2f}x of 1 thread)", flush=True)
-        old = old_loop_rate(a.loop_seconds)
-        rows = [(f"new loop, {a.n_envs} arenas, fp32, 1 learner thread", loop_rate(a.loop_seconds, False, a.n_envs), fp32),
-                (f"new loop, {a.n_envs} arenas, fp32, 2 learner threads", loop_rate(a.loop_seconds, False, a.n_envs, threads=2), fp32),
-                (f"new loop, {a.n_envs} arenas, bf16, 1 learner thread", loop_rate(a.loop_seconds, True, a.n_envs), bf16)]
+        rows = [(f"training loop, {a.n_envs} arenas, fp32, 1 learner thread", loop_rate(a.loop_seconds, False, a.n_envs), fp32),
+                (f"training loop, {a.n_envs} arenas, fp32, 2 learner threads", loop_rate(a.loop_seconds, False, a.n_envs, threads=2), fp32),
+                (f"training loop, {a.n_envs} arenas, bf16, 1 learner thread", loop_rate(a.loop_seconds, True, a.n_envs), bf16)]
         print("\n| loop | decisions/s | updates/s | updates vs bare (1 thread, same precision) |")
         print("| --- | --- | --- | --- |")
-        if isinstance(old, str):
-            print(f"| old loop ({OLD_LOOP_COMMIT}) | {old} | | |")
-        else:
-            print(f"| old loop ({OLD_LOOP_COMMIT}), fp32 | {old[0]:.0f} | {old[1]:.1f} | {100 * old[1] / fp32:.0f}% |")
         for name, (dec, upd), bare in rows:
             print(f"| {name} | {dec:.0f} | {upd:.1f} | {100 * upd / bare:.0f}% |")
-        best = max(r[1] for r in rows)
         print(f"\nceiling at one update per 4 decisions: 4 x bare = {4 * fp32:.0f} decisions/s on 1 thread, "
               f"{4 * fp32_2:.0f} on 2")
-        if not isinstance(old, str):
-            print(f"new / old decisions per second: {best[0] / old[0]:.2f}x (same replay ratio, one update per 4)")
     return 0
 
 

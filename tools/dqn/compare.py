@@ -1,7 +1,7 @@
 """The trained agent against the no-learning reference policies, on the same battles.
 
-    python -m robozoo.agents.dqn.compare                                   # dqn vs dqn-random and every dqn-fixed-*
-    python -m robozoo.agents.dqn.compare --agents dqn,dqn-random --opponents walls,spinbot --seeds 101 --rounds 10
+    python -m tools.dqn.compare                                   # dqn vs dqn-random and every dqn-fixed-*
+    python -m tools.dqn.compare --agents dqn,dqn-random --opponents walls,spinbot --seeds 101 --rounds 10
 
 Every agent fights every opponent on the same battle seeds (35-round battles by default; the
 default seeds 101-103 are never used in training, whose battle seeds are derived as in
@@ -178,7 +178,7 @@ def action_shares(res: dict, agent: str) -> dict[str, dict[str, float]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.compare", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m tools.dqn.compare", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--agents", default=",".join(("dqn",) + REFERENCES),
                    help="bots to compare (registry names, or dqn@PATH for a checkpoint); the first is tested "
@@ -221,7 +221,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         reuse += old["rows"]
     res = compare(agents, opponents, seeds, a.rounds, a.workers, not a.no_progress, reuse)
-    cmd = "python -m robozoo.agents.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
+    cmd = "python -m tools.dqn.compare " + " ".join(argv if argv is not None else sys.argv[1:])
     md = markdown(res, cmd.strip())
     print(md)
     out = Path(a.out)

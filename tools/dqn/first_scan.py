@@ -1,7 +1,7 @@
 """When does the agent first see its rival, and how do its shots and turns go wrong?
 
-    python -m robozoo.agents.dqn.first_scan CHECKPOINT [--opponent sittingduck] [--rounds 16] [--epsilon 0.05] [--repeat]
-    python -m robozoo.agents.dqn.first_scan CHECKPOINT --battle-rounds 35 --rounds 1 --seed 202 --epsilon 0.2 --repeat
+    python -m tools.dqn.first_scan CHECKPOINT [--opponent sittingduck] [--rounds 16] [--epsilon 0.05] [--repeat]
+    python -m tools.dqn.first_scan CHECKPOINT --battle-rounds 35 --rounds 1 --seed 202 --epsilon 0.2 --repeat
 
 Plays battles of the ``dqn`` robot on ``CHECKPOINT`` (one round each, or ``--battle-rounds``, so
 that it replays the very rounds of a ``compare`` battle) and prints, per round: whether it won, its decisions, the decision at which the rival was first scanned (the frames show a rival
@@ -93,7 +93,7 @@ def _round_record(log: list[tuple], fire: int | None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.first_scan", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m tools.dqn.first_scan", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("checkpoint", help="a DQN checkpoint (dqn.pt) on the paper's actions")
     p.add_argument("--opponent", default="sittingduck", help="the rival (registry name)")

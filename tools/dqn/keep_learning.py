@@ -1,6 +1,6 @@
 """Does a network play better while it keeps learning? The training loop's own acting path, frozen or not.
 
-    python -m robozoo.agents.dqn.keep_learning CHECKPOINT [--battles 100] [--epsilon 0.05] [--seed 4242] [--learn]
+    python -m tools.dqn.keep_learning CHECKPOINT [--battles 100] [--epsilon 0.05] [--seed 4242] [--learn]
 
 Plays one-round battles against SittingDuck (or ``--opponent``) in ``ArenaVecEnv`` arenas with the
 training loop's batched epsilon-greedy acting. Frozen (the default) the network never changes; with
@@ -61,7 +61,7 @@ def play(checkpoint: str, battles: int = 100, epsilon: float = 0.05, seed: int =
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.keep_learning", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m tools.dqn.keep_learning", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("checkpoint", help="a training checkpoint (dqn.pt)")
     p.add_argument("--battles", type=int, default=100, help="one-round battles to play")

@@ -1,6 +1,6 @@
 """Do the 80x80 frames carry what a decision needs? A supervised probe on stacked frames.
 
-    python -m robozoo.agents.dqn.probe --out leaderboards/dqn/diagnosis/probe
+    python -m tools.dqn.probe --out leaderboards/dqn/diagnosis/probe
 
 Frames are collected from real battles (the agent acting at random on the paper's actions
 against a random sample bot). The paper's CNN trunk, with a linear head, is trained by
@@ -138,7 +138,7 @@ def _errors(net, x, y: np.ndarray) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m robozoo.agents.dqn.probe", description=__doc__.split("\n\n")[0],
+    p = argparse.ArgumentParser(prog="python -m tools.dqn.probe", description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--samples", type=int, default=12000, help="stacks collected from real battles")
     p.add_argument("--epochs", type=int, default=8, help="training epochs of each probe")
