@@ -4,30 +4,26 @@ import pytest
 import torch
 
 from robozoo.agents.dqn.learner import CheckpointError, Learner, LearnerConfig, load_policy_net, read_checkpoint
-from robozoo.agents.dqn.replay import PrioritizedReplay, ReplayBuffer
+from robozoo.agents.dqn.replay_buffer import StreamReplayBuffer
 
 
-def _filled(buf_cls=ReplayBuffer, n=64, **kw):
-    buf = buf_cls(256, seed=0, **kw)
+def _filled(n=64, n_step=1):
+    """A replay buffer of one arena's 4x80x80 frame stacks, a round ending every 20 steps."""
+    buf = StreamReplayBuffer(256, 1, (4, 80, 80), np.uint8, n_step=n_step, seed=0)
     rng = np.random.default_rng(0)
     for i in range(n):
-        buf.add(rng.integers(0, 256, (80, 80), dtype=np.uint8), i % 5, float(rng.normal()),
-                i % 20 == 19, i % 20 == 0)
+        buf.add(rng.integers(0, 256, (1, 4, 80, 80), dtype=np.uint8), np.array([i % 5]),
+                np.array([rng.normal()], np.float32), np.array([i % 20 == 19]))
     return buf
 
 
-@pytest.mark.parametrize("cfg,buf_cls", [
-    (LearnerConfig(), ReplayBuffer),
-    (LearnerConfig(double=True, dueling=True, n_step=3, loss="mse", optimizer="rmsprop"), PrioritizedReplay),
-])
-def test_one_training_step_changes_the_weights(cfg, buf_cls):
+@pytest.mark.parametrize("cfg", [LearnerConfig(), LearnerConfig(double=True, dueling=True, n_step=3, loss="mse")])
+def test_one_training_step_changes_the_weights(cfg):
     torch.set_num_threads(1)
     learner = Learner(cfg, seed=0)
-    buf = _filled(buf_cls, n_step=cfg.n_step)
+    buf = _filled(n_step=cfg.n_step)
     before = [p.detach().clone() for p in learner.q.parameters()]
-    batch = buf.sample(8)
-    td = learner.update(batch)
-    buf.update_priorities(batch.indices, td)
+    td = learner.update(buf.sample(8))
     assert td.shape == (8,) and np.isfinite(td).all()
     assert any(not torch.equal(a, b) for a, b in zip(before, learner.q.parameters()))
     assert learner.counters.updates == 1
@@ -45,13 +41,13 @@ def test_target_network_is_copied_every_target_update():
 def test_save_load_round_trip(tmp_path):
     learner = Learner(LearnerConfig(dueling=True), seed=3)
     learner.update(_filled().sample(4))
-    learner.counters.battles["sittingduck"] = 7
+    learner.counters.env_steps = 7
     path = tmp_path / "dqn.pt"
     learner.save(path, {"actions": ["a"] * 5})
     back = Learner.load(path)
     x = torch.randint(0, 256, (2, 4, 80, 80), dtype=torch.uint8)
     assert torch.equal(learner.q(x), back.q(x))
-    assert back.config.dueling and back.counters.battles == {"sittingduck": 7}
+    assert back.config.dueling and back.counters.env_steps == 7
     assert back.counters.updates == 1
     slim = tmp_path / "slim.pt"
     learner.save(slim, with_optimizer=False)
@@ -72,3 +68,12 @@ def test_missing_and_corrupt_checkpoints_are_one_line_errors(tmp_path):
     torch.save({"weights": 1}, other)
     with pytest.raises(CheckpointError, match="not a robozoo DQN checkpoint"):
         load_policy_net(other)
+
+
+def test_checkpoints_with_retired_fields_still_load():
+    """The shipped checkpoints carry config["optimizer"] = "adam" and counters["battles"/"stage_done"]."""
+    from robozoo.agents.dqn.bot import DEFAULT_CHECKPOINT
+    state = read_checkpoint(DEFAULT_CHECKPOINT)
+    assert state["config"]["optimizer"] == "adam" and "battles" in state["counters"]
+    back = Learner.load(DEFAULT_CHECKPOINT)
+    assert back.counters.updates == state["counters"]["updates"] and back.config.double == state["config"]["double"]

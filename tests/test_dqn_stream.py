@@ -1,12 +1,12 @@
-"""Replay for lockstep arenas, the worker arenas' autoreset, the vector observation, the references."""
+"""The replay buffer of lockstep arenas, the worker arenas' autoreset, the vector observation, the references."""
 import numpy as np
 import pytest
 
-from robozoo.agents.dqn.replay import StreamReplay
+from robozoo.agents.dqn.replay_buffer import StreamReplayBuffer
 
 
-def test_stream_replay_n_step_returns_stop_at_round_end():
-    rb = StreamReplay(capacity=40, n_envs=2, obs_shape=(1,), n_step=3, gamma=0.5, seed=0)
+def test_replay_buffer_n_step_returns_stop_at_round_end():
+    rb = StreamReplayBuffer(capacity=40, n_envs=2, obs_shape=(1,), n_step=3, gamma=0.5, seed=0)
     # env 0: rewards 1, 2, 4, 8 ... with a round end after step 2; env 1: all rewards 1, never done
     for t in range(10):
         rb.add(np.array([[t], [100 + t]], np.float32), np.array([t % 3, 1]),
@@ -25,16 +25,16 @@ def test_stream_replay_n_step_returns_stop_at_round_end():
     assert [len(rows) for e, rows in rb.episodes()] == [3]      # env 0's one complete round
 
 
-def test_stream_replay_save_and_load_round_trip(tmp_path):
-    rb = StreamReplay(capacity=20, n_envs=2, obs_shape=(3,), seed=1)
+def test_replay_buffer_save_and_load_round_trip(tmp_path):
+    rb = StreamReplayBuffer(capacity=20, n_envs=2, obs_shape=(3,), seed=1)
     for t in range(15):
         rb.add(np.full((2, 3), t, np.float32), np.array([1, 2]), np.ones(2, np.float32), np.zeros(2, bool))
     rb.save(tmp_path / "r.npz")
-    other = StreamReplay(capacity=20, n_envs=2, obs_shape=(3,), seed=9)
+    other = StreamReplayBuffer(capacity=20, n_envs=2, obs_shape=(3,), seed=9)
     assert other.load(tmp_path / "r.npz")
     assert other.pos == rb.pos and other.size == rb.size
     assert np.array_equal(other.sample(8).obs, rb.sample(8).obs)    # the sampler's state came back too
-    assert not StreamReplay(capacity=20, n_envs=1, obs_shape=(3,)).load(tmp_path / "r.npz")
+    assert not StreamReplayBuffer(capacity=20, n_envs=1, obs_shape=(3,)).load(tmp_path / "r.npz")
 
 
 def test_arenas_autoreset_report_round_ends_and_battles():

@@ -1,7 +1,7 @@
 """One config object for DQN training, its two named presets, and the flags made from it.
 
 ``--preset paper`` is the paper's agent (section 3.3-4): its 5 actions, CNN, frames, reward,
-discount, replay and three-stage curriculum. ``--preset best`` is what the evidence in
+discount, replay buffer and three-stage curriculum. ``--preset best`` is what the evidence in
 ``leaderboards/dqn/diagnosis.md`` points to. ``--preset paper-fixed`` keeps the paper's actions,
 CNN and reward and fixes what kept it from learning (the ``dqn-paper`` bot's recipe). Every field
 of ``Config`` is a flag; a flag given on the command line overrides the preset.
@@ -38,8 +38,8 @@ class Config:
     n_step: int = _f(3, "n-step returns")
     lr: float = _f(5e-4, "Adam learning rate")
     batch_size: int = _f(64, "minibatch size")
-    buffer_size: int = _f(200_000, "replay holds the last n transitions (all arenas)")
-    learning_starts: int = _f(2_000, "transitions in replay before the first update")
+    buffer_size: int = _f(200_000, "the replay buffer holds the last n transitions (all arenas)")
+    learning_starts: int = _f(2_000, "transitions in the replay buffer before the first update")
     replay_ratio: float = _f(0.25, "gradient updates per decision (the paper: one per 4)")
     target_update: int = _f(500, "updates between target-network copies")
     reward_scale: float = _f(0.1, "rewards (energy units) times this before learning")
@@ -47,7 +47,7 @@ class Config:
     dueling: bool = _f(False, "dueling value/advantage head")
     loss: str = _f("huber", "huber or mse", choices=("huber", "mse"))
     grad_clip: float = _f(10.0, "max gradient norm (0: off)")
-    warmup_epsilon: float = _f(1.0, "epsilon while replay fills up to --learning-starts")
+    warmup_epsilon: float = _f(1.0, "epsilon while the replay buffer fills up to --learning-starts")
     eval_epsilon: float = _f(0.0, "epsilon the trained bot plays with in battles and tournaments (stored in the checkpoint)")
     eval_repeat: bool = _f(False, "the trained bot holds each exploratory action for a run of decisions (Zeta(2)-long, at most 36: temporally-extended epsilon-greedy) instead of one (stored in the checkpoint)")
     bf16: bool = _f(False, "bf16 autocast in the update (CPU AMX; see `python -m tools.dqn.bench`)")
@@ -55,7 +55,7 @@ class Config:
     out: str = _f(str(runs_dir("dqn")), "folder for the checkpoint (dqn.pt), battles.csv, diagnostics.csv and plots")
     checkpoint_every: int = _f(100, "battles between checkpoints (and Q-vs-return checks)")
     max_seconds: float = _f(0.0, "stop after this many seconds of training (0: no limit), e.g. for a timing run")
-    resume: bool = _f(False, "continue from OUT/dqn.pt (weights, optimizer, counters, stage, and the replay when it was small enough to save)")
+    resume: bool = _f(False, "continue from OUT/dqn.pt (weights, optimizer, counters, stage, and the replay buffer when it was small enough to save)")
     plots: bool = _f(True, "draw the PNG plots at the end (--no-plots skips them)")
     progress: bool = _f(True, "a progress bar (--no-progress: one log line per checkpoint)")
 

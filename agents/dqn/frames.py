@@ -11,7 +11,7 @@ that the whole battlefield fits and a far rival's distance stays legible (the li
 every rival beyond about 475 px to its edge); ``true_size=True`` draws each rival at the scale of
 its own distance, so that its icon spans the angle the rival truly spans. ``FRAME_STYLES`` names every style for ``--obs``.
 ``FrameStack`` keeps the last 4 frames of one round; a new round (a new bot instance) starts with
-its first frame repeated 4 times, so a stack never spans a death or a round boundary. ``replay.ReplayBuffer`` rebuilds stacks the same way.
+its first frame repeated 4 times, so a stack never spans a death or a round boundary. The env wrappers (``wrappers``, ``gym_frames``) pad their stacks the same way.
 """
 from __future__ import annotations
 

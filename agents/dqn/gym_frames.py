@@ -8,7 +8,7 @@
 Each observation is the stack of the last ``stack`` frames drawn from what the learner knows
 (``robozoo.agents.dqn.knowledge`` fed with every tick's status and events from ``info["ticks"]``), exactly
 as the ``dqn`` bot draws them (``robozoo.agents.dqn.frames``). A new episode (round) starts with its first
-frame repeated, as in the replay buffer. ``info["energy_reward"]`` is the paper's eq. 3 reward
+frame repeated, as ``frames.FrameStack`` does. ``info["energy_reward"]`` is the paper's eq. 3 reward
 from the learner's knowledge (the rivals' last scanned energies).
 """
 from __future__ import annotations

@@ -1,13 +1,13 @@
 """DQN learning: online and target networks, the TD update, epsilon-greedy acting, checkpoints.
 
 Plain DQN (Mnih et al. 2015) by default, with switches for Double DQN (van Hasselt et al. 2016),
-a dueling head (Wang et al. 2016), prioritized replay and n-step returns (the replay buffer's job).
+a dueling head (Wang et al. 2016) and n-step returns (the replay buffer's job, ``replay_buffer``).
 """
 from __future__ import annotations
 
 import io
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +16,7 @@ import torch
 import torch.nn.functional as F
 
 from robozoo.agents.dqn.network import N_ACTIONS, QNetwork, make_network
-from robozoo.agents.dqn.replay import Batch
+from robozoo.agents.dqn.replay_buffer import Batch
 
 CHECKPOINT_FORMAT = "robozoo-dqn-v1"
 
@@ -32,7 +32,6 @@ class LearnerConfig:
     n_actions: int = N_ACTIONS
     gamma: float = 0.99
     lr: float = 1e-4
-    optimizer: str = "adam"        # adam | rmsprop
     loss: str = "huber"            # huber | mse
     double: bool = False
     dueling: bool = False
@@ -50,8 +49,13 @@ class Counters:
 
     env_steps: int = 0
     updates: int = 0
-    battles: dict[str, int] = field(default_factory=dict)   # stage name -> battles done
-    stage_done: dict[str, bool] = field(default_factory=dict)
+
+
+def _known(cls, values: dict[str, Any]) -> dict[str, Any]:
+    """The entries of ``values`` that are fields of the dataclass ``cls``: checkpoints written before
+    a field was retired still load (they carry ``optimizer: adam``, ``battles`` and ``stage_done``)."""
+    names = {f.name for f in fields(cls)}
+    return {k: v for k, v in values.items() if k in names}
 
 
 class Learner:
@@ -65,12 +69,7 @@ class Learner:
         self.target = make_network(c.obs, c.n_actions, c.dueling)
         self.target.load_state_dict(self.q.state_dict())
         self.target.requires_grad_(False)
-        if c.optimizer == "adam":
-            self.opt = torch.optim.Adam(self.q.parameters(), lr=c.lr, eps=1.5e-4)
-        elif c.optimizer == "rmsprop":
-            self.opt = torch.optim.RMSprop(self.q.parameters(), lr=c.lr, alpha=0.95, eps=0.01)
-        else:
-            raise ValueError(f"unknown optimizer {c.optimizer!r} (use adam or rmsprop)")
+        self.opt = torch.optim.Adam(self.q.parameters(), lr=c.lr, eps=1.5e-4)
         if c.loss not in ("huber", "mse"):
             raise ValueError(f"unknown loss {c.loss!r} (use huber or mse)")
         self.counters = Counters()
@@ -89,7 +88,7 @@ class Learner:
     # -- learning -------------------------------------------------------------------------
 
     def update(self, batch: Batch) -> np.ndarray:
-        """One gradient step on a minibatch; returns the TD errors (for prioritized replay)."""
+        """One gradient step on a minibatch; returns the TD errors."""
         c = self.config
         obs = torch.from_numpy(batch.obs)
         nxt = torch.from_numpy(batch.next_obs)
@@ -106,12 +105,11 @@ class Learner:
                 y = ret + mask * nq.float()
             pred = self.q(obs).gather(1, act.unsqueeze(1)).squeeze(1).float()
         td = y - pred
-        w = torch.from_numpy(batch.weights)
         if c.loss == "huber":
             per = F.smooth_l1_loss(pred, y, reduction="none")
         else:
             per = F.mse_loss(pred, y, reduction="none")
-        loss = (per * w).mean()
+        loss = per.mean()
         self.opt.zero_grad(set_to_none=True)
         loss.backward()
         if c.grad_clip > 0:
@@ -153,7 +151,7 @@ class Learner:
     def load(cls, path: str | Path, seed: int = 0, overrides: dict[str, Any] | None = None) -> "Learner":
         """A learner restored from ``path``; raises CheckpointError with a one-line message."""
         state = read_checkpoint(path)
-        cfg = dict(state["config"])
+        cfg = _known(LearnerConfig, state["config"])
         cfg.setdefault("obs", "frames")
         arch = {k: cfg[k] for k in ("n_actions", "dueling", "obs")}
         cfg.update(overrides or {})
@@ -167,7 +165,7 @@ class Learner:
             except ValueError:
                 pass   # optimizer changed between runs: start it fresh
         c = state.get("counters", {})
-        learner.counters = Counters(**c) if c else Counters()
+        learner.counters = Counters(**_known(Counters, c))
         learner.extra = state.get("extra", {})
         return learner
 

@@ -9,7 +9,7 @@ arenas are worker processes (``robozoo.agents.dqn.arenas``) that play ordinary b
 ``robozoo.bots.battle.run_battle``. This process holds the network, acts for all arenas in one forward
 pass, learns while the arenas play the step it chose (so both cores are busy), and then stores
 the step. Outputs in ``--out``: ``dqn.pt`` (atomic, every ``--checkpoint-every`` battles and at
-the end; ``--resume`` continues from it, with ``replay.npz`` when the replay is small enough to
+the end; ``--resume`` continues from it, with ``replay.npz`` when the replay buffer is small enough to
 save), a copy per finished stage, ``battles.csv`` (one row per battle), ``diagnostics.csv``
 (Q-values against Monte-Carlo returns, loss, throughput) and the plots.
 """
@@ -30,7 +30,7 @@ from robozoo.bots.table import COMMUNITY_BOTS, SAMPLE_BOTS
 GROUPS = {"standard": SAMPLE_BOTS, "community": COMMUNITY_BOTS, "all": SAMPLE_BOTS + COMMUNITY_BOTS}
 BATTLE_FIELDS = ("battle", "stage", "opponent", "rounds", "round_wins", "score", "opponent_score",
                  "score_share", "epsilon", "decisions", "updates")
-SAVED_REPLAY_BYTES = 256 * 2**20   # a replay this small (the vector observation's) is checkpointed too
+SAVED_REPLAY_BYTES = 256 * 2**20   # a replay buffer this small (the vector observation's) is checkpointed too
 DIAG_FIELDS = ("battle", "decisions", "updates", "loss", "q_mean", "mc_mean", "q_mc_corr", "episodes",
                "decisions_per_s", "updates_per_s", "learner_share")
 
@@ -84,23 +84,23 @@ def parse_curriculum(text: str) -> list[Stage]:
     return stages
 
 
-def q_vs_returns(learner, replay, gamma: float, scale: float, max_episodes: int = 64) -> tuple[float, float, float, int]:
+def q_vs_returns(learner, buffer, gamma: float, scale: float, max_episodes: int = 64) -> tuple[float, float, float, int]:
     """Mean Q(s, a) against the mean discounted Monte-Carlo return of the same steps, their
     correlation, and the number of complete rounds used (the newest ``max_episodes``)."""
     import torch
-    eps = list(replay.episodes())[-max_episodes:]
+    eps = list(buffer.episodes())[-max_episodes:]
     if not eps:
         return float("nan"), float("nan"), float("nan"), 0
     qs, gs = [], []
     for env, rows in eps:
-        rewards = replay.rewards[rows, env] * scale
+        rewards = buffer.rewards[rows, env] * scale
         g, ret = 0.0, np.empty(len(rows), dtype=np.float32)
         for i in range(len(rows) - 1, -1, -1):
             g = rewards[i] + gamma * g
             ret[i] = g
         with torch.no_grad():
-            q = learner.q(torch.from_numpy(replay.obs[rows, env])).gather(
-                1, torch.from_numpy(replay.actions[rows, env]).unsqueeze(1)).squeeze(1).numpy()
+            q = learner.q(torch.from_numpy(buffer.obs[rows, env])).gather(
+                1, torch.from_numpy(buffer.actions[rows, env]).unsqueeze(1)).squeeze(1).numpy()
         qs.append(q)
         gs.append(ret)
     q, g = np.concatenate(qs), np.concatenate(gs)
@@ -116,7 +116,7 @@ def train(cfg: Config) -> Path:
     from robozoo.agents.dqn.arenas import ArenaVecEnv
     from robozoo.agents.dqn.bot import ACTION_SETS
     from robozoo.agents.dqn.learner import CheckpointError, Learner, LearnerConfig
-    from robozoo.agents.dqn.replay import StreamReplay
+    from robozoo.agents.dqn.replay_buffer import StreamReplayBuffer
 
     torch.set_num_threads(max(1, cfg.threads))
     stages = parse_curriculum(cfg.curriculum)
@@ -144,16 +144,16 @@ def train(cfg: Config) -> Path:
 
     def save(path: Path = ckpt) -> None:
         learner.save(path, {**extra, "progress": dict(progress_state)})
-        if path == ckpt and replay.obs.nbytes < SAVED_REPLAY_BYTES:
-            replay.save(out / "replay.npz")
+        if path == ckpt and buffer.obs.nbytes < SAVED_REPLAY_BYTES:
+            buffer.save(out / "replay.npz")
 
-    # -- arenas and replay ------------------------------------------------------------------
+    # -- arenas and replay buffer -----------------------------------------------------------
     envs = ArenaVecEnv(cfg.n_envs, stages[progress_state["stage"]].opponents if progress_state["stage"] < len(stages)
                        else stages[-1].opponents, cfg.obs, actions, cfg.rounds, seed=cfg.seed + 7 * progress_state["battles"],
                        opening_scan=cfg.opening_scan)
-    replay = StreamReplay(cfg.buffer_size, cfg.n_envs, envs.obs_shape, envs.obs_dtype, cfg.n_step, cfg.gamma, cfg.seed)
+    buffer = StreamReplayBuffer(cfg.buffer_size, cfg.n_envs, envs.obs_shape, envs.obs_dtype, cfg.n_step, cfg.gamma, cfg.seed)
     if cfg.resume and (out / "replay.npz").exists():
-        replay.load(out / "replay.npz")
+        buffer.load(out / "replay.npz")
     new_logs = not (cfg.resume and (out / "battles.csv").exists())
     battles_fh = open(out / "battles.csv", "w" if new_logs else "a", newline="")
     diag_fh = open(out / "diagnostics.csv", "w" if new_logs else "a", newline="")
@@ -177,26 +177,26 @@ def train(cfg: Config) -> Path:
             task = bar.add_task("dqn", total=total, completed=progress_state["battles"], info="")
             while progress_state["stage"] < len(stages):
                 stage = stages[progress_state["stage"]]
-                # 1. act in every arena at once (epsilon-greedy; pure exploration while replay fills)
+                # 1. act in every arena at once (epsilon-greedy; pure exploration while replay buffer fills)
                 eps = stage.epsilon(progress_state["stage_battles"])
-                if len(replay) < cfg.learning_starts:
+                if len(buffer) < cfg.learning_starts:
                     eps = cfg.warmup_epsilon
                 act = learner.act(obs, eps)
                 # 2. the arenas play the step in their processes ...
                 envs.step_async(act)
                 # 3. ... while this process learns: replay_ratio updates per decision
-                if len(replay) >= cfg.learning_starts:
+                if len(buffer) >= cfg.learning_starts:
                     updates_due += cfg.n_envs * cfg.replay_ratio
                     t0 = time.perf_counter()
                     while updates_due >= 1.0:
-                        learner.update(replay.sample(cfg.batch_size))
+                        learner.update(buffer.sample(cfg.batch_size))
                         losses.append(learner.last_loss)
                         updates_due -= 1.0
                         u_window += 1
                     learn_s += time.perf_counter() - t0
                 # 4. store the step's transitions
                 next_obs, rewards, dones, infos = envs.step_wait()
-                replay.add(obs, act, rewards, dones)
+                buffer.add(obs, act, rewards, dones)
                 obs = next_obs
                 learner.counters.env_steps += cfg.n_envs
                 d_window += cfg.n_envs
@@ -231,7 +231,7 @@ def train(cfg: Config) -> Path:
                     next_ckpt = progress_state["battles"] + cfg.checkpoint_every
                     save()
                     wall = time.perf_counter() - t_window
-                    q, g, corr, n_eps = q_vs_returns(learner, replay, cfg.gamma, cfg.reward_scale)
+                    q, g, corr, n_eps = q_vs_returns(learner, buffer, cfg.gamma, cfg.reward_scale)
                     diag_log.writerow({
                         "battle": progress_state["battles"], "decisions": learner.counters.env_steps,
                         "updates": learner.counters.updates,

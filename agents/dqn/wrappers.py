@@ -11,7 +11,7 @@ fed with that agent's own ``infos[agent]["events"]``), drawn exactly as the ``dq
 so a dead agent simply leaves ``env.agents`` and every stack starts afresh at ``reset``: the
 first frame of a round is repeated, never mixed with a previous round. (SuperSuit's
 ``frame_stack_v2`` would also be correct across deaths, but it pads a new episode with zeros and
-stacks on the last axis; this wrapper matches the replay buffer's first-frame padding and the
+stacks on the last axis; this wrapper matches ``frames.FrameStack``'s first-frame padding and the
 network's channel-first input.)
 
 Training uses the bot path (``robozoo.agents.dqn.train``), where each action is a whole Robocode command;

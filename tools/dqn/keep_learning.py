@@ -5,7 +5,7 @@
 Plays one-round battles against SittingDuck (or ``--opponent``) in ``ArenaVecEnv`` arenas with the
 training loop's batched epsilon-greedy acting. Frozen (the default) the network never changes; with
 ``--learn`` it is updated as in training (one update per 4 decisions, Double DQN and n-step targets
-from the checkpoint's config) on a fresh replay that fills from these battles. The same ``--seed``
+from the checkpoint's config) on a fresh replay buffer that fills from these battles. The same ``--seed``
 gives the same start positions either way (``diagnosis.md`` section 8.2).
 """
 from __future__ import annotations
@@ -20,18 +20,18 @@ def play(checkpoint: str, battles: int = 100, epsilon: float = 0.05, seed: int =
          opponent: str = "sittingduck", n_envs: int = 4, replay_ratio: float = 0.25,
          learning_starts: int | None = None) -> dict:
     """Battles won, per-battle wins in order, action shares and the updates made (learning starts
-    once the replay holds ``learning_starts`` transitions, by default the checkpoint's setting)."""
+    once the replay buffer holds ``learning_starts`` transitions, by default the checkpoint's setting)."""
     import torch
     from robozoo.agents.dqn.arenas import ArenaVecEnv
     from robozoo.agents.dqn.learner import Learner
-    from robozoo.agents.dqn.replay import StreamReplay
+    from robozoo.agents.dqn.replay_buffer import StreamReplayBuffer
     torch.set_num_threads(1)
     learner = Learner.load(checkpoint, seed=seed)
     cfg, actions = learner.extra["config"], tuple(learner.extra["actions"])
     start_updates = learner.counters.updates
     starts = cfg["learning_starts"] if learning_starts is None else learning_starts
     envs = ArenaVecEnv(n_envs, [opponent], cfg["obs"], actions, 1, seed=seed, opening_scan=cfg.get("opening_scan", False))
-    replay = StreamReplay(100_000, n_envs, envs.obs_shape, envs.obs_dtype, cfg["n_step"], cfg["gamma"], seed)
+    buffer = StreamReplayBuffer(100_000, n_envs, envs.obs_shape, envs.obs_dtype, cfg["n_step"], cfg["gamma"], seed)
     wins: list[int] = []
     counts = np.zeros(len(actions))
     updates_due = 0.0
@@ -40,13 +40,13 @@ def play(checkpoint: str, battles: int = 100, epsilon: float = 0.05, seed: int =
         while len(wins) < battles:
             act = learner.act(obs, epsilon)
             envs.step_async(act)
-            if learn and len(replay) >= max(starts, cfg["batch_size"]):
+            if learn and len(buffer) >= max(starts, cfg["batch_size"]):
                 updates_due += n_envs * replay_ratio
                 while updates_due >= 1.0:
-                    learner.update(replay.sample(cfg["batch_size"]))
+                    learner.update(buffer.sample(cfg["batch_size"]))
                     updates_due -= 1.0
             next_obs, rewards, dones, infos = envs.step_wait()
-            replay.add(obs, act, rewards, dones)
+            buffer.add(obs, act, rewards, dones)
             obs = next_obs
             for info in infos:
                 b = info.get("battle")
