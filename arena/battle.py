@@ -7,8 +7,10 @@ PettingZoo env and future bridges are other controllers of the same loop.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 import time
+import warnings
 from collections import Counter
 from typing import Callable, Sequence
 
@@ -65,9 +67,66 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     result = BattleResult(names=list(names), bots=list(labels or names), seed=seed,
                           crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0),
                           engine=engine_name(arena_cls))
-    with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s) as guard:
+    with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s) as guard, _bot_output():
         _play_rounds(arena, list(controllers), guard, result, config.num_rounds, on_tick, start_positions)
+    for name, c in zip(names, controllers):
+        text = _console_text(c)
+        if text:
+            result.console[name] = text
+        errors = list(getattr(c, "errors", None) or ())
+        if errors:
+            result.errors[name] = errors
     return result
+
+
+class _Router:
+    """``sys.stdout``/``sys.stderr`` during a battle: text written while a bot's code runs goes to
+    that bot's console (its controller's ``console``, e.g. ``robozoo.bots.console.BotConsole``), the
+    rest to the real stream."""
+
+    def __init__(self, stream):
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        controller = _WATCHDOG.controller if _WATCHDOG.since is not None else None
+        console = getattr(controller, "console", None)
+        if console is not None and hasattr(console, "write"):
+            return console.write(text)
+        return self.stream.write(text)
+
+    def flush(self) -> None:
+        controller = _WATCHDOG.controller if _WATCHDOG.since is not None else None
+        if getattr(controller, "console", None) is None:
+            self.stream.flush()
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
+class _bot_output:
+    """Route prints and warnings of bot code to the bots' consoles for the battle (see ``_Router``)."""
+
+    def __enter__(self):
+        self.saved = sys.stdout, sys.stderr, warnings.showwarning
+        sys.stdout, sys.stderr = _Router(sys.stdout), _Router(sys.stderr)
+        warnings.showwarning = _show_warning          # shown, not recorded elsewhere: it is the bot's
+        return self
+
+    def __exit__(self, *exc) -> None:
+        sys.stdout, sys.stderr, warnings.showwarning = self.saved
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    sys.stderr.write(warnings.formatwarning(message, category, filename, lineno, line))
+
+
+def _console_text(controller) -> str:
+    console = getattr(controller, "console", None)
+    try:
+        text = console.text() if console is not None and hasattr(console, "text") else ""
+    except Exception:
+        return ""
+    return text if isinstance(text, str) else ""
 
 
 def _play_rounds(arena: Arena, drivers: list[Controller], guard: "_TickGuard", result: BattleResult,
@@ -168,6 +227,7 @@ class _Watchdog:
     def __init__(self) -> None:
         self.depth = 0
         self.since: float | None = None    # when the bot call now running began (None: no bot code runs)
+        self.controller = None             # whose code that is (its prints go to its console)
         self.hard = 0.0                    # that call's hard limit
         self._old_handler = None
 
@@ -231,6 +291,7 @@ class _TickGuard:
         """Call into a controller: whatever it raises (BaseException too) disables it, never the battle."""
         watchdog = _WATCHDOG
         watchdog.hard = self.hard
+        watchdog.controller = controller
         watchdog.since = time.monotonic()
         try:
             return fn(*args)

@@ -38,6 +38,8 @@ class BattleResult:
     crashes: dict[str, int] = field(default_factory=dict)        # rounds a bot's code raised
     skipped_turns: dict[str, int] = field(default_factory=dict)  # ticks lost to the time budget
     engine: str = "python"            # the engine that played: "native" or "python" (robozoo.arena.engines)
+    console: dict[str, str] = field(default_factory=dict)        # robot -> its console (bounded text)
+    errors: dict[str, list[str]] = field(default_factory=dict)   # robot -> one line per crash
 
     @property
     def totals(self) -> dict[str, Score]:
@@ -76,6 +78,8 @@ class BattleResult:
         return {
             "names": self.names, "bots": self.bots, "seed": self.seed,
             "crashes": self.crashes, "skipped_turns": self.skipped_turns, "engine": self.engine,
+            **({"console": self.console} if self.console else {}),
+            **({"errors": self.errors} if self.errors else {}),
             "rounds": [{"ticks": r.ticks, "survivors": r.survivors,
                         "scores": {n: s.as_dict() for n, s in r.scores.items()}}
                        for r in self.rounds],
@@ -85,6 +89,7 @@ class BattleResult:
     def from_dict(cls, d: dict) -> "BattleResult":
         return cls(names=list(d["names"]), bots=list(d["bots"]), seed=d["seed"],
                    crashes=dict(d.get("crashes", {})), skipped_turns=dict(d.get("skipped_turns", {})),
-                   engine=d.get("engine", "python"), rounds=[RoundResult(scores={n: Score.from_dict(s) for n, s in r["scores"].items()},
+                   engine=d.get("engine", "python"), console=dict(d.get("console", {})),
+                   errors={n: list(v) for n, v in d.get("errors", {}).items()}, rounds=[RoundResult(scores={n: Score.from_dict(s) for n, s in r["scores"].items()},
                                        ticks=r["ticks"], survivors=list(r["survivors"]))
                            for r in d["rounds"]])

@@ -13,6 +13,7 @@ from robozoo.arena.commands import Intent
 from robozoo.arena.events import DeathEvent, Event, RoundEndedEvent, ScannedRobotEvent
 from robozoo.arena.status import RobotStatus
 from robozoo.bots.api import Robot, _Peer, drivable
+from robozoo.bots.console import BotConsole, crash_report, where
 
 _IDLE = Intent()
 
@@ -46,6 +47,8 @@ class BotDriver:
         self.peer: _Peer | None = None
         self.crashed = False
         self.error: str | None = None
+        self.console = BotConsole()     # the battle's prints, warnings and tracebacks (robozoo.bots.console)
+        self.errors: list[str] = []     # one line per crash: "ValueError: bad (at mybot.py:42)"
         self._program = None
 
     def start_round(self, status: RobotStatus) -> Intent:
@@ -125,6 +128,12 @@ class BotDriver:
     def _crash(self, exc: BaseException) -> Intent:
         self.crashed = True
         self.error = describe(exc)
+        try:
+            self.console.write(crash_report(exc))
+            at = where(exc)
+            self.errors.append(f"{self.error} (at {at})" if at else self.error)
+        except BaseException:  # a hostile exception's __str__ or traceback: the crash still counts
+            self.errors.append(self.error)
         self._close()
         return _IDLE
 

@@ -141,6 +141,8 @@ def build_parser() -> Parser:
     r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
                    "(one block per battle, in schedule order)")
     r.add_argument("--quiet", action="store_true", help="no live progress view")
+    r.add_argument("--verbose", action="store_true", help="print each bot's console (prints, warnings, "
+                   "tracebacks) as its battles end")
     r.add_argument("--skip-broken", action="store_true", help="play without the bots that cannot be imported, "
                    "built or started (each named in one line); without it they stop the run with exit code 2")
     r.add_argument("--wide", action="store_true", help="every column of the tables with its full header "
@@ -166,6 +168,9 @@ def build_parser() -> Parser:
     s.add_argument("--id", help="tournament id (or prefix) in the database (default: the latest)")
     s.add_argument("--list", action="store_true", help="list the tournaments stored in the database")
     s.add_argument("--wide", action="store_true", help="every column of the tables with its full header")
+    s.add_argument("--bot", metavar="NAME", help="with --log: whose console to show")
+    s.add_argument("--log", action="store_true", help="print a bot's console (its prints, warnings and "
+                   "tracebacks, battle by battle; --bot NAME, or every bot that has one)")
 
     t = sub.add_parser("ttest", help="the paper's t-test protocol (Tables 1 and 2)",
                        description="For each opponent and each battle count N: N battles of the opponent "
@@ -260,7 +265,7 @@ def _check_output(path: str | None, flag: str, is_dir: bool = False) -> None:
 def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     from rich.console import Console
 
-    from robozoo.tournament import battlefile, runner, schedule, session, views
+    from robozoo.tournament import battlefile, runner, schedule, session, tables, views
     from robozoo.tournament.storage import Store
 
     err = Console(stderr=True)
@@ -322,9 +327,11 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
                              isolation={"isolate": not a.no_isolate, "trusted": trusted})
     run.record = a.record
     with Store(a.db) as store:
-        lb = session.play(t, store, run, command=command, live=not a.quiet, console=err)
+        lb = session.play(t, store, run, command=command, live=not a.quiet, console=err, verbose=a.verbose)
         battles = store.results(t.id)[0] if a.results else None
     views.show(lb, wide=a.wide)
+    for line in tables.crash_summary(lb):
+        note(views.plain(line))
     try:
         written = session.write_outputs(lb, json_path=a.json, out_dir=a.out or None, stem=a.name,
                                         results_path=a.results, battles=battles)
@@ -352,6 +359,26 @@ def cmd_bots(a: argparse.Namespace) -> int:
     for b in bots.values():
         t.add_row(b.name, b.kind, b.origin)
     Console().print(t)
+    return 0
+
+
+def _show_log(lb, bot: str | None) -> int:
+    from robozoo.tournament import views
+    names = [r.name for r in lb.rows]
+    if bot is not None:
+        bot = {n.lower(): n for n in names}.get(bot.lower(), bot)
+    if bot is not None and bot not in names:
+        import difflib
+        close = difflib.get_close_matches(bot, names, n=1)
+        raise UsageError(f"no bot '{bot}' in this tournament" + (f": did you mean {close[0]}?" if close else
+                         f"; its bots: {', '.join(names)}"))
+    shown = 0
+    for name in ([bot] if bot else names):
+        for entry in lb.consoles.get(name, []):
+            print(views.console_text(name, entry))
+            shown += 1
+    if not shown:
+        print(f"{'no console output from ' + bot if bot else 'no bot printed, warned or crashed'} in this tournament")
     return 0
 
 
@@ -388,6 +415,8 @@ def cmd_show(a: argparse.Namespace) -> int:
             wide_console().print(t)
             return 0
         lb = session.leaderboard(store, a.id)
+    if a.log or a.bot:
+        return _show_log(lb, a.bot)
     views.show(lb, wide=a.wide)
     if a.json:
         session.write_outputs(lb, json_path=a.json)

@@ -56,6 +56,9 @@ def relabel(result: BattleResult, labels: Iterable[str]) -> BattleResult:
     d["names"] = labels
     d["crashes"] = {m[k]: v for k, v in d["crashes"].items() if k in m}
     d["skipped_turns"] = {m[k]: v for k, v in d["skipped_turns"].items() if k in m}
+    for key in ("console", "errors"):
+        if key in d:
+            d[key] = {m[k]: v for k, v in d[key].items() if k in m}
     for r in d["rounds"]:
         r["survivors"] = [m[n] for n in r["survivors"]]
         r["scores"] = {m[n]: s for n, s in r["scores"].items()}

@@ -10,18 +10,19 @@ from robozoo.tournament import tables
 from robozoo.tournament.runner import Outcome, Runner
 from robozoo.tournament.schedule import Settings, Tournament
 from robozoo.tournament.storage import Store
-from robozoo.tournament.views import LiveView
+from robozoo.tournament.views import LiveView, console_text
 
 
 def play(t: Tournament, store: Store, runner: Runner, command: str | None = None,
-         live: bool = True, console: Console | None = None) -> tables.Leaderboard:
-    """Play every battle of ``t`` not yet in ``store`` and return the leaderboard of all of them."""
-    execute(t, store, runner, command, live, console)
+         live: bool = True, console: Console | None = None, verbose: bool = False) -> tables.Leaderboard:
+    """Play every battle of ``t`` not yet in ``store`` and return the leaderboard of all of them
+    (``verbose``: print each bot's console as its battle ends)."""
+    execute(t, store, runner, command, live, console, verbose)
     return leaderboard(store, t.id)
 
 
 def execute(t: Tournament, store: Store, runner: Runner, command: str | None = None,
-            live: bool = True, console: Console | None = None) -> None:
+            live: bool = True, console: Console | None = None, verbose: bool = False) -> None:
     """Play (with the live view) every battle of ``t`` not yet in ``store``, storing each as it ends."""
     store.register(t.id, t.mode, t.config(), list(t.battles), command)
     done = store.done(t.id)
@@ -38,6 +39,9 @@ def execute(t: Tournament, store: Store, runner: Runner, command: str | None = N
             if o.result is not None:
                 store.save(t.id, o.spec, o.result, attempts=o.attempts, wall_s=o.wall_s,
                            replay=getattr(o, "replay", None))
+                if verbose:
+                    for name, entries in tables.consoles([(o.spec, o.result)]).items():
+                        view.note(console_text(name, entries[0], list(o.spec.labels)))
                 view.battle_done(len(o.result.rounds))
             else:
                 store.save_failed(t.id, o.spec, o.attempts, o.error or "failed")

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import csv
 import io
-from collections import defaultdict
+from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 from itertools import combinations
 
@@ -77,6 +77,9 @@ class Leaderboard:
     worker_retries: int = 0
     engine: str = "python"     # the engine that played the battles ("native" or "python"; "mixed" if both did)
     extra: dict = field(default_factory=dict)
+    # bot -> [{"battle": index, "errors": [one line per crash], "log": its console}] for every battle
+    # where the bot printed, warned or crashed (robozoo.bots.console; bounded per battle)
+    consoles: dict = field(default_factory=dict)
 
 
 def _pct(own: float, other: float) -> float:
@@ -205,7 +208,33 @@ def build(mode: str, rounds: int, seed: int, names: list[str],
                        rating_system=system,
                        failed_battles=[{"index": s.index, "bots": list(s.labels), "error": e}
                                        for s, e in failed],
-                       worker_retries=worker_retries, engine=played_by(r for _, r in results))
+                       worker_retries=worker_retries, engine=played_by(r for _, r in results),
+                       consoles=consoles(results))
+
+
+def consoles(results: list[tuple[BattleSpec, BattleResult]]) -> dict:
+    """Each bot's console entries, battle by battle (see ``Leaderboard.consoles``)."""
+    out: dict[str, list[dict]] = {}
+    for spec, res in sorted(results, key=lambda sr: sr[0].index):
+        for n in res.names:
+            errors, log = res.errors.get(n, []), res.console.get(n, "")
+            if errors or log:
+                out.setdefault(n, []).append({"battle": spec.index, "errors": list(errors), "log": log})
+    return out
+
+
+def crash_summary(lb: Leaderboard) -> list[str]:
+    """One line per bot that crashed: ``mybot crashed in 2 of 6 battles: ValueError: bad (at mybot.py:42)``."""
+    lines = []
+    battles = {r.name: r.battles for r in lb.rows}
+    for name, entries in lb.consoles.items():
+        crashed = [e for e in entries if e["errors"]]
+        if not crashed:
+            continue
+        first = Counter(err for e in crashed for err in e["errors"]).most_common(1)[0][0]
+        lines.append(f"{name} crashed in {len(crashed)} of {battles.get(name, len(crashed))} battles: {first}"
+                     f" (`tournament show --bot {name} --log` shows its console)")
+    return lines
 
 
 def played_by(results) -> str:
@@ -354,7 +383,7 @@ def to_json(lb: Leaderboard) -> dict:
     doc = {"mode": lb.mode, "engine": lb.engine, "rounds": lb.rounds, "seed": lb.seed,
            "rating_system": lb.rating_system,
            "bots": bots, "pairings": pairings, "failed_battles": lb.failed_battles,
-           "worker_retries": lb.worker_retries}
+           "worker_retries": lb.worker_retries, "console": lb.consoles}
     doc.update(lb.extra)
     return doc
 
@@ -396,4 +425,5 @@ def from_json(doc: dict) -> Leaderboard:
     return Leaderboard(mode=doc["mode"], rounds=doc["rounds"], seed=doc["seed"], rows=rows,
                        pairings=pairings, rating_system=doc.get("rating_system", ""),
                        failed_battles=doc.get("failed_battles", []),
-                       worker_retries=doc.get("worker_retries", 0), engine=doc.get("engine", "python"))
+                       worker_retries=doc.get("worker_retries", 0), engine=doc.get("engine", "python"),
+                       consoles=doc.get("console", {}))

@@ -19,6 +19,20 @@ def plain(text: object) -> str:
     return "".join(ch if ch.isprintable() else "?" for ch in str(text))
 
 
+def plain_lines(text: object) -> str:
+    """``plain`` for text of many lines (a bot's console): newlines and tabs stay."""
+    return "\n".join(plain(line.replace("\t", "    ")) for line in str(text).split("\n"))
+
+
+def console_text(name: str, entry: dict, labels: list[str] | None = None) -> str:
+    """One battle's console of one bot, as ``tournament show --log`` and ``--verbose`` print it."""
+    against = f" ({' vs '.join(labels)})" if labels else ""
+    head = f"--- {plain(name)}, battle {entry['battle']}{against}"
+    errors = "".join(f"\n  crashed: {plain(e)}" for e in entry.get("errors", []))
+    log = plain_lines(entry.get("log", "")).rstrip("\n")
+    return head + errors + (("\n" + log) if log else "")
+
+
 def wide_console(stderr: bool = False) -> Console:
     """A console that does not squeeze tables to 80 columns when the output is a file or a pipe."""
     c = Console(stderr=stderr)

@@ -183,6 +183,7 @@ class SandboxController:
         self.limits = limits
         self.crashed = False
         self.error: str | None = None
+        self.errors: list[str] = []           # one line per crash (robozoo.bots.console)
         self.dead: str | None = None          # why the process is gone for the rest of the battle
         self.advanced = False
         self.bot_name = name
@@ -228,6 +229,7 @@ class SandboxController:
                 raise protocol.ProtocolError("the sandbox did not start")
             msg = protocol.loads(self._chan.receive(deadline))
             self.hello = msg
+            self._renames = {f"{self.jail.get('workdir', '')}/{name}": src for name, src in copy_in.items()}
             if msg.get("error"):
                 why = str(msg["error"])
                 for name, src in copy_in.items():    # name the user's file, not the sandbox's copy
@@ -270,8 +272,15 @@ class SandboxController:
             except OSError:
                 pass
 
+    @property
+    def console(self) -> "_LogConsole":
+        """The bot's console: its sandbox log (prints, warnings, tracebacks), read back bounded."""
+        return _LogConsole(self._log_path, getattr(self, "_renames", {}))
+
     def _die(self, why: str) -> Intent:
         """The process is gone for the rest of the battle; the robot is disabled."""
+        if self.dead is None and self._chan is not None:
+            self.errors.append(why)
         self.dead = self.dead or why
         self.crashed = True
         self.error = self.error or why
@@ -313,6 +322,7 @@ class SandboxController:
         if crashed:
             self.crashed = True
             self.error = str(crashed)[:300]
+            self.errors.append(self.error)
             return _IDLE
         return intent
 
@@ -346,6 +356,35 @@ class SandboxController:
     def end_round(self, event: RoundEndedEvent) -> None:
         if self.dead is None:
             self._tell({"type": "round_end", "event": protocol.encode_event(event)})
+
+
+class _LogConsole:
+    """A sandbox log as a console: its first and last ``LIMIT / 2`` characters (``robozoo.bots.console``)."""
+
+    def __init__(self, path: Path, renames: dict | None = None):
+        self.path = path
+        self.renames = renames or {}       # the sandbox's copies -> the user's files, in tracebacks
+
+    def text(self) -> str:
+        text = self._read()
+        for copy, src in self.renames.items():
+            text = text.replace(copy, src)
+        return text
+
+    def _read(self) -> str:
+        from robozoo.bots.console import LIMIT
+        half = LIMIT // 2
+        try:
+            with open(self.path, "rb") as f:
+                size = os.fstat(f.fileno()).st_size
+                if size <= LIMIT:
+                    return f.read().decode("utf-8", "replace")
+                head = f.read(half).decode("utf-8", "replace")
+                f.seek(size - half)
+                tail = f.read(half).decode("utf-8", "replace")
+        except OSError:
+            return ""
+        return f"{head}\n[... {size - 2 * half} bytes dropped ...]\n{tail}"
 
 
 def controller_for(spec: str, name: str, reply_timeout_s: float = 10.0,

@@ -61,7 +61,9 @@ def main(argv: list[str]) -> int:
                         advanced=bool(getattr(cls, "advanced", False)), module=getattr(cls, "__module__", "")))
     if check:
         return 0
+    from robozoo.bots.console import StreamConsole
     driver = BotDriver(cls, name)
+    driver.console = StreamConsole(sys.stderr)      # tracebacks join the prints in the sandbox log
     status = None
     for line in proto_in:
         try:
@@ -86,7 +88,8 @@ def main(argv: list[str]) -> int:
         except protocol.ProtocolError as exc:
             print(f"runner: {exc}", file=sys.stderr)
             return 3
-        send(protocol.encode_intent(intent, driver.error if driver.crashed else None))
+        send(protocol.encode_intent(intent, (driver.errors[-1] if driver.errors else driver.error)
+                                    if driver.crashed else None))
     return 0
 
 
