@@ -409,6 +409,14 @@ class Robot:
 
     # ---------------------------------------------------------------- status
     @property
+    def status(self) -> RobotStatus:
+        """This tick's ``RobotStatus`` (Robocode's ``StatusEvent.getStatus()``): every getter below
+        in one read-only snapshot, as the engine reported it at the start of the tick (so its
+        ``distance_remaining`` and the other remaining amounts do not yet reflect commands set
+        this tick; the properties of the same names do)."""
+        return self._peer.status
+
+    @property
     def name(self) -> str:
         return self._peer.status.name
 

@@ -137,7 +137,8 @@ def test_shipped_paper_agent_beats_sittingduck_where_a_random_chooser_cannot():
     beside the same robot choosing the same actions uniformly at random."""
     from robozoo.agents.dqn.bot import PAPER_ACTIONS, DQNRobot
     from robozoo.agents.dqn.learner import read_checkpoint
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT, FixedTactics
+    from robozoo.agents.dqn.bot import PAPER_CHECKPOINT
+    from robozoo.agents.dqn.reference import FixedTactics
     extra = read_checkpoint(PAPER_CHECKPOINT)["extra"]
     assert extra["actions"] == list(PAPER_ACTIONS) and extra["config"]["obs"] == "frames-ego-true"
     assert extra["config"]["opening_scan"] and extra["progress"]["battles"] <= 500
@@ -175,7 +176,7 @@ def test_exploratory_runs_hold_one_action_for_several_decisions():
 def test_export_writes_a_slim_copy_with_the_chosen_play_settings(tmp_path, capsys):
     from robozoo.agents.dqn import export
     from robozoo.agents.dqn.bot import default_policy
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
+    from robozoo.agents.dqn.bot import PAPER_CHECKPOINT
     dst = tmp_path / "paper.pt"
     assert export.main([str(PAPER_CHECKPOINT), str(dst), "--eval-epsilon", "0.3", "--no-eval-repeat"]) == 0
     policy = default_policy(dst)

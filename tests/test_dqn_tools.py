@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from robozoo.agents.dqn.reference import PAPER_CHECKPOINT
+from robozoo.agents.dqn.bot import PAPER_CHECKPOINT
 from tools.dqn import compare, first_scan, keep_learning, probe
 
 

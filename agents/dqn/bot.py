@@ -37,6 +37,7 @@ from robozoo.agents.dqn.observation import vector_observation
 CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
 DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 2 (leaderboards/dqn/results.md)
 AIM_CHECKPOINT = CHECKPOINTS / "dqn-aim.pt"          # the paper's 5 actions + face_enemy, after stage 1
+PAPER_CHECKPOINT = CHECKPOINTS / "dqn-paper.pt"      # the paper's agent, --preset paper-fixed
 # the extended set adds gun turns; with it the gun and radar turn independently of the body
 GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
 # the aim set adds one macro action: turn the body (and so gun and radar) to face the last
@@ -148,9 +149,26 @@ def default_policy(path: str | Path | None = None) -> GreedyPolicy:
     return GreedyPolicy(net, actions, epsilon=epsilon, obs=obs, opening_scan=opening_scan, repeat=repeat)
 
 
-class DQNRobot(Robot):
-    """The paper's DQN agent (see the module docstring). Registered as ``dqn`` via ``DQNBot``."""
+class Checked:
+    """``DQNRobot.checked``: the robot class itself, once the checkpoint it plays loads. The entry
+    points (pyproject.toml) name ``DQNRobot.checked`` and its subclasses', so that a missing or
+    corrupt file is one clear ``BotError`` line when the bot is resolved, not a crash in a round."""
 
+    def __get__(self, robot, cls: type) -> type:
+        if cls.policy is None:
+            from robozoo.agents.dqn.learner import CheckpointError
+            from robozoo.bots.registry import BotError
+            try:
+                default_policy(cls.checkpoint)
+            except CheckpointError as exc:
+                raise BotError(str(exc)) from None
+        return cls
+
+
+class DQNRobot(Robot):
+    """The paper's DQN agent (see the module docstring), registered as ``dqn``."""
+
+    checked = Checked()
     policy: Policy | None = None          # set on a subclass to plug in a learning policy
     checkpoint: Path | None = None        # None: $ROBOZOO_DQN_CHECKPOINT or the shipped dqn.pt
     infer_bullets: bool = True
@@ -191,7 +209,7 @@ class DQNRobot(Robot):
         if call is not None:
             yield from call
         elif name == "face_enemy":
-            bearing = self.knowledge.bearing_to_nearest(self._status)
+            bearing = self.knowledge.bearing_to_nearest(self.status)
             if bearing is None:
                 bearing = 45.0                      # nobody seen yet: a search turn
             elif abs(bearing) < 1e-6:
@@ -217,7 +235,7 @@ class DQNRobot(Robot):
 
     def scene(self):
         """What the agent knows now, as a drawable scene."""
-        return self.knowledge.scene(self._status)
+        return self.knowledge.scene(self.status)
 
     def frame(self, aim_ray: bool = False) -> np.ndarray:
         return render(self.scene(), aim_ray)
@@ -229,12 +247,12 @@ class DQNRobot(Robot):
         (``vector``)."""
         if kind == "vector":
             tact = getattr(self, "_tactician", None)
-            return vector_observation(self._status, self.knowledge, tact.move_dir if tact else 0)
+            return vector_observation(self.status, self.knowledge, tact.move_dir if tact else 0)
         return FRAME_STYLES[kind](self.scene())
 
     # ---------------------------------------------------------------- events
     def _know(self, e) -> None:
-        self.knowledge.handle(self._status, e)
+        self.knowledge.handle(self.status, e)
 
     on_scanned_robot = on_bullet_hit = on_hit_robot = on_hit_by_bullet = on_robot_death = _know
 
@@ -261,25 +279,7 @@ class DQNAimRobot(DQNRobot):
     checkpoint = AIM_CHECKPOINT
 
 
-def _paper_robot():
-    from robozoo.agents.dqn.reference import PAPER_CHECKPOINT, DQNPaperRobot
-    return DQNPaperRobot, PAPER_CHECKPOINT
+class DQNPaperRobot(DQNRobot):
+    """The paper's agent with its shipped checkpoint (``dqn-paper``, ``--preset paper-fixed``)."""
 
-
-_CHECKED = {"DQNBot": lambda: (DQNRobot, None), "DQNAimBot": lambda: (DQNAimRobot, AIM_CHECKPOINT),
-            "DQNPaperBot": _paper_robot}
-
-
-def __getattr__(name: str):
-    """``DQNBot`` / ``DQNAimBot`` (the registry's entries) are the robots after checking that their
-    checkpoint loads, so a missing or corrupt file is one clear BotError line up front."""
-    if name in _CHECKED:
-        from robozoo.agents.dqn.learner import CheckpointError
-        from robozoo.bots.registry import BotError
-        cls, path = _CHECKED[name]()
-        try:
-            default_policy(path)
-        except CheckpointError as exc:
-            raise BotError(str(exc)) from None
-        return cls
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    checkpoint = PAPER_CHECKPOINT

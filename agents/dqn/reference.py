@@ -2,18 +2,16 @@
 
 * ``dqn-random``: a uniform random choice among the shipped ``dqn``'s actions each decision;
 * ``dqn-fixed-<action>``: always that action (the constant policy), one bot per action;
-* ``dqn-paper``: the paper's agent (its 5 actions, CNN, 80x80 frames and reward) trained with
-  ``--preset paper-fixed`` (the gun-up view, the opening radar sweep), with its shipped checkpoint.
+* ``dqn-paper-scripted``: a hand-written policy on the paper's 5 actions (a ceiling for ``dqn-paper``,
+  the paper's agent, which is ``robozoo.agents.dqn.bot.DQNPaperRobot``).
 
 They are the same ``DQNRobot`` as ``dqn`` (same macros, radar lock and aim), so a difference in
 score is the network's choice of actions and nothing else.
 """
 from __future__ import annotations
 
-from robozoo.agents.dqn.bot import CHECKPOINTS, DQNRobot
+from robozoo.agents.dqn.bot import DQNRobot
 from robozoo.bots.actions import TACTICS_ACTIONS
-
-PAPER_CHECKPOINT = CHECKPOINTS / "dqn-paper.pt"
 
 
 class FixedTactics:
@@ -47,21 +45,52 @@ class DQNRandom(DQNRobot):
     policy = FixedTactics("random")
 
 
-def _fixed(action: str) -> type:
-    cls = type(f"DQNFixed_{action}", (DQNRobot,), {"policy": FixedTactics(action),
-                                                   "__doc__": f"Always ``{action}`` (``dqn-fixed-{action}``)."})
-    cls.__module__ = __name__
-    return cls
+class DQNFixed_strafe_cw_fire1(DQNRobot):
+    """Always ``strafe_cw_fire1`` (``dqn-fixed-strafe_cw_fire1``)."""
+
+    policy = FixedTactics("strafe_cw_fire1")
 
 
-FIXED: dict[str, type] = {a: _fixed(a) for a in TACTICS_ACTIONS}
-globals().update({cls.__name__: cls for cls in FIXED.values()})
+class DQNFixed_strafe_ccw_fire1(DQNRobot):
+    """Always ``strafe_ccw_fire1`` (``dqn-fixed-strafe_ccw_fire1``)."""
+
+    policy = FixedTactics("strafe_ccw_fire1")
 
 
-class DQNPaperRobot(DQNRobot):
-    """The paper's agent with its shipped checkpoint (``dqn-paper``, ``--preset paper-fixed``)."""
+class DQNFixed_advance_fire1(DQNRobot):
+    """Always ``advance_fire1`` (``dqn-fixed-advance_fire1``)."""
 
-    checkpoint = PAPER_CHECKPOINT
+    policy = FixedTactics("advance_fire1")
+
+
+class DQNFixed_retreat_fire1(DQNRobot):
+    """Always ``retreat_fire1`` (``dqn-fixed-retreat_fire1``)."""
+
+    policy = FixedTactics("retreat_fire1")
+
+
+class DQNFixed_strafe_cw_fire3(DQNRobot):
+    """Always ``strafe_cw_fire3`` (``dqn-fixed-strafe_cw_fire3``)."""
+
+    policy = FixedTactics("strafe_cw_fire3")
+
+
+class DQNFixed_strafe_ccw_fire3(DQNRobot):
+    """Always ``strafe_ccw_fire3`` (``dqn-fixed-strafe_ccw_fire3``)."""
+
+    policy = FixedTactics("strafe_ccw_fire3")
+
+
+class DQNFixed_advance_fire3(DQNRobot):
+    """Always ``advance_fire3`` (``dqn-fixed-advance_fire3``)."""
+
+    policy = FixedTactics("advance_fire3")
+
+
+class DQNFixed_retreat_fire3(DQNRobot):
+    """Always ``retreat_fire3`` (``dqn-fixed-retreat_fire3``)."""
+
+    policy = FixedTactics("retreat_fire3")
 
 
 class PaperScripted:
