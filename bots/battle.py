@@ -9,6 +9,7 @@ in ``trusted``. Both are ``robozoo.arena.controller.Controller``s.
 """
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Callable, Sequence
 
 from robozoo.arena.battle import play_battle, robot_names
@@ -18,18 +19,33 @@ from robozoo.arena.results import BattleResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
 from robozoo.arena.settings import DEFAULT
 from robozoo.bots.driver import BotDriver
-from robozoo.bots.registry import bot_name, is_plugin, resolve
+from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, resolve
 
 
 def sandboxed(spec: str | type, isolate: bool = True, trusted: Sequence[str] = ()) -> bool:
-    """Whether ``spec`` runs in a sandbox: a plugin, isolation on, and not named in ``trusted``
-    (by its spec, its robot name or its class name)."""
-    if not isolate or not is_plugin(spec):
+    """Whether ``spec`` runs in a sandbox: a plugin, isolation on, and not trusted. Trust goes by
+    identity only: ``trusted`` holds exact registry names (a plugin package's entry point) or exact
+    file specs (``path/file.py:Class``, compared by resolved path and class), never a class or robot
+    name, so a submitted file cannot borrow a trusted bot's name."""
+    if not is_plugin(spec):
         return False
     if isinstance(spec, str) and spec.startswith("exec:"):
         return True        # a protocol program can only run behind the protocol
-    names = {t.strip().lower() for t in trusted}
-    return not ({spec.strip().lower(), bot_name(spec), spec.rsplit(":", 1)[-1].lower()} & names)
+    if not isolate:
+        return False
+    return not any(_same_bot(spec, t) for t in trusted)
+
+
+def _same_bot(spec: str | type, trusted: str) -> bool:
+    if not isinstance(spec, str):
+        return False
+    spec, trusted = spec.strip(), trusted.strip()
+    if is_file_spec(spec) or is_file_spec(trusted):
+        if not (is_file_spec(spec) and is_file_spec(trusted)):
+            return False
+        (f1, c1), (f2, c2) = (s.rsplit(":", 1) for s in (spec, trusted))
+        return c1 == c2 and Path(f1).expanduser().resolve() == Path(f2).expanduser().resolve()
+    return spec.lower() == trusted.lower()
 
 
 def reply_timeout(turn_budget_ms: float | None, hang_timeout_s: float) -> float:

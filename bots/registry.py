@@ -20,7 +20,6 @@ from robozoo.bots.table import BY_NAME, ROBOCODE_NAMES
 ENTRY_POINT_GROUP = "robozoo.bots"
 
 TRAINER_GROUP = "robozoo.trainers"
-OWN_DISTRIBUTION = "robozoo"   # entry points of robozoo itself are its learned bots, not plugins
 
 
 class BotError(Exception):
@@ -43,16 +42,49 @@ def _module_exists(target: str) -> bool:
 
 
 def _entry_points(group: str = ENTRY_POINT_GROUP) -> dict[str, metadata.EntryPoint]:
+    """One entry point per name: robozoo's own win over plugins; two plugins claiming one name are
+    kept out (``_clashes`` names them, and resolving the name is an error listing both)."""
     try:
-        eps = metadata.entry_points(group=group)
+        eps = list(metadata.entry_points(group=group))
     except Exception:
         return {}
-    return {ep.name.lower(): ep for ep in eps}
+    by_name: dict[str, list[metadata.EntryPoint]] = {}
+    for ep in eps:
+        by_name.setdefault(ep.name.lower(), []).append(ep)
+    out = {}
+    for name, found in by_name.items():
+        own = [ep for ep in found if _is_own(ep)]
+        distinct = {(ep.value, _dist_name(ep)) for ep in found}
+        if own:
+            out[name] = own[0]
+        elif len(distinct) == 1:
+            out[name] = found[0]
+    return out
+
+
+def _clashes(group: str = ENTRY_POINT_GROUP) -> dict[str, list[str]]:
+    """Bot names that two or more plugin packages claim: name -> "value (package)" of each."""
+    try:
+        eps = list(metadata.entry_points(group=group))
+    except Exception:
+        return {}
+    by_name: dict[str, set[str]] = {}
+    for ep in eps:
+        if not _is_own(ep):
+            by_name.setdefault(ep.name.lower(), set()).add(f"{ep.value} (package {_dist_name(ep) or '?'})")
+    own = {ep.name.lower() for ep in eps if _is_own(ep)}
+    return {n: sorted(v) for n, v in by_name.items() if len(v) > 1 and n not in own}
+
+
+def _dist_name(ep: metadata.EntryPoint) -> str:
+    dist = getattr(ep, "dist", None)
+    return getattr(dist, "name", "") or ""
 
 
 def _is_own(ep: metadata.EntryPoint) -> bool:
-    dist = getattr(ep, "dist", None)
-    return dist is not None and dist.name == OWN_DISTRIBUTION
+    """robozoo's own bots are the modules inside the robozoo package, whatever a METADATA file says."""
+    module = ep.value.split(":", 1)[0].strip()
+    return module.startswith("robozoo.")
 
 
 def available() -> dict[str, BotInfo]:
@@ -116,7 +148,6 @@ def is_plugin(spec: str | type) -> bool:
     return ep is not None and not _is_own(ep)
 
 
-_DATA_SUFFIXES = (".pt", ".pth", ".json", ".npz", ".npy", ".pkl", ".bin", ".onnx")
 _COMMUNITY_PARAMS = Path(__file__).resolve().parent / "community" / "params"
 
 
@@ -174,19 +205,18 @@ def fingerprint(spec: str) -> str:
         except (ImportError, ValueError):
             mspec = None
         folder = Path(list(mspec.submodule_search_locations)[0]) if mspec and mspec.submodule_search_locations else None
-        files = [p for p in folder.rglob("*") if p.suffix in _DATA_SUFFIXES] if folder else []
+        files = [p for p in folder.rglob("*") if p.is_file() and "__pycache__" not in p.parts] if folder else []
         return _hash_files(files + [Path(f) for f in env_files], folder)
     dist = getattr(ep, "dist", None)
     files = []
     if dist is not None and dist.files:
-        files = [Path(dist.locate_file(f)) for f in dist.files
-                 if str(f).endswith((".py",) + _DATA_SUFFIXES) and "__pycache__" not in str(f)]
+        files = [Path(dist.locate_file(f)) for f in dist.files       # every file its RECORD lists
+                 if "__pycache__" not in str(f) and not str(f).endswith((".pyc", "RECORD", "INSTALLER"))]
         files = [f for f in files if f.is_file()]
-    if not files:   # an editable install lists no code: hash its package folder
+    if not files:   # an editable install lists no code: hash its package folder, every file
         folder = _package_dir(module)
         if folder is not None and folder.is_dir():
-            files = [p for p in folder.rglob("*") if p.suffix in (".py",) + _DATA_SUFFIXES
-                     and "__pycache__" not in p.parts]
+            files = [p for p in folder.rglob("*") if p.is_file() and "__pycache__" not in p.parts]
         elif folder is not None:
             files = [folder]
     return _hash_files(files)
@@ -206,6 +236,10 @@ def resolve(spec: str | type) -> type:
             raise BotError(f"bot '{name}' is not built yet in this install ({target} is missing); "
                            f"choose one of: {', '.join(available())}")
         return _check(_load_target(target, name), name)
+    clash = _clashes().get(name)
+    if clash:
+        raise BotError(f"bot name '{name}' is claimed by {len(clash)} packages: {'; '.join(clash)}; "
+                       f"uninstall all but one")
     eps = _entry_points()
     if name in eps:
         try:

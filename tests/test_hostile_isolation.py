@@ -88,10 +88,10 @@ def test_no_files_no_shell_no_network(tmp_path, monkeypatch, twin):
 
 def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other, twin):
     # the native core keeps its rules in C: patching the Python modules does not reach it
-    assert scores(worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"], engine="native")) == twin
+    assert scores(worker_battle([spec("RulesPoison"), "walls"], trusted=[spec("RulesPoison")], engine="native")) == twin
     assert not hygiene.baseline().restore()
     # the Python engine reads them: there the poison bites, and the worker must undo it
-    poisoned = worker_battle([spec("RulesPoison"), "walls"], trusted=["RulesPoison"], engine="python")
+    poisoned = worker_battle([spec("RulesPoison"), "walls"], trusted=[spec("RulesPoison")], engine="python")
     assert scores(poisoned) != twin                                                   # it did bite
     from robozoo.arena import engine, rules
     assert rules.ROBOT_HIT_DAMAGE == 0.6 and rules.bullet_damage(1) == 4.0
@@ -103,7 +103,7 @@ def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other, 
 
 def test_a_trusted_bot_that_leaves_a_thread_retires_its_worker():
     before = set(threading.enumerate())
-    worker_battle([spec("ThreadLeft"), "walls"], trusted=["ThreadLeft"])
+    worker_battle([spec("ThreadLeft"), "walls"], trusted=[spec("ThreadLeft")])
     left = [t for t in threading.enumerate() if t not in before]
     assert left and must_retire()   # the thread cannot be stopped: the worker exits and is replaced
     import sys

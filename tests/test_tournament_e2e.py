@@ -221,7 +221,7 @@ def test_a_dead_worker_has_its_battle_rerun(capsys, tmp_path, faulty, monkeypatc
     js = tmp_path / "k.json"
     # trusted, so it runs in the worker itself (sandboxed, it could only take down its sandbox)
     run_cli(capsys, "run", "--bots", f"corners,walls,{faulty}:Killer", "--rounds", 2, "--workers", 2,
-            "--trusted", "Killer", "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
+            "--trusted", f"{faulty}:Killer", "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
     doc = json.loads(js.read_text())
     assert (tmp_path / "died-once").exists()
     assert doc["failed_battles"] == [] and doc["battles_played"] == 3
@@ -247,7 +247,7 @@ def test_ray_backend_gives_identical_tables(capsys, tmp_path, faulty, monkeypatc
     assert importlib.util.find_spec("ray") is not None, "ray is not installed: pip install -e '.[dev,ray]' (.ci/run does)"
     # the Killer takes down one worker under each backend; both re-run its battle
     common = ["run", "--bots", f"corners,walls,{faulty}:Killer", "--rounds", 1, "--workers", 2,
-              "--trusted", "Killer", "--out", "", "--quiet"]
+              "--trusted", f"{faulty}:Killer", "--out", "", "--quiet"]
     monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "local-died"))
     run_cli(capsys, *common, "--db", tmp_path / "l.sqlite", "--json", tmp_path / "local.json")
     monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "ray-died"))

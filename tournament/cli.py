@@ -269,7 +269,8 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     from robozoo.tournament.storage import Store
 
     err = Console(stderr=True)
-    note = lambda line: err.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)  # noqa: E731
+    note = lambda line: err.print(views.plain(line), style="yellow", markup=False, highlight=False,  # noqa: E731
+                                  soft_wrap=True)
     values = _settings.DEFAULT.as_dict()
     mode = a.mode
     bots = _bot_list(a.bots) if a.bots else []
@@ -441,7 +442,8 @@ def cmd_ttest(a: argparse.Namespace) -> int:
         raise UsageError(f"unknown backend '{a.backend}'; choose one of: {', '.join(runner.BACKENDS)}")
     w, h = parse_field(a.field)
     err = Console(stderr=True)
-    note = lambda line: err.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)  # noqa: E731
+    note = lambda line: err.print(views.plain(line), style="yellow", markup=False, highlight=False,  # noqa: E731
+                                  soft_wrap=True)
     roster = _resolve_roster([a.bot] + [o for o in opponents if o != a.bot], note)
     if a.bot not in roster:
         raise UsageError(f"the bot under test '{a.bot}' cannot play (see above)")

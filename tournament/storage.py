@@ -6,6 +6,7 @@ only whole battles behind; running the same tournament again plays just the miss
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
 import time
 from pathlib import Path
@@ -99,16 +100,22 @@ class Store:
         self.path = Path(path)
         try:
             if self.path.parent and not self.path.parent.exists():
-                self.path.parent.mkdir(parents=True, exist_ok=True)
+                self.path.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
             if self.path.is_dir():
                 raise StorageError(f"--db {self.path} is a folder: give a file path, e.g. {self.path / 'tournaments.sqlite'}")
+            if not self.path.exists():        # private: readable and writable by its owner only
+                os.close(os.open(self.path, os.O_CREAT | os.O_WRONLY, 0o600))
             self.db = sqlite3.connect(str(self.path), timeout=30)
             tables = {r[0] for r in self.db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
             if tables and "tournaments" not in tables:
                 self.db.close()
                 raise StorageError(f"{self.path} is an SQLite file of something else (tables: "
                                    f"{', '.join(sorted(tables)[:5])}); it is left untouched: give another --db")
-            self.db.execute("PRAGMA journal_mode=WAL")
+            old_mask = os.umask(0o077)        # the -wal and -shm files SQLite makes next to it, too
+            try:
+                self.db.execute("PRAGMA journal_mode=WAL")
+            finally:
+                os.umask(old_mask)
             self.db.execute("PRAGMA synchronous=NORMAL")
             self.db.executescript(SCHEMA)
             self.db.execute("SELECT id, mode, config, schedule, command, created, updated FROM tournaments LIMIT 0")

@@ -80,7 +80,7 @@ class LiveView:
 
     def note(self, line: str) -> None:
         """One line about a problem (a failed battle, a skipped plugin), above the progress bar."""
-        self.console.print(line, style="yellow", markup=False, highlight=False, soft_wrap=True)
+        self.console.print(plain_lines(line), style="yellow", markup=False, highlight=False, soft_wrap=True)
 
 
 # Short headers for a narrow terminal, with the legend printed under the table; the first three
