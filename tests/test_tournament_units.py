@@ -9,7 +9,7 @@ from scipy import stats as sps
 
 from robozoo.arena.results import BattleResult, RoundResult
 from robozoo.arena.scoring import Score
-from robozoo.tournament import battlefile, ratings, schedule, stats, tables
+from robozoo.tournament import ratings, robocode_files, schedule, stats, tables
 from robozoo.tournament.schedule import Settings
 from robozoo.tournament.storage import Store
 
@@ -230,7 +230,7 @@ robocode.battle.selectedRobots=sample.Corners,sample.Walls*,sample.SpinBot 1.0
 def test_battle_file_parsing(tmp_path):
     p = tmp_path / "x.battle"
     p.write_text(BATTLE)
-    bf = battlefile.load(p, ["corners", "walls", "spinbot", "sittingduck"])
+    bf = robocode_files.load(p, ["corners", "walls", "spinbot", "sittingduck"])
     assert bf.robots == ["corners", "walls", "spinbot"]
     assert (bf.width, bf.height, bf.rounds, bf.gun_cooling_rate, bf.inactivity_time) == (1000, 700, 4, 0.2, 300)
     assert bf.ignored == ["robocode.battle.hideEnemyNames"]
@@ -239,11 +239,11 @@ def test_battle_file_parsing(tmp_path):
 def test_battle_file_errors_name_the_problem(tmp_path):
     p = tmp_path / "x.battle"
     p.write_text(BATTLE.replace("sample.Walls*", "sample.Nosuch"))
-    with pytest.raises(battlefile.BattleFileError, match="'sample.Nosuch'.*known bots: corners"):
-        battlefile.load(p, ["corners", "walls", "spinbot"])
+    with pytest.raises(robocode_files.BattleFileError, match="'sample.Nosuch'.*known bots: corners"):
+        robocode_files.load(p, ["corners", "walls", "spinbot"])
     p.write_text(BATTLE.replace("numRounds=4", "numRounds=four"))
-    with pytest.raises(battlefile.BattleFileError, match="numRounds"):
-        battlefile.load(p, ["corners", "walls", "spinbot"])
+    with pytest.raises(robocode_files.BattleFileError, match="numRounds"):
+        robocode_files.load(p, ["corners", "walls", "spinbot"])
 
 
 def test_results_file_format():
@@ -262,5 +262,5 @@ def test_results_file_format():
 def test_shipped_example_battle_file_parses():
     from pathlib import Path
     p = Path(__file__).resolve().parents[1] / "examples" / "corners-vs-walls.battle"
-    bf = battlefile.load(p, ["corners", "walls"])
+    bf = robocode_files.load(p, ["corners", "walls"])
     assert bf.robots == ["corners", "walls"] and bf.rounds == 10

@@ -172,7 +172,7 @@ def build_parser() -> Parser:
     s.add_argument("--log", action="store_true", help="print a bot's console (its prints, warnings and "
                    "tracebacks, battle by battle; --bot NAME, or every bot that has one)")
 
-    t = sub.add_parser("ttest", help="the paper's t-test protocol (Tables 1 and 2)",
+    t = sub.add_parser("ttest", help="the paper's t-test evaluation (Tables 1 and 2)",
                        description="For each opponent and each battle count N: N battles of the opponent "
                        "against itself (its win %) and N battles of the bot against it (the bot's win %); "
                        "then Welch's unequal-variance t-test of the two lists of win percentages.")
@@ -265,7 +265,7 @@ def _check_output(path: str | None, flag: str, is_dir: bool = False) -> None:
 def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     from rich.console import Console
 
-    from robozoo.tournament import battlefile, runner, schedule, session, tables, views
+    from robozoo.tournament import robocode_files, runner, schedule, session, tables, views
     from robozoo.tournament.storage import Store
 
     err = Console(stderr=True)
@@ -276,7 +276,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     bots = _bot_list(a.bots) if a.bots else []
     if a.battle_file:
         from robozoo.bots.registry import available
-        bf = battlefile.load(a.battle_file, lambda: available().keys())
+        bf = robocode_files.load(a.battle_file, lambda: available().keys())
         values.update(rounds=bf.rounds, width=bf.width, height=bf.height,
                       gun_cooling_rate=bf.gun_cooling_rate, inactivity_time=bf.inactivity_time)
         if bf.ignored:
@@ -429,7 +429,7 @@ def cmd_show(a: argparse.Namespace) -> int:
 def cmd_ttest(a: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from robozoo.tournament import protocol, runner
+    from robozoo.tournament import runner, ttest
     counts = _int_list(a.battles, "--battles")
     if len(counts) < 2:
         raise UsageError("--battles needs at least two counts for a t-test, e.g. 10,100,500")
@@ -450,11 +450,11 @@ def cmd_ttest(a: argparse.Namespace) -> int:
     opponents = [o for o in opponents if o in roster]
     if not opponents:
         raise UsageError("none of the opponents can play (see above)")
-    report = protocol.run_ttest(a.bot, opponents, counts, rounds=a.rounds, seed=a.seed, width=w, height=h,
+    report = ttest.run_ttest(a.bot, opponents, counts, rounds=a.rounds, seed=a.seed, width=w, height=h,
                                 alpha=a.alpha, db=a.db,
                                 runner=runner.make_runner(a.backend, a.workers), live=not a.quiet,
                                 console=err)
-    protocol.show(report)
+    ttest.show(report)
     if a.json:
         from robozoo.tournament.session import clean_nan
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
@@ -520,7 +520,7 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except Exception as exc:   # one line for the known failure kinds
         from robozoo.bots.registry import BotError
-        from robozoo.tournament.battlefile import BattleFileError
+        from robozoo.tournament.robocode_files import BattleFileError
         from robozoo.tournament.storage import StorageError
         from robozoo.tournament.replay import ReplayError, ReplayUsageError
         if isinstance(exc, (BotError, BattleFileError, StorageError, ReplayError, ReplayUsageError)):

@@ -220,7 +220,7 @@ def schedule(mode: str, entrants: list[Entrant], settings: Settings, seed: int =
 
 def custom(name: str, groups: list[tuple[Entrant, ...]], counts: list[int], settings: Settings,
            seed: int = 0) -> Tournament:
-    """A tournament of explicit groups, each played ``counts[i]`` times (used by the t-test protocol).
+    """A tournament of explicit groups, each played ``counts[i]`` times (used by the paper's t-test evaluation, tournament.ttest).
 
     A group may hold the same bot twice (self-play); its labels are made unique the way Robocode
     names duplicates: ``corners``, ``corners (1)``.

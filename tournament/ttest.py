@@ -1,4 +1,4 @@
-"""The paper's evaluation protocol (Tables 1 and 2), as ``tournament ttest`` runs it.
+"""The paper's t-test evaluation (Tables 1 and 2), as ``tournament ttest`` runs it.
 
 For each opponent O and each battle count N: N battles of O against itself, whose win percentage
 is that of the first O; and N battles of the bot under test against O, whose win percentage is
