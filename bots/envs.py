@@ -170,6 +170,25 @@ class _LearnerProgram(BotDriver):
         self._close()
 
 
+def learner_args(action_type: str, actions, action_repeat: int, max_cycles: int | None) -> tuple[str, ...]:
+    """Check the learner's arguments of the Gym and vector envs (one line each); the action names."""
+    if action_type not in ACTION_TYPES:
+        raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
+    if int(action_repeat) < 1:
+        raise ValueError("action_repeat must be at least 1")
+    if max_cycles is not None and max_cycles < 1:
+        raise ValueError(f"max_cycles must be at least 1 (or None: the round decides), got {max_cycles!r}")
+    if isinstance(actions, str):
+        if actions not in ACTION_SETS:
+            raise ValueError(f"actions {actions!r}: choose {', '.join(ACTION_SETS)} or a tuple of names")
+        actions = ACTION_SETS[actions]
+    actions = tuple(actions)
+    unknown = [a for a in actions if a not in PAPER_ACTIONS + TACTICS_ACTIONS]
+    if unknown or not actions:
+        raise ValueError(f"unknown actions {unknown}: use names from {PAPER_ACTIONS + TACTICS_ACTIONS}")
+    return actions
+
+
 class ArenaEnv(_pz.NoCopy, gymnasium.Env):
     """One learner against bots; see the module docstring for the arguments and spaces."""
 
@@ -179,23 +198,10 @@ class ArenaEnv(_pz.NoCopy, gymnasium.Env):
                  action_type: str = "normalized", actions: str | Sequence[str] = "paper",
                  action_repeat: int = 1, reward="score", max_cycles: int | None = None,
                  name: str = "learner", render_mode: str | None = None, **kwargs):
-        if action_type not in ACTION_TYPES:
-            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
-        if int(action_repeat) < 1:
-            raise ValueError("action_repeat must be at least 1")
+        actions = learner_args(action_type, actions, action_repeat, max_cycles)
         self.discrete = action_type == "discrete"
-        if isinstance(actions, str):
-            if actions not in ACTION_SETS:
-                raise ValueError(f"actions {actions!r}: choose {', '.join(ACTION_SETS)} or a tuple of names")
-            actions = ACTION_SETS[actions]
-        actions = tuple(actions)
-        unknown = [a for a in actions if a not in PAPER_ACTIONS + TACTICS_ACTIONS]
-        if unknown or not actions:
-            raise ValueError(f"unknown actions {unknown}: use names from {PAPER_ACTIONS + TACTICS_ACTIONS}")
         self.actions = actions
         self.action_repeat = int(action_repeat)
-        if max_cycles is not None and max_cycles < 1:
-            raise ValueError(f"max_cycles must be at least 1 (or None: the round decides), got {max_cycles!r}")
         self.max_cycles = max_cycles
         self.name = name
         self.render_mode = render_mode

@@ -61,8 +61,7 @@ from robozoo.arena import validation
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.observation import OBS_HIGH, OBS_LOW
 from robozoo.arena.engines import compiled
-from robozoo.bots.envs import ACTION_SETS, ACTION_TYPES, _LearnerProgram, _opponents
-from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
+from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
 
 INFOS = ("stats", "rich")
 _SETTINGS = ("width", "height", "gun_cooling_rate", "inactivity_time", "num_rounds")
@@ -86,12 +85,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         if render_mode is not None:
             raise ValueError(f"render_mode={render_mode!r}: the vector env does not draw; render one "
                              f"battle with gymnasium.make('robozoo:robozoo/Arena-v0', render_mode=...)")
-        if action_type not in ACTION_TYPES:
-            raise ValueError(f"action_type {action_type!r} is not one of {', '.join(ACTION_TYPES)}")
-        if int(action_repeat) < 1:
-            raise ValueError("action_repeat must be at least 1")
-        if max_cycles is not None and max_cycles < 1:
-            raise ValueError(f"max_cycles must be at least 1 (or None: the round decides), got {max_cycles!r}")
+        actions = learner_args(action_type, actions, action_repeat, max_cycles)
         if infos not in INFOS:
             raise ValueError(f"infos={infos!r} is not one of {', '.join(map(repr, INFOS))}")
         try:
@@ -104,14 +98,6 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         self.nan = validation.check_nan(nan)
         self.discrete = action_type == "discrete"
         self.action_type = action_type
-        if isinstance(actions, str):
-            if actions not in ACTION_SETS:
-                raise ValueError(f"actions {actions!r}: choose {', '.join(ACTION_SETS)} or a tuple of names")
-            actions = ACTION_SETS[actions]
-        actions = tuple(actions)
-        unknown = [a for a in actions if a not in PAPER_ACTIONS + TACTICS_ACTIONS]
-        if unknown or not actions:
-            raise ValueError(f"unknown actions {unknown}: use names from {PAPER_ACTIONS + TACTICS_ACTIONS}")
         self.actions = actions
         factories = _opponents(opponents if opponents is not None else opponent)
         names = _pz.robot_names([name] + [str(getattr(f, "name", None) or f"opponent_{i}")
