@@ -80,7 +80,8 @@ squashed by tanh, rivals alive as a fraction, time), what it knows of its rival 
 scanned robot still alive: whether one was seen, the scan's age, bearing from the gun and from the
 body as sin/cos, distance / field diagonal, energy, heading, velocity; the bearing is recomputed
 every tick from the rival's last scanned position), and the step's events as 0/1 flags.
-``infos[agent]``: ``status`` (``RobotStatus``) and ``events`` (the step's Robocode events),
+``infos[agent]``: ``status`` (``RobotStatus``), ``events`` (the step's Robocode events) and, with
+``"commands"``, ``action_mask`` (every action allowed: Robocode refuses no command),
 what plugin bots consume, and on the agent's last step ``won`` (it outlived every other robot).
 ``state()`` is the true state of every robot (``STATE_FIELDS``).
 
@@ -298,6 +299,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         observations = {a: self.observe(a) for a in self.agents}
         infos = {a: {"status": self.arena.status(self.arena.bodies[self._index[a]]), "events": []}
                  for a in self.agents}
+        self._add_masks(infos)
         if self.render_mode == "human":
             self.render()
         return observations, infos
@@ -353,6 +355,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
                 intents[i] = None
             if terms[agent] or truncs[agent]:
                 infos[agent]["won"] = body.alive and others_dead(body)
+        self._add_masks(infos)
         self.agents = [a for a in agents if not (terms[a] or truncs[a])]
         if not self.agents:
             if not arena.round_over and self.finish_rounds and not truncate:
@@ -363,6 +366,12 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         if self.render_mode == "human":
             self.render()
         return obs, rewards, terms, truncs, infos
+
+    def _add_masks(self, infos: dict) -> None:
+        """``"commands"``: each info's ``action_mask`` (int8, one per action; every command is always allowed)."""
+        if self.action_type == "commands":
+            for info in infos.values():
+                info["action_mask"] = np.ones(len(PAPER_ACTIONS), dtype=np.int8)
 
     def render(self):
         if self.render_mode is None or self.arena is None:

@@ -40,7 +40,8 @@ render_mode     None          ``"rgb_array"`` or ``"human"``
 Observation: ``Box(33)``, the parallel env's (``robozoo.arena.pettingzoo_env.OBS_FIELDS``); event flags
 cover every tick of the step. ``info``: ``status``, ``events`` (all of the step's), ``ticks``
 (``(status, events)`` of each tick, what ``robozoo.agents.dqn.gym_frames.KnowledgeFrames`` draws from),
-and at the episode's end ``won`` (the learner outlived every opponent) and ``scores``. The
+with ``"discrete"`` ``action_mask`` (every action always allowed), and at the episode's end ``won``
+(the learner outlived every opponent) and ``scores``. The
 learner is an AdvancedRobot; with the paper's actions its gun and radar stay fixed to the body.
 """
 from __future__ import annotations
@@ -232,6 +233,8 @@ class ArenaEnv(_pz.NoCopy, gymnasium.Env):
             self._program.start(info["status"])
         self._steps = 0
         self._done = False
+        if self.discrete:           # every action is always allowed (a blocking call on a hot gun waits)
+            info["action_mask"] = np.ones(len(self.actions), dtype=np.int8)
         return obs[self.name], info
 
     def step(self, action):
@@ -267,6 +270,8 @@ class ArenaEnv(_pz.NoCopy, gymnasium.Env):
         self._steps += 1
         trunc = not term and self.max_cycles is not None and self._steps >= self.max_cycles
         info = {"status": info["status"], "events": events, "ticks": ticks}
+        if self.discrete:
+            info["action_mask"] = np.ones(len(self.actions), dtype=np.int8)
         if term or trunc:
             self._done = True
             if self._program is not None:

@@ -331,3 +331,17 @@ def test_action_type_names_mean_one_thing_in_every_env():
     defaults = {cls: inspect.signature(cls).parameters["action_type"].default
                 for cls in (pettingzoo_env.RobocodeParallelEnv, ArenaEnv, ArenaVectorEnv)}
     assert set(defaults.values()) == {"normalized"}
+
+
+def test_discrete_modes_give_action_masks():
+    from robozoo.bots.envs import ArenaEnv
+    penv = arena.parallel_env(action_type="commands")
+    _, infos = penv.reset(seed=0)
+    assert all(i["action_mask"].tolist() == [1] * 5 for i in infos.values())
+    _, _, _, _, infos = penv.step({a: 0 for a in penv.agents})
+    assert all(i["action_mask"].dtype == np.int8 for i in infos.values())
+    env = ArenaEnv(opponent="walls", action_type="discrete", actions="tactics", max_cycles=3)
+    _, info = env.reset(seed=0)
+    assert info["action_mask"].tolist() == [1] * 8
+    assert "action_mask" in env.step(0)[4]
+    assert "action_mask" not in ArenaEnv(opponent="walls").reset(seed=0)[1]
