@@ -15,8 +15,8 @@ cdef class RoundLoop:
 
 
 cdef class _TickGuard:
-    cdef public object budget
+    cdef public object budget, battle_time
     cdef public long max_skipped
     cdef public double hard
     cdef public bint use_alarm
-    cdef public list consecutive, pending_skips, skipped_total, disabled
+    cdef public list consecutive, pending_skips, skipped_total, disabled, spent, out_of_time

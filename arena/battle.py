@@ -46,7 +46,8 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
                 config: ArenaConfig, seed: int = 0, turn_budget_ms: float | None = None,
                 max_skipped_turns: int = rules.MAX_SKIPPED_TURNS, hang_timeout_s: float = 10.0,
                 on_tick: Callable[[Arena], None] | None = None, labels: Sequence[str] | None = None,
-                start_positions=None, engine: str | None = None) -> BattleResult:
+                start_positions=None, engine: str | None = None,
+                bot_time_per_round_s: float | None = None) -> BattleResult:
     """Fight ``config.num_rounds`` rounds between ``controllers`` (robot ``names``, unique).
 
     ``turn_budget_ms`` is the time a controller may use per tick (None: unlimited). A slower tick
@@ -57,6 +58,9 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     rendering). ``start_positions`` (one ``(x, y, heading_deg)`` per robot) starts every round
     there instead of at the seeded random placement, as a ``.battle`` file's initialPositions.
     ``engine`` picks the engine ("native" or "python"; None: ``robozoo.arena.engines.ENGINE``).
+    ``bot_time_per_round_s``: each bot's thinking time for the battle is capped at this many seconds
+    a round (None: no cap); a bot past it is disabled for the rest of the battle, whose rounds are
+    still played and scored, so a stalling bot costs only itself and never holds the battle up.
     """
     if config.num_rounds < 1:
         raise ValueError("rounds must be at least 1")
@@ -67,7 +71,8 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     result = BattleResult(names=list(names), bots=list(labels or names), seed=seed,
                           crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0),
                           engine=engine_name(arena_cls))
-    with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s) as guard, _bot_output():
+    battle_time = None if bot_time_per_round_s is None else bot_time_per_round_s * config.num_rounds
+    with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s, battle_time) as guard, _bot_output():
         _play_rounds(arena, list(controllers), guard, result, config.num_rounds, on_tick, start_positions)
     for name, c in zip(names, controllers):
         text = _console_text(c)
@@ -169,6 +174,12 @@ class RoundLoop:
                         for i, (d, b) in enumerate(zip(self.drivers, bodies))]
         self.dead = [False] * len(bodies)
         self.crashed = [False] * len(bodies)
+        for i, d in enumerate(self.drivers):
+            if d is not None and guard.out_of_time and guard.out_of_time[i]:   # out of time: disabled at once
+                d.crashed, d.error = True, _out_of_time(guard)
+                self.crashed[i] = True
+                self.result.crashes[bodies[i].name] += 1
+                arena.drain(i)
 
     def tick(self) -> list[list]:
         """One tick; the controllers get their status and events. Returns every robot's events."""
@@ -188,7 +199,9 @@ class RoundLoop:
                 intents[i] = guard.call(i, d.step, arena.status(b), evs)
                 if guard.disabled[i] and not d.crashed:
                     d.crashed = True
-                    d.error = "skipped too many turns"
+                    d.error = _out_of_time(guard) if guard.out_of_time[i] else "skipped too many turns"
+                    if hasattr(d, "errors"):
+                        d.errors.append(d.error)
                 if d.crashed and not crashed[i]:
                     crashed[i] = True
                     result.crashes[b.name] += 1
@@ -217,6 +230,10 @@ class RoundLoop:
 
 def _copy(score: Score) -> Score:
     return Score.from_dict(score.as_dict())
+
+
+def _out_of_time(guard: "_TickGuard") -> str:
+    return f"used more than its {guard.battle_time:g} s of thinking time in this battle"
 
 
 class _Watchdog:
@@ -265,8 +282,14 @@ class _TickGuard:
     applies, so results never depend on timing.
     """
 
-    def __init__(self, budget_ms: float | None, max_skipped: int, hang_timeout_s: float):
+    def __init__(self, budget_ms: float | None, max_skipped: int, hang_timeout_s: float,
+                 battle_time_s: float | None = None):
         self.budget = None if budget_ms is None else budget_ms / 1000.0
+        # each bot's thinking time for the whole battle: past it, the bot is disabled for the rest of
+        # the battle (its rounds are still played and scored), so no bot can stall a battle for long
+        self.battle_time = battle_time_s
+        self.spent: list[float] = []
+        self.out_of_time: list[bool] = []
         self.max_skipped = max_skipped
         self.hard = hang_timeout_s if self.budget is None else min(hang_timeout_s, max(0.5, 100 * self.budget))
         self.use_alarm = (self.hard > 0 and hasattr(signal, "setitimer")
@@ -286,6 +309,9 @@ class _TickGuard:
         self.pending_skips = [0] * n
         self.skipped_total = [0] * n
         self.disabled = [False] * n
+        if len(self.spent) != n:           # the battle's first round: the clocks start
+            self.spent = [0.0] * n
+            self.out_of_time = [False] * n
 
     def protect(self, controller, fn, *args):
         """Call into a controller: whatever it raises (BaseException too) disables it, never the battle."""
@@ -306,13 +332,20 @@ class _TickGuard:
             watchdog.since = None
 
     def call(self, i: int, fn, *args):
-        if self.budget is None:
+        if self.budget is None and self.battle_time is None:
             return self.protect(getattr(fn, "__self__", None), fn, *args)
-        if self.disabled[i]:
+        if self.disabled[i] or self.out_of_time[i]:
             return None
         start = time.perf_counter()
         intent = self.protect(getattr(fn, "__self__", None), fn, *args)
         elapsed = time.perf_counter() - start
+        if self.battle_time is not None:
+            self.spent[i] += elapsed
+            if self.spent[i] > self.battle_time:     # disabled for the rest of the battle
+                self.out_of_time[i] = self.disabled[i] = True
+                return None
+        if self.budget is None:
+            return intent
         if elapsed <= self.budget:
             self.consecutive[i] = 0
             return intent

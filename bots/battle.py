@@ -62,7 +62,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
                hang_timeout_s: float = 10.0, on_tick: Callable[[Arena], None] | None = None,
                start_positions: list[tuple[float, float, float]] | None = None,
                isolate: bool = True, trusted: Sequence[str] = (), limits=None,
-               engine: str | None = None) -> BattleResult:
+               engine: str | None = None, bot_time_per_round_s: float | None = None) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
 
     The battle settings' defaults and limits are ``robozoo.arena.settings``'s (``**settings.run_kwargs()``
@@ -70,6 +70,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
     see ``sandboxed``; ``limits`` (a ``robozoo.bots.sandbox.Limits``) caps the sandboxed bots. A plugin
     that cannot start in its sandbox plays disabled (every round counts as a crash). ``engine``:
     "native" or "python" (None: the one ``ROBOZOO_ENGINE`` picks, ``robozoo.arena.engines``).
+    ``bot_time_per_round_s`` caps each bot's thinking time (``play_battle``; tournaments set it).
     """
     if rounds < 1:
         raise ValueError("rounds must be at least 1")
@@ -92,7 +93,8 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
         return play_battle(controllers, names, [c.advanced for c in controllers], config,
                            seed, turn_budget_ms, max_skipped_turns, hang_timeout_s, on_tick,
                            labels=[b if isinstance(b, str) else b.__name__ for b in bots],
-                           start_positions=start_positions, engine=engine)
+                           start_positions=start_positions, engine=engine,
+                           bot_time_per_round_s=bot_time_per_round_s)
     finally:
         for c in boxes:
             c.close()

@@ -141,6 +141,11 @@ def build_parser() -> Parser:
     r.add_argument("--results", metavar="FILE", help="also write Robocode's own results-file format "
                    "(one block per battle, in schedule order)")
     r.add_argument("--quiet", action="store_true", help="no live progress view")
+    r.add_argument("--bot-time-per-round", type=POSITIVE, default=_settings.BOT_TIME_PER_ROUND_S, metavar="S",
+                   help=f"seconds of thinking time a bot has per round, summed over its battle (default "
+                   f"{_settings.BOT_TIME_PER_ROUND_S:g}); past it the bot is disabled for the rest of the battle, "
+                   "which is still played and scored, so a stalling bot cannot hold a battle up or get it "
+                   "thrown out")
     r.add_argument("--verbose", action="store_true", help="print each bot's console (prints, warnings, "
                    "tracebacks) as its battles end")
     r.add_argument("--skip-broken", action="store_true", help="play without the bots that cannot be imported, "
@@ -314,7 +319,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
                          f"--skip-broken to play the tournament without them")
     try:
         settings = schedule.Settings(turn_budget_ms=a.turn_budget_ms, max_skipped_turns=a.max_skipped_turns,
-                                     **values)
+                                     bot_time_per_round_s=a.bot_time_per_round, **values)
     except ValueError as exc:       # e.g. a battle file's field outside Robocode's limits
         raise UsageError(str(exc)) from None
     try:

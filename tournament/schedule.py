@@ -12,7 +12,7 @@ from itertools import combinations
 from pathlib import Path
 
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
-from robozoo.arena.settings import DEFAULT, BattleSettings
+from robozoo.arena.settings import BOT_TIME_PER_ROUND_S, DEFAULT, BattleSettings
 
 MODES = ("round-robin", "melee", "series")
 
@@ -32,9 +32,13 @@ class Settings:
     inactivity_time: int = DEFAULT.inactivity_time
     turn_budget_ms: float | None = None
     max_skipped_turns: int = MAX_SKIPPED_TURNS
+    bot_time_per_round_s: float | None = BOT_TIME_PER_ROUND_S
 
     def __post_init__(self) -> None:
         self.battle_settings()          # the engine's limits (ValueError with the allowed range)
+        t = self.bot_time_per_round_s
+        if t is not None and not (isinstance(t, (int, float)) and t == t and 0 < t < float("inf")):
+            raise ValueError(f"--bot-time-per-round must be a positive number of seconds, got {t!r}")
 
     def battle_settings(self) -> BattleSettings:
         return BattleSettings(self.width, self.height, self.rounds, self.gun_cooling_rate, self.inactivity_time)
