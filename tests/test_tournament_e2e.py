@@ -149,7 +149,7 @@ def test_battle_file(capsys, tmp_path):
     assert doc["mode"] == "series" and doc["rounds"] == 2 and doc["field"] == "640x480"
     assert doc["settings"]["gun_cooling_rate"] == 0.2 and doc["settings"]["inactivity_time"] == 200
     lines = res.read_text().splitlines()
-    assert lines[0] == "Results for 2 rounds" and lines[2].startswith("1st: spinbot\t")
+    assert lines[0] == "Results for 2 rounds" and lines[2].startswith("1st: sample.SpinBot\t")   # Robocode's names
 
 
 def _wait_for_battles(db, n, proc, limit=120):

@@ -389,8 +389,17 @@ def to_json(lb: Leaderboard) -> dict:
 
 
 def results_file(lb_rows: list[BotRow], rounds: int) -> str:
-    """Robocode's ``-results`` file format for one set of rows (one battle, or a summed set)."""
-    return robocode_files.results_text([(r.name, r.score) for r in lb_rows], rounds)
+    """Robocode's ``-results`` file format for one set of rows (one battle, or a summed set), with
+    Robocode's robot names for the sample bots (``sample.Walls``, ``sample.Walls (2)``)."""
+    return robocode_files.results_text([(robocode_label(r.name), r.score) for r in lb_rows], rounds)
+
+
+def robocode_label(label: str) -> str:
+    """A tournament label as Robocode names the robot: a sample bot by its class name."""
+    from robozoo.bots.table import BY_NAME
+    name, sep, rest = label.partition(" (")
+    row = BY_NAME.get(name.lower())
+    return (row.robocode + sep + rest) if row is not None and row.robocode else label
 
 
 def battle_rows(res: BattleResult) -> list[BotRow]:
