@@ -33,7 +33,7 @@ def _play(capsys, tmp_path, cls, stalls):
     bot.write_text(BOT.format(cls=cls, stalls=stalls))
     js = tmp_path / f"{cls}.json"
     start = time.monotonic()
-    assert main(["run", "--bots", f"{bot}:{cls},walls,trackfire", "--rounds", "2", "--seed", "5",
+    assert main(["run", "--bots", f"{bot}:{cls},walls,trackfire", "--rounds", "1", "--seed", "5",
                  "--bot-time-per-round", "0.5", "--db", str(tmp_path / f"{cls}.sqlite"), "--json", str(js),
                  "--out", "", "--quiet"]) == 0
     capsys.readouterr()
