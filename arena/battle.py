@@ -22,6 +22,7 @@ from robozoo.arena.results import BattleResult, RoundResult
 from robozoo.arena import rules
 from robozoo.arena.controller import Controller
 from robozoo.arena.scoring import Score
+from robozoo.arena.settings import HANG_TIMEOUT_S
 
 
 class BotTimeout(Exception):
@@ -44,7 +45,7 @@ def robot_names(names: Sequence[str]) -> list[str]:
 
 def play_battle(controllers: Sequence[Controller], names: Sequence[str], advanced: Sequence[bool],
                 config: ArenaConfig, seed: int = 0, turn_budget_ms: float | None = None,
-                max_skipped_turns: int = rules.MAX_SKIPPED_TURNS, hang_timeout_s: float = 10.0,
+                max_skipped_turns: int = rules.MAX_SKIPPED_TURNS, hang_timeout_s: float = HANG_TIMEOUT_S,
                 on_tick: Callable[[Arena], None] | None = None, labels: Sequence[str] | None = None,
                 start_positions=None, engine: str | None = None,
                 bot_time_per_round_s: float | None = None) -> BattleResult:

@@ -113,6 +113,7 @@ from robozoo.arena.engines import Arena
 from robozoo.arena.observation import (AGE_SCALE, OBS_FIELDS, OBS_HIGH, OBS_LOW, TIME_SCALE,  # noqa: F401
                                        Knowledge, clip)
 from robozoo.arena.results import BattleResult
+from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
 
 metadata = {"name": "robozoo_arena_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
             "is_parallelizable": True}
@@ -182,14 +183,14 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
 
     metadata = metadata
 
-    def __init__(self, num_robots: int | None = None, width: int = 800, height: int = 600,
+    def __init__(self, num_robots: int | None = None, width: int = DEFAULT.width, height: int = DEFAULT.height,
                  names: list[str] | None = None, advanced: bool | list[bool] = True,
                  opponents=(), opponent_names: list[str] | None = None,
                  action_type: str = "normalized", action_repeat: int = 1, reward="score",
                  max_cycles: int | None = None, finish_rounds: bool = True, num_rounds: int = 1,
                  gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE,
                  inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME,
-                 turn_budget_ms: float | None = None, hang_timeout_s: float = 10.0,
+                 turn_budget_ms: float | None = None, hang_timeout_s: float = HANG_TIMEOUT_S,
                  render_mode: str | None = None, render_scale: float = 1.0, nan: str = "raise"):
         opponents = list(opponents or ())
         if names is None:

@@ -20,6 +20,8 @@ MIN_FIELD = 400
 MAX_FIELD = 5000
 # a .battle file without robocode.battle.numRounds plays Robocode's default of 10 rounds
 BATTLE_FILE_ROUNDS = 10
+# a bot call that runs this long in one tick is a hang: the bot is disabled (robozoo.arena.battle's guard)
+HANG_TIMEOUT_S = 10.0
 # a tournament bot's thinking time, seconds a round (about 100x what the slowest shipped bot uses):
 # past it the bot is disabled for the rest of its battle, so stalling costs only the staller
 BOT_TIME_PER_ROUND_S = 2.0

@@ -28,6 +28,7 @@ from robozoo.arena.engines import arena_class, engine_name
 from robozoo.arena.observation import Knowledge, store_rows
 from robozoo.arena.results import BattleResult
 from robozoo.arena import rules
+from robozoo.arena.settings import HANG_TIMEOUT_S
 
 REWARDS = ("score", "energy")
 
@@ -52,7 +53,7 @@ class Lanes:
                  config: ArenaConfig, *, program: Callable[[], object] | None = None,
                  action_repeat: int = 1, reward="score", max_cycles: int | None = None,
                  finish_rounds: bool = True, turn_budget_ms: float | None = None,
-                 hang_timeout_s: float = 10.0, engine: str | None = None, rich: bool = False,
+                 hang_timeout_s: float = HANG_TIMEOUT_S, engine: str | None = None, rich: bool = False,
                  on_tick: Callable[[int, object], None] | None = None):
         if n < 1:
             raise ValueError(f"num_envs must be at least 1, got {n}")

@@ -17,7 +17,7 @@ from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena
 from robozoo.arena.results import BattleResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
-from robozoo.arena.settings import DEFAULT
+from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
 from robozoo.bots.driver import BotDriver
 from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, resolve
 
@@ -59,7 +59,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
                width: int = DEFAULT.width, height: int = DEFAULT.height,
                gun_cooling_rate: float = DEFAULT.gun_cooling_rate, inactivity_time: int = DEFAULT.inactivity_time,
                turn_budget_ms: float | None = None, max_skipped_turns: int = MAX_SKIPPED_TURNS,
-               hang_timeout_s: float = 10.0, on_tick: Callable[[Arena], None] | None = None,
+               hang_timeout_s: float = HANG_TIMEOUT_S, on_tick: Callable[[Arena], None] | None = None,
                start_positions: list[tuple[float, float, float]] | None = None,
                isolate: bool = True, trusted: Sequence[str] = (), limits=None,
                engine: str | None = None, bot_time_per_round_s: float | None = None) -> BattleResult:

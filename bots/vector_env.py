@@ -61,6 +61,7 @@ from robozoo.arena import validation
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.observation import OBS_HIGH, OBS_LOW
 from robozoo.arena.engines import compiled
+from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
 from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
 
 INFOS = ("stats", "rich")
@@ -75,10 +76,10 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
     def __init__(self, num_envs: int = 1, opponent: str | Sequence = "walls", opponents: Sequence | None = None,
                  action_type: str = "normalized", actions: str | Sequence[str] = "paper",
                  action_repeat: int = 1, reward: str = "score", max_cycles: int | None = None,
-                 name: str = "learner", width: int = 800, height: int = 600,
+                 name: str = "learner", width: int = DEFAULT.width, height: int = DEFAULT.height,
                  gun_cooling_rate: float = _pz.rules.DEFAULT_GUN_COOLING_RATE,
                  inactivity_time: int = _pz.rules.DEFAULT_INACTIVITY_TIME, num_rounds: int = 1,
-                 finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = 10.0,
+                 finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = HANG_TIMEOUT_S,
                  nan: str = "raise", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  infos: str = "stats", copy: bool = True, engine: str | None = None,
                  num_workers: int = 1, render_mode: str | None = None):

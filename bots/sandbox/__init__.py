@@ -35,6 +35,7 @@ from typing import Sequence
 from robozoo.arena.commands import Intent
 from robozoo.arena.events import Event, RoundEndedEvent
 from robozoo.arena.status import RobotStatus
+from robozoo.arena.settings import HANG_TIMEOUT_S
 from robozoo.bots import protocol
 
 JAIL = Path(__file__).resolve().parent / "jail.py"
@@ -176,7 +177,7 @@ class SandboxController:
     """
 
     def __init__(self, command: Sequence[str], name: str, copy_in: dict[str, str] | None = None,
-                 reply_timeout_s: float = 10.0, limits: Limits = DEFAULT_LIMITS,
+                 reply_timeout_s: float = HANG_TIMEOUT_S, limits: Limits = DEFAULT_LIMITS,
                  expose: Sequence[str] = ()):
         self.name = name
         self.reply_timeout_s = reply_timeout_s
@@ -387,7 +388,7 @@ class _LogConsole:
         return f"{head}\n[... {size - 2 * half} bytes dropped ...]\n{tail}"
 
 
-def controller_for(spec: str, name: str, reply_timeout_s: float = 10.0,
+def controller_for(spec: str, name: str, reply_timeout_s: float = HANG_TIMEOUT_S,
                    limits: Limits = DEFAULT_LIMITS) -> SandboxController:
     """The sandboxed controller of a plugin spec (file, entry point) or an ``exec:`` program."""
     try:
