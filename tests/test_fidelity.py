@@ -1,7 +1,7 @@
 """Fidelity tooling (tools/fidelity.py) and robozoo behaviour the real Robocode engine established.
 
 The expectations in the ``test_real_*`` cases come from real Robocode 1.9.3.9 battles cached in
-``leaderboards/fidelity-real.json`` (35 rounds, -DRANDOMSEED 1 and 2); the robozoo battles here
+``tests/data/fidelity-real.json`` (35 rounds, -DRANDOMSEED 1 and 2); the robozoo battles here
 are short, so the margins are wide.
 """
 from __future__ import annotations

@@ -226,7 +226,9 @@ def main(argv: list[str] | None = None) -> int:
             lost = [p.opponent for p in ps if p.battle_wins < len(p.scores)]
             lines.append(f"| {b} | {won}/{len(ps)} | {', '.join(lost) or '-'} |")
     lines += ["", f"Raw numbers: `{a.data_dir}/fig11.csv`, `{a.data_dir}/round-robin.csv`, "
-                  f"`{a.data_dir}/standard.csv`. Learning curves: `{a.data_dir}/<bot>-curve.png`.", ""]
+                  f"`{a.data_dir}/standard.csv`. Learning curves (`tournament train qbot|net|bl4ck` writes them "
+                  f"under `runs/community/`; these are the shipped bots' runs):", "",
+              " ".join(f"![{b}]({Path(a.data_dir).name}/{b}-curve.png)" for b in ("qbot", "net", "bl4ck")), ""]
     a.out.parent.mkdir(parents=True, exist_ok=True)
     a.out.write_text("\n".join(lines))
     print(f"wrote {a.out}")

@@ -2,7 +2,7 @@
 
 The same battles run headless in real Robocode (one JVM per battle, ``-DRANDOMSEED`` for
 repeatability) and in robozoo (``robozoo.bots.battle.run_battle``); ``leaderboards/fidelity.md`` compares
-them. Real-engine results are cached in ``leaderboards/fidelity-real.json`` keyed by
+them. Real-engine results are cached in ``tests/data/fidelity-real.json`` keyed by
 (robots, rounds, seed), so the report can be regenerated without Java (``--robozoo-only``).
 
     python -m tools.fidelity                       # all 55 pairs + melee, seeds 1,2, 35 rounds
@@ -34,7 +34,8 @@ from robozoo.arena.settings import DEFAULT, curated
 from robozoo.bots import table
 from robozoo.tournament import robocode_engine, robocode_files
 
-DEFAULT_CACHE = curated("fidelity-real.json")      # curated reports: found from the package, run anywhere
+# the real engine's results, cached: a test fixture too (tests/test_fidelity.py), so it lives in tests/data
+DEFAULT_CACHE = Path(__file__).resolve().parent.parent / "tests" / "data" / "fidelity-real.json"
 DEFAULT_REPORT = curated("fidelity.md")
 DEFAULT_SPEED_REPORT = curated("real-engine-speed.md")
 DEFAULT_WORKDIR = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "robozoo" / "robocode"

@@ -10,10 +10,11 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from robozoo.arena.results import BattleResult
 from robozoo.bots.registry import BotError, resolve
+from robozoo.arena.settings import runs_dir
 from robozoo.bots.table import SAMPLE_BOTS
 
 STANDARD_BOTS = SAMPLE_BOTS
-CURVE_DIR = Path("leaderboards/community")
+CURVE_DIR = runs_dir("community")              # outputs go under runs/, never into the curated reports
 
 
 class TrainError(Exception):
