@@ -120,3 +120,40 @@ def test_a_plugins_import_error_reaches_the_terminal_without_escape_sequences(ca
                  "--quiet", "--rounds", "1", "--skip-broken"]) == 0
     err = capsys.readouterr().err
     assert "skipping bot" in err and "\x1b" not in err and "\x07" not in err
+
+
+def test_a_killed_worker_leaves_no_sandbox_behind(tmp_path):
+    """A process SIGKILLed in the middle of a battle (a battle timeout) cannot clean up; its parent's
+    sweep kills what is left of its sandboxes and deletes their folders, logs included."""
+    import signal
+    import tempfile
+    from robozoo.bots.sandbox import SANDBOX_PREFIX, sweep
+    bot = tmp_path / "bot.py"
+    bot.write_text(BOT.format(cls="Bot"))
+    code = textwrap.dedent(f"""
+        import sys, time
+        from robozoo.bots import sandbox
+        c = sandbox.controller_for({str(bot) + ':Bot'!r}, "bot")
+        assert c.dead is None, c.dead
+        print(c._tmp.name, c.proc.pid, flush=True)
+        time.sleep(60)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, cwd=ROOT)
+    folder, jail = proc.stdout.readline().split()
+    assert Path(folder).is_dir() and Path(folder).name.startswith(f"{SANDBOX_PREFIX}{proc.pid}-")
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert Path(folder).is_dir()                         # SIGKILL ran no cleanup
+    assert sweep(proc.pid) == 1
+    assert not Path(folder).exists()
+    assert not list(Path(tempfile.gettempdir()).glob(f"{SANDBOX_PREFIX}{proc.pid}-*"))
+    import time
+    for _ in range(50):                                  # SIGKILL lands at once; give the kernel a moment
+        try:
+            alive = Path(f"/proc/{jail}/stat").read_text().split()[2] not in ("Z", "X")
+        except (FileNotFoundError, ProcessLookupError):
+            alive = False
+        if not alive:
+            break
+        time.sleep(0.05)
+    assert not alive

@@ -210,9 +210,11 @@ class _Worker:
         self.conn.close()
 
     def kill(self) -> None:
+        from robozoo.bots.sandbox import sweep
         self.proc.kill()
         self.proc.join()
         self.conn.close()
+        sweep(self.proc.pid)          # its sandboxes' processes and files (logs) go with it
 
 
 class LocalRunner:

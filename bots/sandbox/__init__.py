@@ -193,7 +193,8 @@ class SandboxController:
         self.hello: dict = {}
         self._status: RobotStatus | None = None
         self._last: Intent | None = None
-        self._tmp = tempfile.TemporaryDirectory(prefix="robozoo-sandbox-")
+        # named by the process that owns it, so its parent can sweep it if that process is SIGKILLed
+        self._tmp = tempfile.TemporaryDirectory(prefix=f"{SANDBOX_PREFIX}{os.getpid()}-")
         self._log_path = Path(self._tmp.name) / "stderr.log"
         self.proc: subprocess.Popen | None = None
         self._chan: _Channel | None = None
@@ -222,6 +223,7 @@ class SandboxController:
             raise SandboxError(f"cannot start the sandbox ({exc.strerror})") from None
         finally:
             log.close()
+        (Path(self._tmp.name) / "jail.pid").write_text(str(self.proc.pid))
         self._chan = _Channel(self.proc)
         deadline = time.monotonic() + lim.start_timeout_s
         try:
@@ -357,6 +359,26 @@ class SandboxController:
     def end_round(self, event: RoundEndedEvent) -> None:
         if self.dead is None:
             self._tell({"type": "round_end", "event": protocol.encode_event(event)})
+
+
+SANDBOX_PREFIX = "robozoo-sandbox-"
+
+
+def sweep(owner_pid: int) -> int:
+    """After the process ``owner_pid`` died without cleaning up (SIGKILL, a battle timeout): kill
+    what is left of its sandboxes (each jail's whole process group) and delete their folders (logs
+    included). Returns how many sandboxes were swept."""
+    import shutil
+    swept = 0
+    for folder in Path(tempfile.gettempdir()).glob(f"{SANDBOX_PREFIX}{int(owner_pid)}-*"):
+        try:
+            pid = int((folder / "jail.pid").read_text())
+            os.killpg(pid, signal.SIGKILL)
+        except (OSError, ValueError, ProcessLookupError, PermissionError):
+            pass
+        shutil.rmtree(folder, ignore_errors=True)
+        swept += 1
+    return swept
 
 
 class _LogConsole:
