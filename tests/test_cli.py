@@ -1,6 +1,7 @@
 """The `tournament` command line: help for every flag, and one-line errors for bad input."""
 import argparse
 import importlib.util
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -163,3 +164,19 @@ def test_show_list_gives_bots_date_mode_seed_and_battles(capsys, tmp_path):
 def test_terminal_text_loses_its_control_characters():
     from robozoo.tournament.views import plain
     assert plain("evil\x1b]52;c;aGk=\x07name\x1b[8m") == "evil?]52;c;aGk=?name?[8m"
+
+
+def test_duplicate_bots_play_with_robocode_labels(capsys, tmp_path):
+    js = tmp_path / "d.json"
+    assert main(["run", "--bots", "walls,walls,corners", "--rounds", "1", "--db", str(tmp_path / "t.sqlite"),
+                 "--json", str(js), "--out", "", "--quiet"]) == 0
+    doc = json.loads(js.read_text())
+    assert sorted(b["name"] for b in doc["bots"]) == ["corners", "walls (1)", "walls (2)"]
+    assert ["walls (1)", "walls (2)"] in [p["bots"] for p in doc["pairings"]]
+
+
+def test_bots_and_a_battle_files_robots_must_agree(capsys, tmp_path):
+    bf = tmp_path / "a.battle"
+    bf.write_text("robocode.battle.selectedRobots=sample.Corners,sample.Walls\nrobocode.battle.numRounds=1\n")
+    one_line_error(capsys, ["run", "--bots", "spinbot,walls", "--battle-file", str(bf)], "disagree",
+                   "give one of them")

@@ -57,8 +57,9 @@ def test_schedule_errors_are_one_line(mode, names, msg):
 def test_entrant_labels():
     e = schedule.make_entrants(["corners", "path/x.py:Foo", "other/y.py:Foo"])
     assert [x.label for x in e] == ["corners", "Foo", "other/y.py:Foo"]
-    with pytest.raises(schedule.ScheduleError, match="twice"):
-        schedule.make_entrants(["corners", "corners"])
+    twins = schedule.make_entrants(["walls", "corners", "walls"])       # Robocode allows duplicates
+    assert [e.label for e in twins] == ["walls (1)", "corners", "walls (2)"]
+    assert [e.spec for e in twins] == ["walls", "corners", "walls"]
 
 
 # -- hand-made results ------------------------------------------------------------------------

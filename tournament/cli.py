@@ -286,6 +286,9 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
                       gun_cooling_rate=bf.gun_cooling_rate, inactivity_time=bf.inactivity_time)
         if bf.ignored:
             note(f"battle file: ignoring {', '.join(bf.ignored)} (not supported by robozoo)")
+        if bots and [b.lower() for b in bots] != [r.lower() for r in bf.robots]:
+            raise UsageError(f"--bots {','.join(bots)} and the battle file's robots ({','.join(bf.robots)}) "
+                             f"disagree: give one of them (the file's robots are used without --bots)")
         bots = bots or bf.robots
         mode = mode or ("series" if len(bf.robots) == 2 else "melee")
     if not bots:

@@ -139,22 +139,22 @@ def _is_plugin_spec(spec: str) -> bool:
 
 
 def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None) -> list[Entrant]:
-    """Entrants for the given bot specs, with unique labels; a bot named twice is an error.
+    """Entrants for the given bot specs, with unique labels.
 
     Labels never collide, not even in case: a registry bot keeps its name, and a plugin whose
     class is named like a registry bot or like another plugin goes by its full spec (then by
-    ``spec (2)``, ...). ``fingerprints`` (spec -> hash) default to ``robozoo.bots.registry.fingerprint``.
+    ``spec (2)``, ...). A bot listed more than once plays as that many robots, labelled as Robocode
+    labels duplicates: ``walls (1)``, ``walls (2)``. ``fingerprints`` (spec -> hash) default to
+    ``robozoo.bots.registry.fingerprint``.
     """
     from robozoo.bots.registry import BY_NAME, fingerprint
-    if len(set(specs)) != len(specs):
-        twice = next(s for s in specs if specs.count(s) > 1)
-        raise ScheduleError(f"bot '{twice}' is listed twice; name each bot once")
-    taken = {s.lower() for s in specs if not _is_plugin_spec(s)} | set(BY_NAME)
+    unique = list(dict.fromkeys(specs))
+    taken = {s.lower() for s in unique if not _is_plugin_spec(s)} | set(BY_NAME)
     labels: dict[str, str] = {}
-    for spec in specs:
+    for spec in unique:
         if not _is_plugin_spec(spec):
             labels[spec] = spec
-    for spec in specs:
+    for spec in unique:
         if spec in labels:
             continue
         label = label_for(spec)
@@ -167,7 +167,15 @@ def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None) 
         taken.add(label.lower())
         labels[spec] = label
     fps = fingerprints if fingerprints is not None else {}
-    return [Entrant(labels[s], s, fps[s] if s in fps else fingerprint(s)) for s in specs]
+    seen: dict[str, int] = {}
+    out = []
+    for s in specs:
+        label = labels[s]
+        if specs.count(s) > 1:                 # Robocode: "sample.Walls (1)", "sample.Walls (2)"
+            seen[s] = seen.get(s, 0) + 1
+            label = f"{label} ({seen[s]})"
+        out.append(Entrant(label, s, fps[s] if s in fps else fingerprint(s)))
+    return out
 
 
 def _spec_path(spec: str) -> str:
