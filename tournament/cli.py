@@ -203,6 +203,23 @@ def build_parser() -> Parser:
     from robozoo.tournament import robocode_bridge as _robocode
     _robocode.add_parser(sub, POSITIVE_INT, SEED)
 
+    ru = sub.add_parser("rumble", help="a persistent 1v1 rumble: add bots, play only the missing pairings",
+                        description="Keep a RoboRumble-style 1v1 rumble in --db: each call adds the listed bots "
+                        "and plays only the battles the rumble lacks (a new bot's pairings, a new version's, "
+                        "or up to --battles-per-pairing), then prints the rankings.")
+    ru.add_argument("--db", required=True, help="the rumble's file (created by the first call)")
+    ru.add_argument("--bots", default="", help="bots to add (comma-separated; may be empty to re-rank)")
+    ru.add_argument("--rounds", type=POSITIVE_INT, default=None,
+                    help=f"rounds a battle (default {_settings.DEFAULT.rounds}; fixed by the first call)")
+    ru.add_argument("--field", default=None, help="battlefield WxH (default 800x600; fixed by the first call)")
+    ru.add_argument("--seed", type=SEED, default=None, help="the rumble's seed (default 0; fixed by the first call)")
+    ru.add_argument("--battles-per-pairing", type=POSITIVE_INT, default=1, metavar="N",
+                    help="battles each pairing should have; missing ones are played (default 1)")
+    ru.add_argument("--workers", type=POSITIVE_INT, default=None, help="parallel battle processes (default: all cores)")
+    ru.add_argument("--json", metavar="PATH", help="also write the rankings as JSON, with \"played\": battles this call played")
+    ru.add_argument("--quiet", action="store_true", help="no live progress view")
+    ru.add_argument("--wide", action="store_true", help="every column of the tables with its full header")
+
     tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
                         description="Pass the remaining arguments to the bot's training script.")
     tr.add_argument("bot", nargs="?", help="a trainable bot: dqn, qbot, net or bl4ck")
@@ -391,6 +408,56 @@ def _show_log(lb, bot: str | None) -> int:
     return 0
 
 
+def cmd_rumble(a: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from robozoo.bots.registry import bot_name, fingerprint
+    from robozoo.tournament import rumble, runner, schedule, views
+    from robozoo.tournament.views import LiveView
+    err = Console(stderr=True)
+    note = lambda line: err.print(views.plain(line), style="yellow", markup=False, highlight=False,  # noqa: E731
+                                  soft_wrap=True)
+    _check_output(a.json, "--json")
+    specs = _bot_list(a.bots) if a.bots else []
+    ok = _resolve_roster(specs, lambda line: note(line.replace("skipping bot", "cannot play bot", 1)))
+    if len(ok) < len(specs):
+        raise UsageError(f"{len(specs) - len(ok)} of the bots cannot play (above): fix them; the rumble is unchanged")
+    field = parse_field(a.field) if a.field else None
+    try:
+        with rumble.Rumble(a.db) as r:
+            d = _settings.DEFAULT
+            cfg = r.settings({"rounds": a.rounds, "width": field[0] if field else None,
+                              "height": field[1] if field else None, "seed": a.seed},
+                             {"rounds": d.rounds, "width": d.width, "height": d.height, "seed": 0})
+            joining = [rumble.Participant(rumble.canonical_name(s), schedule._spec_path(s) if ":" in s else bot_name(s),
+                                          fingerprint(s)) for s in ok]
+            names = [p.name for p in joining]
+            if len(set(names)) != len(names):
+                raise UsageError(f"two of the bots share the name {next(n for n in names if names.count(n) > 1)!r}: "
+                                 f"a rumble knows each bot once")
+            for name in r.join(joining):
+                note(f"{name}: a new version (its code or weights changed): its pairings play again")
+            settings = schedule.Settings(rounds=cfg["rounds"], width=cfg["width"], height=cfg["height"])
+            if len(r.participants()) < 2:
+                raise UsageError("a rumble needs at least two bots: add more with --bots")
+            run = runner.make_runner("local", a.workers, isolation={"isolate": True, "trusted": []})
+            todo = len([s for s in r.wanted(cfg["seed"], a.battles_per_pairing) if r.key(s) not in r.stored_keys()])
+            with LiveView(total=todo, done=0, rounds_per_battle=cfg["rounds"], console=err,
+                          enabled=not a.quiet) as view:
+                lb, played = rumble.play(r, run, settings, cfg["seed"], a.battles_per_pairing,
+                                         live=lambda o: view.battle_done(len(o.result.rounds) if o.result else 0))
+    except rumble.RumbleError as exc:
+        raise UsageError(str(exc)) from None
+    views.show(lb, wide=a.wide)
+    err.print(f"played {played} battle(s) this call; {lb.extra['battles']} in the rankings "
+              f"({len(lb.rows)} bots)", markup=False, highlight=False)
+    if a.json:
+        from robozoo.tournament import tables
+        Path(a.json).write_text(json.dumps({**tables.to_json(lb), "played": played}, indent=2))
+        err.print(f"wrote {a.json}", markup=False, highlight=False)
+    return 0
+
+
 def cmd_show(a: argparse.Namespace) -> int:
     from rich.console import Console
 
@@ -512,6 +579,8 @@ def main(argv: list[str] | None = None) -> int:
             return cmd_show(a)
         if a.command == "ttest":
             return cmd_ttest(a)
+        if a.command == "rumble":
+            return cmd_rumble(a)
         if a.command == "robocode":
             from robozoo.tournament import robocode_bridge
             return robocode_bridge.cmd_robocode(a, argv, UsageError)
