@@ -220,6 +220,13 @@ def build_parser() -> Parser:
     ru.add_argument("--quiet", action="store_true", help="no live progress view")
     ru.add_argument("--wide", action="store_true", help="every column of the tables with its full header")
 
+    si = sub.add_parser("site", help="write a static web leaderboard of a rumble or a tournament",
+                        description="Write a LiteRumble-style static site: the rankings, a page per bot and a "
+                        "page per pairing (with the HTML replay player where battles were recorded).")
+    si.add_argument("db", help="a `tournament rumble --db` file or a `tournament run --db` database")
+    si.add_argument("--out", required=True, help="folder for the site (index.html, bot/, pairing/)")
+    si.add_argument("--id", help="with a tournament database: which tournament (default: the latest)")
+
     tr = sub.add_parser("train", help="train a learning bot (dqn, qbot, net, bl4ck)", add_help=False,
                         description="Pass the remaining arguments to the bot's training script.")
     tr.add_argument("bot", nargs="?", help="a trainable bot: dqn, qbot, net or bl4ck")
@@ -458,6 +465,18 @@ def cmd_rumble(a: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_site(a: argparse.Namespace) -> int:
+    from robozoo.tournament import site
+    from robozoo.tournament.storage import StorageError
+    _check_output(a.out, "--out", is_dir=True)
+    try:
+        index = site.write(a.db, a.out, a.id)
+    except (site.SiteError, StorageError) as exc:
+        raise UsageError(str(exc)) from None
+    print(f"wrote {index}")
+    return 0
+
+
 def cmd_show(a: argparse.Namespace) -> int:
     from rich.console import Console
 
@@ -581,6 +600,8 @@ def main(argv: list[str] | None = None) -> int:
             return cmd_ttest(a)
         if a.command == "rumble":
             return cmd_rumble(a)
+        if a.command == "site":
+            return cmd_site(a)
         if a.command == "robocode":
             from robozoo.tournament import robocode_bridge
             return robocode_bridge.cmd_robocode(a, argv, UsageError)
