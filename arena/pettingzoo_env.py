@@ -113,6 +113,7 @@ from robozoo.arena.engines import Arena
 from robozoo.arena.observation import (AGE_SCALE, OBS_FIELDS, OBS_HIGH, OBS_LOW, TIME_SCALE,  # noqa: F401
                                        Knowledge, clip)
 from robozoo.arena.results import BattleResult
+from robozoo.arena.rewards import energy_reward
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
 
 metadata = {"name": "robozoo_arena_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
@@ -467,7 +468,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         a, r = self._energies(agent)
         a0, r0 = self._last_energy[agent]
         self._last_energy[agent] = (a, r)
-        return (a - a0) + (r0 - r)
+        return energy_reward(a0, a, r0, r)
 
 
 def box_commands(values: np.ndarray, action_type: str) -> np.ndarray:

@@ -28,6 +28,7 @@ from robozoo.arena.engines import arena_class, engine_name
 from robozoo.arena.observation import Knowledge, store_rows
 from robozoo.arena.results import BattleResult
 from robozoo.arena import rules
+from robozoo.arena.rewards import energy_reward
 from robozoo.arena.settings import HANG_TIMEOUT_S
 
 REWARDS = ("score", "energy")
@@ -245,4 +246,4 @@ class Lanes:
         a, r = self._energies(arena)
         a0, r0 = lane.last_energy
         lane.last_energy = (a, r)
-        return (a - a0) + (r0 - r)
+        return energy_reward(a0, a, r0, r)

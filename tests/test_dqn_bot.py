@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from robozoo.agents.dqn.bot import PAPER_ACTIONS, DQNRobot, energy_reward
+from robozoo.agents.dqn.bot import PAPER_ACTIONS, DQNRobot
+from robozoo.arena.rewards import energy_reward
 from robozoo.agents.dqn.frames import ENEMY_SHADE, SELF_SHADE, to_pixel
 from robozoo.bots.battle import run_battle
 

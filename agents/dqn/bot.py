@@ -27,6 +27,7 @@ from typing import Protocol
 import numpy as np
 
 from robozoo.arena import rules
+from robozoo.arena.rewards import energy_reward
 from robozoo.bots import tactics
 from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
 from robozoo.bots.api import Robot
@@ -46,11 +47,6 @@ AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
 MAX_REPEAT = 36        # decisions an exploratory run can last at most: a full turn in 10-degree steps
 ACTION_SETS = {"paper": PAPER_ACTIONS, "gun": GUN_ACTIONS, "aim": AIM_ACTIONS,
                "tactics": TACTICS_ACTIONS}   # macro tactics, see robozoo.bots.tactics
-
-
-def energy_reward(agent_prev: float, agent_now: float, rivals_prev: float, rivals_now: float) -> float:
-    """Eq. (3): r_t = (A_t - A_{t-1}) + (R_{t-1} - R_t)."""
-    return (agent_now - agent_prev) + (rivals_prev - rivals_now)
 
 
 class Policy(Protocol):

@@ -17,6 +17,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from robozoo.arena.rewards import energy_reward
 from robozoo.agents.dqn.frames import SIZE, FrameStack, render
 from robozoo.agents.dqn.knowledge import Knowledge
 
@@ -50,6 +51,6 @@ class KnowledgeFrames(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
         status = info["status"]
         a, r = status.energy, self._know.rival_energy(status.others)
         a0, r0 = self._energy if self._energy is not None else (a, r)
-        info["energy_reward"] = (a - a0) + (r0 - r)
+        info["energy_reward"] = energy_reward(a0, a, r0, r)
         self._energy = (a, r)
         return self._stack.push(render(self._know.scene(status)))

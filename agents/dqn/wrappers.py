@@ -23,7 +23,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo.utils.wrappers import BaseParallelWrapper
 
-from robozoo.agents.dqn.bot import energy_reward
+from robozoo.arena.rewards import energy_reward
 from robozoo.agents.dqn.frames import SIZE, FrameStack, render
 from robozoo.agents.dqn.knowledge import Knowledge
 

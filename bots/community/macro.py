@@ -8,6 +8,7 @@ held (scaled by ``REWARD_SCALE``), plus ``WIN_REWARD`` / ``-DEATH_PENALTY`` at t
 """
 from __future__ import annotations
 
+from robozoo.bots.actions import LEAD, STRAFE_DISTANCE
 from robozoo.bots.community.common import CommunityBot
 
 ACTIONS = ("advance", "retreat", "strafe_cw", "strafe_ccw", "fire_1", "fire_2", "fire_3")
@@ -21,8 +22,8 @@ class MacroBot(CommunityBot):
     """Calls ``choose(obs)`` every ``decision_ticks`` and ``learn(...)`` on each transition."""
 
     decision_ticks = 8
-    strafe_distance = 300.0      # strafing steers gently toward this distance
-    lead = 1.0
+    strafe_distance = STRAFE_DISTANCE   # strafing steers gently toward this distance (the tactics')
+    lead = LEAD
 
     def begin_round(self) -> None:
         self.action = 0
