@@ -17,9 +17,9 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from robozoo.arena.rewards import energy_reward
 from robozoo.agents.dqn.frames import SIZE, FrameStack, render
 from robozoo.agents.dqn.knowledge import Knowledge
+from robozoo.arena.rewards import energy_reward
 
 
 class KnowledgeFrames(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
