@@ -326,6 +326,9 @@ class _TickGuard:
             try:
                 controller.crashed = True
                 controller.error = controller.error or f"{type(exc).__name__}: {exc}"[:200]
+                errors = getattr(controller, "errors", None)
+                if isinstance(errors, list):        # its console's record of crashes (robozoo.bots.console)
+                    errors.append(f"{type(exc).__name__}: {exc}"[:200])
             except BaseException:
                 pass
             return None

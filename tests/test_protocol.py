@@ -102,5 +102,5 @@ def test_the_example_protocol_bot_plays_a_tournament(capsys, tmp_path):
     assert rc == 0, capsys.readouterr().err
     doc = json.loads(js.read_text())
     by = {b["name"]: b for b in doc["bots"]}
-    assert set(by) == {"protocol_bot", "sittingduck", "walls"} and doc["battles_played"] == 3
-    assert by["protocol_bot"]["crashes"] == 0 and by["protocol_bot"]["firsts"] >= 1
+    assert set(by) == {"ProtocolBot", "sittingduck", "walls"} and doc["battles_played"] == 3   # its hello name
+    assert by["ProtocolBot"]["crashes"] == 0 and by["ProtocolBot"]["firsts"] >= 1

@@ -235,7 +235,8 @@ def build_parser() -> Parser:
 
 
 # -- run --------------------------------------------------------------------------------------------
-def _resolve_roster(specs: list[str], note, start_timeout: float = 20.0) -> list[str]:
+def _resolve_roster(specs: list[str], note, start_timeout: float = 20.0,
+                    hellos: dict | None = None) -> list[str]:
     """Drop (with one line each) the bots that cannot be imported or constructed.
 
     Built-in bots are checked here; plugins (files, exec: programs, other packages' entry points)
@@ -248,7 +249,9 @@ def _resolve_roster(specs: list[str], note, start_timeout: float = 20.0) -> list
     for spec in specs:
         if is_plugin(spec):
             try:
-                sandbox.check(spec, sandbox.Limits(start_timeout_s=start_timeout))
+                hello = sandbox.check(spec, sandbox.Limits(start_timeout_s=start_timeout))
+                if hellos is not None:
+                    hellos[spec] = hello              # its own name and version (exec: bots' labels)
             except sandbox.SandboxError as exc:
                 note(f"skipping bot '{spec}': {exc}")
                 continue
@@ -338,9 +341,10 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     for path, flag, is_dir in ((a.json, "--json", False), (a.results, "--results", False), (a.out, "--out", True)):
         _check_output(path, flag, is_dir)
     trusted = _bot_list(a.trusted)
+    hellos: dict = {}
     roster = _resolve_roster(bots, note if a.skip_broken else
                              (lambda line: note(line.replace("skipping bot", "cannot play bot", 1))),
-                             a.plugin_start_timeout)
+                             a.plugin_start_timeout, hellos)
     if len(roster) < len(bots) and not a.skip_broken:
         raise UsageError(f"{len(bots) - len(roster)} of the bots cannot play (above): fix them, or pass "
                          f"--skip-broken to play the tournament without them")
@@ -350,7 +354,9 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     except ValueError as exc:       # e.g. a battle file's field outside Robocode's limits
         raise UsageError(str(exc)) from None
     try:
-        t = schedule.schedule(mode, schedule.make_entrants(roster), settings, seed=a.seed, battles=a.battles)
+        names = {spec: str(h.get("name") or "") for spec, h in hellos.items() if spec.startswith("exec:")}
+        t = schedule.schedule(mode, schedule.make_entrants(roster, names=names), settings, seed=a.seed,
+                              battles=a.battles)
     except schedule.ScheduleError as exc:
         if len(roster) < len(bots):
             raise UsageError(f"{exc} after skipping the bots above") from None

@@ -138,16 +138,19 @@ def _is_plugin_spec(spec: str) -> bool:
     return ":" in spec
 
 
-def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None) -> list[Entrant]:
+def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None,
+                  names: dict[str, str] | None = None) -> list[Entrant]:
     """Entrants for the given bot specs, with unique labels.
 
     Labels never collide, not even in case: a registry bot keeps its name, and a plugin whose
     class is named like a registry bot or like another plugin goes by its full spec (then by
     ``spec (2)``, ...). A bot listed more than once plays as that many robots, labelled as Robocode
     labels duplicates: ``walls (1)``, ``walls (2)``. ``fingerprints`` (spec -> hash) default to
-    ``robozoo.bots.registry.fingerprint``.
+    ``robozoo.bots.registry.fingerprint``. ``names`` (spec -> name) are the names plugins give
+    themselves (an ``exec:`` program's hello), used as their labels where they are free.
     """
     from robozoo.bots.registry import BY_NAME, fingerprint
+    names = {k: v for k, v in (names or {}).items() if v and v.isprintable() and len(v) <= 40}
     unique = list(dict.fromkeys(specs))
     taken = {s.lower() for s in unique if not _is_plugin_spec(s)} | set(BY_NAME)
     labels: dict[str, str] = {}
@@ -157,7 +160,7 @@ def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None) 
     for spec in unique:
         if spec in labels:
             continue
-        label = label_for(spec)
+        label = names.get(spec) or label_for(spec)
         if label.lower() in taken:
             label = spec
         base, k = label, 1

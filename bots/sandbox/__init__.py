@@ -53,7 +53,8 @@ class Limits:
     file_mb: int = 16                 # size of any file it writes, its log included (RLIMIT_FSIZE)
     disk_mb: int = 64                 # its private /tmp (tmpfs size; root only)
     nofile: int = 64                  # open files (RLIMIT_NOFILE)
-    nproc: int = 2                    # processes and threads of its uid (root only)
+    nproc: int = 64                   # processes and threads of its uid (root only): enough for a Node or
+                                      # JVM runtime to start, few enough that a fork bomb stops at 64
     start_timeout_s: float = 20.0     # time to import and answer the hello
 
 

@@ -133,10 +133,11 @@ def main(argv: list[str]) -> int:
         applied.append("dies-with-parent")
     except OSError:
         missing.append("dies-with-parent")
-    copies = {}
-    for name, src in cfg.get("copy_in", {}).items():
+    copies, runnable = {}, {}
+    for name, src in cfg.get("copy_in", {}).items():   # read now: a source under /tmp is hidden once /tmp is private
         with open(src, "rb") as f:
             copies[name] = f.read()
+        runnable[name] = name.endswith((".sh", ".bin")) or os.access(src, os.X_OK)
     root = os.geteuid() == 0 and not cfg.get("no_root_features")
     workdir = cfg.get("fallback_dir") or os.getcwd()
     uid = None
@@ -201,7 +202,7 @@ def main(argv: list[str]) -> int:
         p = os.path.join(workdir, name)
         with open(p, "wb") as f:
             f.write(data)
-        os.chmod(p, 0o755 if name.endswith((".sh", ".bin")) or os.access(cfg["copy_in"][name], os.X_OK) else 0o644)
+        os.chmod(p, 0o755 if runnable[name] else 0o644)
     lim = cfg.get("limits", {})
     for key, res in (("cpu_s", resource.RLIMIT_CPU), ("as_bytes", resource.RLIMIT_AS),
                      ("fsize_bytes", resource.RLIMIT_FSIZE), ("nofile", resource.RLIMIT_NOFILE),

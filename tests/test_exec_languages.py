@@ -1,0 +1,70 @@
+"""Bots in other languages play sandboxed: the Node and C examples speak the bot protocol and play a
+tournament under their own names; the jail's process limit lets a runtime start and stops a fork bomb."""
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from robozoo import run_battle
+from robozoo.tournament.cli import main
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples" / "other-languages"
+
+
+def _play(capsys, tmp_path, spec):
+    js = tmp_path / "t.json"
+    assert main(["run", "--bots", f"{spec},sittingduck", "--rounds", "1", "--db", str(tmp_path / "t.sqlite"),
+                 "--json", str(js), "--out", "", "--quiet"]) == 0, capsys.readouterr().err
+    return {b["name"]: b for b in json.loads(js.read_text())["bots"]}
+
+
+@pytest.mark.skipif(shutil.which("node") is None, reason="node not installed (apt-get install -y nodejs)")
+def test_a_node_bot_plays_sandboxed_under_its_own_name(capsys, tmp_path):
+    bots = _play(capsys, tmp_path, f"exec:{EXAMPLES / 'protocol_bot.js'}")
+    assert bots["NodeBot"]["crashes"] == 0 and bots["NodeBot"]["total_score"] > bots["sittingduck"]["total_score"]
+
+
+@pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc not installed (apt-get install -y gcc)")
+def test_a_c_bot_built_under_tmp_plays_sandboxed(capsys, tmp_path):
+    binary = tmp_path / "cbot"                   # under /tmp: its execute bit must survive the private /tmp
+    subprocess.run(["gcc", "-O2", "-o", str(binary), str(EXAMPLES / "protocol_bot.c"), "-lm"], check=True)
+    bots = _play(capsys, tmp_path, f"exec:{binary}")
+    assert bots["CBot"]["crashes"] == 0 and bots["CBot"]["total_score"] > bots["sittingduck"]["total_score"]
+
+
+FORKER = '''import os, sys, time
+from robozoo.bots import Robot
+
+
+class Forker(Robot):
+    def run(self):
+        if {bomb}:
+            n = 0
+            for _ in range(200):                 # bounded, so that it is safe even without the limit
+                try:
+                    if os.fork() == 0:
+                        time.sleep(30)
+                        os._exit(0)
+                    n += 1
+                except OSError:
+                    break
+            print("forked", n, file=sys.stderr)
+        while True:
+            yield from self.ahead(20)
+'''
+
+
+def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
+    bomb, twin = tmp_path / "bomb.py", tmp_path / "twin.py"
+    bomb.write_text(FORKER.format(bomb=True))
+    twin.write_text(FORKER.format(bomb=False))
+    res = run_battle([f"{bomb}:Forker", "sittingduck"], rounds=1, seed=2)
+    ref = run_battle([f"{twin}:Forker", "sittingduck"], rounds=1, seed=2)
+    forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
+    from robozoo.bots import sandbox
+    jail = sandbox.check(f"{twin}:Forker")["jail"]
+    if "rlimit-nproc" in jail["applied"]:
+        assert forked < sandbox.DEFAULT_LIMITS.nproc        # the limit held
+    assert res.totals["sittingduck"] == ref.totals["sittingduck"]   # the battle is its twin's
