@@ -68,3 +68,10 @@ def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
     if "rlimit-nproc" in jail["applied"]:
         assert forked < sandbox.DEFAULT_LIMITS.nproc        # the limit held
     assert res.totals["sittingduck"] == ref.totals["sittingduck"]   # the battle is its twin's
+
+
+@pytest.mark.skipif(shutil.which("java") is None, reason="java not installed (apt-get install -y default-jdk; "
+                    ".ci/run installs robocode, which brings one)")
+def test_a_java_bot_plays_sandboxed(capsys, tmp_path):
+    bots = _play(capsys, tmp_path, f"exec:{EXAMPLES / 'protocol_bot_java'}")
+    assert bots["JavaBot"]["crashes"] == 0 and bots["JavaBot"]["total_score"] > bots["sittingduck"]["total_score"]
