@@ -57,10 +57,11 @@ def test_unknown_opponent_is_one_line(capsys):
 
 
 def test_a_short_real_engine_battle(tmp_path, capsys):
-    """dqn through the bridge vs real sample.SittingDuck: it plays, scores, skips no turn."""
+    """dqn through the bridge vs real sample.SittingDuck (named as Robocode names it, with its
+    version): it plays, scores, skips no turn."""
     _engine()
     out = tmp_path / "r.json"
-    code = cli.main(["robocode", "--bot", "dqn", "--opponents", "sittingduck", "--rounds", "2", "--seed", "1",
+    code = cli.main(["robocode", "--bot", "dqn", "--opponents", "sample.SittingDuck 1.0", "--rounds", "2", "--seed", "1",
                      "--json", str(out), "--workdir", str(tmp_path / "wd")])
     assert code == 0, capsys.readouterr().err
     doc = json.loads(out.read_text())

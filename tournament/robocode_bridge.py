@@ -348,8 +348,10 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
     from robozoo.tournament.robocode_engine import find_engine
 
     err = Console(stderr=True)
-    opponents = [x.strip() for x in a.opponents.split(",") if x.strip()]
-    bad = [o for o in opponents if o not in SAMPLE_CLASSES]
+    # robozoo names, Robocode's (sample.Walls) and versioned ones (sample.Walls 1.0) alike
+    given = [x.strip() for x in a.opponents.split(",") if x.strip()]
+    opponents = [robocode_files.robot_name(o, SAMPLE_CLASSES) or o for o in given]
+    bad = [g for g, o in zip(given, opponents) if o not in SAMPLE_CLASSES]
     if not opponents or bad:
         raise usage_error(f"unknown Robocode sample bot(s) {', '.join(bad) or '(none given)'}; choose from: "
                           f"{', '.join(SAMPLE_CLASSES)}")
