@@ -75,3 +75,40 @@ def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
 def test_a_java_bot_plays_sandboxed(capsys, tmp_path):
     bots = _play(capsys, tmp_path, f"exec:{EXAMPLES / 'protocol_bot_java'}")
     assert bots["JavaBot"]["crashes"] == 0 and bots["JavaBot"]["total_score"] > bots["sittingduck"]["total_score"]
+
+
+HOARDER = '''import ctypes, os, sys
+from robozoo.bots import Robot
+
+
+class Hoarder(Robot):
+    def run(self):
+        libc = ctypes.CDLL(None, use_errno=True)
+        big = libc.shmget(0, {shm_mb} << 20, 0o1600)         # IPC_PRIVATE, IPC_CREAT | 0600
+        files = 0
+        try:
+            for i in range({files}):
+                open(f"/tmp/f{{i}}", "w").close()
+                files += 1
+        except OSError:
+            pass
+        print("shm", big >= 0, "files", files, file=sys.stderr)
+        while True:
+            yield from self.ahead(20)
+'''
+
+
+def test_shared_memory_and_tmp_files_are_capped_for_the_jail(tmp_path):
+    from robozoo.bots import sandbox
+    hog, twin = tmp_path / "hog.py", tmp_path / "twin.py"
+    hog.write_text(HOARDER.format(shm_mb=256, files=20000))
+    twin.write_text(HOARDER.format(shm_mb=1, files=100))       # what a bot may do
+    res = run_battle([f"{hog}:Hoarder", "sittingduck"], rounds=1, seed=3)
+    ref = run_battle([f"{twin}:Hoarder", "sittingduck"], rounds=1, seed=3)
+    applied = sandbox.check(f"{twin}:Hoarder")["jail"]["applied"]
+    assert "shm True files 100" in ref.console["hoarder"]
+    if "ipc-limits" in applied and "private-tmp" in applied:
+        words = res.console["hoarder"].split()
+        assert words[words.index("shm") + 1] == "False"                 # 256 MiB of shm refused
+        assert int(words[words.index("files") + 1]) < 5000              # the tmpfs ran out of inodes
+    assert res.totals["sittingduck"] == ref.totals["sittingduck"]

@@ -61,6 +61,22 @@ def _prctl(option: int, arg: int) -> None:
 
 
 HIDDEN = ("/tmp", "/var/tmp", "/dev/shm", "/run/lock", "/run/shm")   # replaced by fresh tmpfs
+TMP_INODES = 4096          # files and folders a bot may make in its /tmp
+# System V IPC inside the jail's own IPC namespace (the host's limits are unlimited): shared memory
+# at most 16 MiB in all, a few segments and queues; the memory cap cannot be got round through shm
+IPC_LIMITS = {"kernel/shmmax": 16 << 20, "kernel/shmall": (16 << 20) // 4096, "kernel/shmmni": 8,
+              "kernel/msgmni": 8, "kernel/msgmax": 8192, "kernel/msgmnb": 16384, "kernel/sem": "32 256 32 8"}
+
+
+def _limit_ipc() -> bool:
+    """Set ``IPC_LIMITS`` in the jail's IPC namespace (its /proc/sys is the namespace's own)."""
+    try:
+        for key, value in IPC_LIMITS.items():
+            with open(f"/proc/sys/{key}", "w") as f:
+                f.write(str(value))
+    except OSError:
+        return False
+    return True
 SYS_OPEN_TREE, SYS_MOVE_MOUNT = 428, 429
 OPEN_TREE_CLONE, AT_RECURSIVE, O_CLOEXEC, MOVE_MOUNT_F_EMPTY_PATH, AT_FDCWD = 1, 0x8000, 0o2000000, 4, -100
 
@@ -169,14 +185,20 @@ def main(argv: list[str]) -> int:
             try:
                 _mount("none", "/", None, MS_REC | MS_PRIVATE)
                 fds, ancestors, failed = _clone_trees(cfg.get("expose", []))
-                size = f"size={int(cfg.get('disk_mb', 64))}m"
+                # size= caps the bytes, nr_inodes= the files (each costs host kernel memory too)
+                size = f"size={int(cfg.get('disk_mb', 64))}m,nr_inodes={TMP_INODES}"
                 _mount("tmpfs", "/tmp", "tmpfs", MS_NOSUID | MS_NODEV, f"mode=1777,{size}")
                 for extra in HIDDEN[1:]:
                     if os.path.isdir(extra) and not os.path.islink(extra):
-                        _mount("tmpfs", extra, "tmpfs", MS_NOSUID | MS_NODEV | MS_NOEXEC, "mode=0755,size=1m")
+                        _mount("tmpfs", extra, "tmpfs", MS_NOSUID | MS_NODEV | MS_NOEXEC,
+                               "mode=0755,size=1m,nr_inodes=64")
                 for ancestor in sorted(ancestors):   # hide the rest of e.g. /root
-                    _mount("tmpfs", ancestor, "tmpfs", MS_NOSUID | MS_NODEV, "mode=0755,size=1m")
+                    _mount("tmpfs", ancestor, "tmpfs", MS_NOSUID | MS_NODEV, "mode=0755,size=1m,nr_inodes=64")
                 _mount("proc", "/proc", "proc", MS_NOSUID | MS_NODEV | MS_NOEXEC)
+                if _limit_ipc():
+                    applied.append("ipc-limits")
+                else:
+                    missing.append("ipc-limits")
                 exposed = _place_trees(fds)
                 if exposed:
                     applied.append("exposed:" + ",".join(exposed))
