@@ -2,15 +2,15 @@
 
     from robozoo import arena
     env = arena.parallel_env(num_robots=2, render_mode="rgb_array")     # two learning agents
-    env = arena.parallel_env(opponents=["walls"], action_type="normalized", max_cycles=2000)
+    env = robozoo.parallel_env(opponents=["walls"], action_type="normalized", max_cycles=2000)  # bots by name
     aec = arena.env(max_cycles=500)                                      # the AEC form
 
 ``opponents`` are played by the arena through the same loop as tournaments (``robozoo.arena.battle``):
-each is a controller (``robozoo.arena.controller.Controller``, e.g. ``robozoo.bots.driver.BotDriver``), a
+each is a controller (``robozoo.arena.controller.Controller``, e.g. ``robozoo.bots.driver.BotDriver``) or a
 zero-argument callable that builds one (rebuilt for every new battle, i.e. every
-``reset(seed=...)``), or a bot name / ``path/file.py:Class``, which the bots layer resolves
-(``robozoo.bots.envs.opponent``; the same as ``robozoo.bots.envs.parallel_env``). Only the other robots are
-agents. One episode is one round; ``reset()`` without a seed plays the battle's next round,
+``reset(seed=...)``). The arena resolves no names: for bots by name (``"walls"``,
+``path/file.py:Class``) use ``robozoo.parallel_env``, the same env from the bots layer. Only the other
+robots are agents. One episode is one round; ``reset()`` without a seed plays the battle's next round,
 ``reset(seed=s)`` starts a new battle. ``env.result`` is the battle so far (``BattleResult``):
 with a bot's driver playing the agent, the scores are exactly ``run_battle``'s for the same seed.
 
@@ -35,7 +35,7 @@ argument            default     meaning
 num_robots          2 (1 with   learning agents (ignored when ``names`` is given)
                     opponents)
 names               None        agent names (unique); default ``robot_0 ..``
-opponents           ()          bots the arena plays: controllers, factories, or bot names
+opponents           ()          bots the arena plays: controllers or factories of them
 opponent_names      None        their robot names; default the bot name (duplicates get `` (2)``)
 width, height       800, 600    battlefield, px
 advanced            True        agents are AdvancedRobots (wall damage) or basic Robots
@@ -489,27 +489,15 @@ def box_commands(values: np.ndarray, action_type: str) -> np.ndarray:
 
 
 def _resolve_opponent(spec):
-    """('instance', controller) or ('factory', callable) for one ``opponents`` entry."""
+    """('instance', controller) or ('factory', callable) for one ``opponents`` entry. The arena takes
+    controllers only: bot names are the bots layer's to resolve (``robozoo.parallel_env``)."""
     if isinstance(spec, str):
-        return "factory", _named_opponent(spec)
+        raise ValueError(f"opponent {spec!r} is a bot name, which the arena does not resolve: use "
+                         f"robozoo.parallel_env(opponents=[{spec!r}]) (or robozoo.bots.envs.parallel_env), "
+                         f"or pass a controller")
     if hasattr(spec, "step") and hasattr(spec, "start_round"):
         return "instance", spec
     if callable(spec):
         return "factory", spec
-    raise ValueError(f"opponent {spec!r} is not a controller (start_round/step/died/end_round), "
-                     f"a callable that builds one, or a bot name")
-
-
-OPPONENT_GROUP = "robozoo.opponents"
-
-
-def _named_opponent(spec: str):
-    """A bot name resolved by whoever registered the ``robozoo.opponents`` entry point: robozoo's
-    own bots layer (``robozoo.bots.envs:opponent``) returns a driver factory with a ``name``."""
-    from importlib import metadata as md
-    eps = sorted(md.entry_points(group=OPPONENT_GROUP), key=lambda ep: ep.name != "robozoo")
-    if not eps:
-        raise ValueError(f"opponent {spec!r}: bot names need robozoo's bots layer (its entry point "
-                         f"{OPPONENT_GROUP!r} is missing; reinstall with `pip install -e .`), or pass "
-                         f"controllers, or use robozoo.bots.envs.parallel_env")
-    return eps[0].load()(spec)
+    raise ValueError(f"opponent {spec!r} is not a controller (start_round/step/died/end_round) or a "
+                     f"callable that builds one; bot names go to robozoo.parallel_env")

@@ -104,8 +104,9 @@ def parse_field(text: str) -> tuple[int, int]:
 #   * a path the user gives is relative to the working directory (as for any command);
 #   * outputs nobody asked a place for go under ``runs_dir()``: ``$ROBOZOO_RUNS`` if set, else
 #     ``runs/`` in the working directory (git-ignored in the checkout);
-#   * files shipped with robozoo (checkpoints, parameters, curated reports in ``leaderboards/``)
-#     are found from the package itself (``source_root()``), wherever the command runs.
+#   * files shipped with robozoo (checkpoints, parameters) are found from the package itself,
+#     wherever the command runs; the curated reports in ``leaderboards/`` are the research tools'
+#     (``tools.paths.curated``), never the installed package's.
 # ------------------------------------------------------------------------------------------------
 RUNS_ENV = "ROBOZOO_RUNS"
 
@@ -119,16 +120,6 @@ def runs_dir(*parts: str) -> Path:
 def user_path(path: str | os.PathLike) -> Path:
     """A path the user gave: relative to the working directory, ``~`` expanded, made absolute."""
     return Path(path).expanduser().absolute()
-
-
-def source_root() -> Path:
-    """The checkout (or install prefix) that holds robozoo's packages and ``leaderboards/``."""
-    return Path(__file__).resolve().parent.parent
-
-
-def curated(*parts: str) -> Path:
-    """A curated, committed report under ``leaderboards/`` of the checkout."""
-    return source_root().joinpath("leaderboards", *parts)
 
 
 DEFAULT = BattleSettings()

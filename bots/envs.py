@@ -82,7 +82,7 @@ class DriverFactory:
 
 
 def opponent(spec: str | type) -> DriverFactory:
-    """The ``robozoo.opponents`` entry point: a bot name or spec as an arena opponent."""
+    """A bot name or spec as an arena opponent (a factory of its driver)."""
     return DriverFactory(spec)
 
 

@@ -1,6 +1,7 @@
 """Bots as opponents in the env: the same loop as tournaments, so the same scores as run_battle."""
 import pytest
 
+import robozoo
 from robozoo import arena
 from robozoo.bots.battle import run_battle
 from robozoo.bots.driver import BotDriver
@@ -43,9 +44,9 @@ def test_opponents_by_name_alias_file_and_controller(tmp_path):
     plugin = tmp_path / "x.py"
     plugin.write_text("from robozoo.bots import Robot\n\nclass Bot(Robot):\n    def run(self):\n"
                       "        while True:\n            yield from self.turn_right(30)\n")
-    env = arena.parallel_env(opponents=["sample.Walls", f"{plugin}:Bot", "walls",
-                                        lambda: BotDriver(resolve("sittingduck"), "duck")],
-                             opponent_names=None, max_cycles=50)
+    env = robozoo.parallel_env(opponents=["sample.Walls", f"{plugin}:Bot", "walls",
+                                          lambda: BotDriver(resolve("sittingduck"), "duck")],
+                               opponent_names=None, max_cycles=50)
     assert env.possible_agents == ["robot_0"]
     assert env.robot_names == ["robot_0", "walls (1)", "bot", "walls (2)", "opponent_3"]
     env.reset(seed=1)
@@ -53,7 +54,9 @@ def test_opponents_by_name_alias_file_and_controller(tmp_path):
         env.step({"robot_0": env.action_space("robot_0").sample()})
     assert env.arena.time == 50
     with pytest.raises(Exception, match="unknown bot"):
-        arena.parallel_env(opponents=["no-such-bot"])
+        robozoo.parallel_env(opponents=["no-such-bot"])
+    with pytest.raises(ValueError, match="the arena does not resolve: use robozoo.parallel_env"):
+        arena.parallel_env(opponents=["walls"])          # the arena takes controllers; names are the bots layer's
 
 
 def test_learner_death_plays_the_round_out():

@@ -260,7 +260,7 @@ def test_worker_processes_step_the_same_battles(mode):
         two.step(np.zeros((5, 6)))
 
 
-@pytest.mark.parametrize("make", [lambda: pz.parallel_env(opponents=["walls"]), lambda: ArenaEnv(opponent="walls"),
+@pytest.mark.parametrize("make", [lambda: robozoo.parallel_env(opponents=["walls"]), lambda: ArenaEnv(opponent="walls"),
                                   lambda: ArenaVectorEnv(num_envs=2, opponent="walls")], ids=["parallel", "gym", "vector"])
 def test_no_mid_battle_copy_but_a_one_line_reason(make):
     import copy

@@ -29,7 +29,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from robozoo.arena.settings import DEFAULT, curated
+from robozoo.arena.settings import DEFAULT
+from tools.paths import curated
 from robozoo.bots.battle import run_battle
 from robozoo.bots.community.training import STANDARD_BOTS, TrainError, parse_opponents, progress
 from robozoo.tournament.stats import mean_ci95

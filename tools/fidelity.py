@@ -30,7 +30,8 @@ from pathlib import Path
 from typing import Iterable, Sequence
 
 from robozoo.arena import results as arena_results
-from robozoo.arena.settings import DEFAULT, curated
+from robozoo.arena.settings import DEFAULT
+from tools.paths import curated
 from robozoo.bots import table
 from robozoo.tournament import robocode_engine, robocode_files
 

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Sequence
 
 from robozoo.arena.results import share
-from robozoo.arena.settings import curated
+from tools.paths import curated
 
 DEFAULT_REPORT = curated("real-robocode.md")
 
