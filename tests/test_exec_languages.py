@@ -112,3 +112,38 @@ def test_shared_memory_and_tmp_files_are_capped_for_the_jail(tmp_path):
         assert words[words.index("shm") + 1] == "False"                 # 256 MiB of shm refused
         assert int(words[words.index("files") + 1]) < 5000              # the tmpfs ran out of inodes
     assert res.totals["sittingduck"] == ref.totals["sittingduck"]
+
+
+PROBER = '''import ctypes, os, sys
+from robozoo.bots import Robot
+
+
+class Prober(Robot):
+    def run(self):
+        libc = ctypes.CDLL(None, use_errno=True)
+        results = []
+        if {probe}:
+            for name, call in (("unshare", lambda: libc.unshare(0x10000000)),          # a user namespace
+                               ("ptrace", lambda: libc.ptrace(0, 0, None, None)),       # PTRACE_TRACEME
+                               ("keyctl", lambda: libc.syscall(250, 0, 0, 0, 0, 0))):   # SYS_keyctl
+                rc = call()
+                results.append(f"{{name}}={{'refused' if rc == -1 and ctypes.get_errno() == 1 else rc}}")
+        results.append(f"pid={{os.getpid() > 0}}")          # what a bot does need still works
+        print(" ".join(results), file=sys.stderr)
+        while True:
+            yield from self.ahead(20)
+'''
+
+
+def test_a_seccomp_filter_refuses_what_a_bot_never_needs(tmp_path):
+    from robozoo.bots import sandbox
+    probe, twin = tmp_path / "probe.py", tmp_path / "twin.py"
+    probe.write_text(PROBER.format(probe=True))
+    twin.write_text(PROBER.format(probe=False))
+    res = run_battle([f"{probe}:Prober", "sittingduck"], rounds=1, seed=4)
+    ref = run_battle([f"{twin}:Prober", "sittingduck"], rounds=1, seed=4)
+    applied = sandbox.check(f"{twin}:Prober")["jail"]["applied"]
+    assert "pid=True" in ref.console["prober"]
+    if "seccomp" in applied:
+        assert "unshare=refused ptrace=refused keyctl=refused pid=True" in res.console["prober"]
+    assert res.totals["sittingduck"] == ref.totals["sittingduck"] and res.crashes["prober"] == 0

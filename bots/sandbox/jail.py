@@ -68,6 +68,67 @@ IPC_LIMITS = {"kernel/shmmax": 16 << 20, "kernel/shmall": (16 << 20) // 4096, "k
               "kernel/msgmni": 8, "kernel/msgmax": 8192, "kernel/msgmnb": 16384, "kernel/sem": "32 256 32 8"}
 
 
+# System calls a bot never needs, refused with EPERM by a seccomp filter (libseccomp): tracing and
+# reading other processes, mounts and namespaces (no new user namespace either: clone with
+# CLONE_NEWUSER is refused, and clone3, whose flags a filter cannot read, answers ENOSYS so that
+# the C library falls back to clone), kernel keyrings, BPF, perf, kernel modules, reboot and swap,
+# file handles, userfaultfd, and setting the clocks.
+DENIED_SYSCALLS = (
+    "ptrace", "process_vm_readv", "process_vm_writev", "kcmp", "mount", "umount2", "pivot_root", "chroot",
+    "unshare", "setns", "fsopen", "fsconfig", "fsmount", "fspick", "move_mount", "open_tree", "mount_setattr",
+    "keyctl", "add_key", "request_key", "bpf", "perf_event_open", "init_module", "finit_module",
+    "delete_module", "kexec_load", "kexec_file_load", "reboot", "swapon", "swapoff", "open_by_handle_at",
+    "name_to_handle_at", "userfaultfd", "fanotify_init", "quotactl", "acct", "settimeofday",
+    "clock_settime", "clock_adjtime", "adjtimex", "iopl", "ioperm", "vhangup", "syslog", "lookup_dcookie",
+)
+CLONE_NEWUSER = 0x10000000
+
+
+def _seccomp() -> bool:
+    """Load the filter of ``DENIED_SYSCALLS`` (after no_new_privs); False where libseccomp is missing."""
+    import ctypes
+    import ctypes.util
+    name = ctypes.util.find_library("seccomp")
+    if name is None:
+        return False
+    try:
+        lib = ctypes.CDLL(name)
+    except OSError:
+        return False
+
+    class ArgCmp(ctypes.Structure):
+        _fields_ = [("arg", ctypes.c_uint), ("op", ctypes.c_int), ("datum_a", ctypes.c_uint64),
+                    ("datum_b", ctypes.c_uint64)]
+
+    allow, eperm, enosys = 0x7FFF0000, 0x00050000 | 1, 0x00050000 | 38
+    masked_eq = 7
+    lib.seccomp_init.restype = ctypes.c_void_p
+    lib.seccomp_init.argtypes = [ctypes.c_uint32]
+    lib.seccomp_syscall_resolve_name.argtypes = [ctypes.c_char_p]
+    lib.seccomp_rule_add_array.argtypes = [ctypes.c_void_p, ctypes.c_uint32, ctypes.c_int, ctypes.c_uint,
+                                           ctypes.POINTER(ArgCmp)]
+    lib.seccomp_load.argtypes = [ctypes.c_void_p]
+    lib.seccomp_release.argtypes = [ctypes.c_void_p]
+    ctx = lib.seccomp_init(allow)
+    if not ctx:
+        return False
+    try:
+        for call in DENIED_SYSCALLS:
+            nr = lib.seccomp_syscall_resolve_name(call.encode())
+            if nr >= 0 and lib.seccomp_rule_add_array(ctx, eperm, nr, 0, None) != 0:
+                return False
+        nr = lib.seccomp_syscall_resolve_name(b"clone")
+        cmp = (ArgCmp * 1)(ArgCmp(0, masked_eq, CLONE_NEWUSER, CLONE_NEWUSER))
+        if nr >= 0 and lib.seccomp_rule_add_array(ctx, eperm, nr, 1, cmp) != 0:
+            return False
+        nr = lib.seccomp_syscall_resolve_name(b"clone3")
+        if nr >= 0 and lib.seccomp_rule_add_array(ctx, enosys, nr, 0, None) != 0:
+            return False
+        return lib.seccomp_load(ctx) == 0
+    finally:
+        lib.seccomp_release(ctx)
+
+
 def _limit_ipc() -> bool:
     """Set ``IPC_LIMITS`` in the jail's IPC namespace (its /proc/sys is the namespace's own)."""
     try:
@@ -261,6 +322,10 @@ def main(argv: list[str]) -> int:
         _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)   # cleared by the uid change: set it again
     except OSError:
         missing.append("no-new-privs")
+    if _seccomp():
+        applied.append("seccomp")
+    else:
+        missing.append("seccomp (no libseccomp)")
     os.chdir(workdir)
     env = dict(cfg.get("env", {}))
     env.update(HOME=workdir, TMPDIR=workdir)
