@@ -9,7 +9,9 @@ The common entry points, with bots resolved by name (``"walls"``, ``"sample.Wall
     aec = robozoo.env(opponents=["walls"])                                         # its AEC form
     envs = robozoo.make_vec(1024, opponent="walls", action_type="normalized")       # Gymnasium VectorEnv
 
-Importing robozoo registers the Gymnasium id ``robozoo/Arena-v0``; ``gymnasium.make(
+Importing robozoo registers the Gymnasium id ``robozoo/Arena-v0`` and the learnable presets
+``robozoo/Duck-v0``, ``Walls-v0`` and ``Melee-v0`` (``PRESETS``), each for ``gymnasium.make`` and, with
+``vectorization_mode="vector_entry_point"``, ``gymnasium.make_vec``; ``gymnasium.make(
 "robozoo:robozoo/Arena-v0")`` imports it for you. The rooms are ``robozoo.arena`` (the rules and
 the tick), ``robozoo.bots`` (the bot API, the registry and the shipped bots; a bot author writes
 ``from robozoo.bots import Robot``), ``robozoo.agents`` (learning) and ``robozoo.tournament``.
