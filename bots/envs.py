@@ -46,20 +46,18 @@ learner is an AdvancedRobot; with the paper's actions its gun and radar stay fix
 """
 from __future__ import annotations
 
-from types import SimpleNamespace
 from typing import Sequence
 
 import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from robozoo import ENV_ID
 from robozoo.arena import pettingzoo_env as _pz
 from robozoo.arena import validation
 from robozoo.arena.commands import Intent
 from robozoo.bots import tactics
 from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
-from robozoo.bots.api import AdvancedRobot, _Peer
+from robozoo.bots.api import AdvancedRobot
 from robozoo.bots.driver import BotDriver
 from robozoo.bots.registry import bot_name, resolve
 

@@ -60,12 +60,12 @@ from robozoo.arena import pettingzoo_env as _pz
 from robozoo.arena import validation
 from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.observation import OBS_HIGH, OBS_LOW
-from robozoo.arena.engines import compiled
+from robozoo.arena.engines import arena_class, compiled, engine_name
+from robozoo.arena.vector import REWARDS
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
 from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
 
 INFOS = ("stats", "rich")
-_SETTINGS = ("width", "height", "gun_cooling_rate", "inactivity_time", "num_rounds")
 
 
 class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
@@ -113,16 +113,19 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
                              f"({self.num_envs}) worker processes, one per core at most")
         if self.num_workers > 1 and infos == "rich":
             raise ValueError("infos='rich' needs num_workers=1: Python event objects stay in the process that plays them")
-        lanes_class = compiled("vector", engine).Lanes
-        self.lanes = lanes_class(self.num_envs if self.num_workers == 1 else 1, names, factories, config,
-                                 program=(lambda: _LearnerProgram(actions)) if self.discrete else None,
-                                 action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
-                                 finish_rounds=finish_rounds, turn_budget_ms=turn_budget_ms,
-                                 hang_timeout_s=hang_timeout_s, engine=engine, rich=infos == "rich")
-        self.engine = self.lanes.engine
-        self._pool = None
-        if self.num_workers > 1:
-            self.lanes = None
+        lanes_class = compiled("vector", engine).Lanes        # refuses an engine that is not built
+        self.engine = engine_name(arena_class(engine))
+        self.lanes = self._pool = None
+        if self.num_workers == 1:
+            self.lanes = lanes_class(self.num_envs, names, factories, config,
+                                     program=(lambda: _LearnerProgram(actions)) if self.discrete else None,
+                                     action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
+                                     finish_rounds=finish_rounds, turn_budget_ms=turn_budget_ms,
+                                     hang_timeout_s=hang_timeout_s, engine=engine, rich=infos == "rich")
+        else:
+            if reward not in REWARDS:                             # checked here as Lanes checks it
+                raise ValueError(f"reward {reward!r} is not one of {', '.join(REWARDS)} (a vector env computes "
+                                 f"its reward natively)")
             kwargs = dict(opponent=opponent, opponents=opponents, action_type=action_type, actions=actions,
                           action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, name=name,
                           width=width, height=height, gun_cooling_rate=gun_cooling_rate,

@@ -180,3 +180,23 @@ def test_bots_and_a_battle_files_robots_must_agree(capsys, tmp_path):
     bf.write_text("robocode.battle.selectedRobots=sample.Corners,sample.Walls\nrobocode.battle.numRounds=1\n")
     one_line_error(capsys, ["run", "--bots", "spinbot,walls", "--battle-file", str(bf)], "disagree",
                    "give one of them")
+
+
+def test_show_takes_the_tournament_id_as_an_argument(capsys, tmp_path):
+    db = str(tmp_path / "t.sqlite")
+    assert main(["run", "--bots", "corners,sittingduck", "--rounds", "1", "--db", db, "--quiet", "--out", ""]) == 0
+    capsys.readouterr()
+    assert main(["show", "--db", db, "--list"]) == 0
+    tid = [l for l in capsys.readouterr().out.splitlines() if "round-robin" in l][0].split("│")[1].strip()
+    assert main(["show", tid, "--db", db, "--bot", "corners", "--log"]) == 0
+    assert "no console output from corners" in capsys.readouterr().out
+    one_line_error(capsys, ["show", tid, "--id", "ffff", "--db", db], "two tournament ids")
+
+
+def test_ttest_names_a_bot_it_skips_in_one_line(capsys, tmp_path):
+    broken = tmp_path / "broken.py"
+    broken.write_text("import nonexistent_module_xyz\n")
+    rc = main(["ttest", "--bot", "corners", "--opponents", f"{broken}:Bot", "--battles", "1,2", "--rounds", "1",
+               "--db", str(tmp_path / "t.sqlite"), "--quiet"])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and f"skipping bot '{broken}:Bot'" in err and rc == 2

@@ -56,16 +56,24 @@ class Forker(Robot):
 '''
 
 
-def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
-    bomb, twin = tmp_path / "bomb.py", tmp_path / "twin.py"
-    bomb.write_text(FORKER.format(bomb=True))
-    twin.write_text(FORKER.format(bomb=False))
-    res = run_battle([f"{bomb}:Forker", "sittingduck"], rounds=1, seed=2)
-    ref = run_battle([f"{twin}:Forker", "sittingduck"], rounds=1, seed=2)
-    forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
+def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int):
+    """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed):
+    (attack's result, twin's result, what the jail applied)."""
     from robozoo.bots import sandbox
-    jail = sandbox.check(f"{twin}:Forker")["jail"]
-    if "rlimit-nproc" in jail["applied"]:
+    results = []
+    for name, source in (("attack", attack), ("twin", twin)):
+        path = tmp_path / f"{name}.py"
+        path.write_text(source)
+        results.append(run_battle([f"{path}:{cls}", "sittingduck"], rounds=1, seed=seed))
+    applied = sandbox.check(f"{tmp_path / 'twin.py'}:{cls}")["jail"]["applied"]
+    return results[0], results[1], applied
+
+
+def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
+    from robozoo.bots import sandbox
+    res, ref, applied = _beside_twin(tmp_path, "Forker", FORKER.format(bomb=True), FORKER.format(bomb=False), 2)
+    forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
+    if "rlimit-nproc" in applied:
         assert forked < sandbox.DEFAULT_LIMITS.nproc        # the limit held
     assert res.totals["sittingduck"] == ref.totals["sittingduck"]   # the battle is its twin's
 
@@ -99,13 +107,8 @@ class Hoarder(Robot):
 
 
 def test_shared_memory_and_tmp_files_are_capped_for_the_jail(tmp_path):
-    from robozoo.bots import sandbox
-    hog, twin = tmp_path / "hog.py", tmp_path / "twin.py"
-    hog.write_text(HOARDER.format(shm_mb=256, files=20000))
-    twin.write_text(HOARDER.format(shm_mb=1, files=100))       # what a bot may do
-    res = run_battle([f"{hog}:Hoarder", "sittingduck"], rounds=1, seed=3)
-    ref = run_battle([f"{twin}:Hoarder", "sittingduck"], rounds=1, seed=3)
-    applied = sandbox.check(f"{twin}:Hoarder")["jail"]["applied"]
+    res, ref, applied = _beside_twin(tmp_path, "Hoarder", HOARDER.format(shm_mb=256, files=20000),
+                                     HOARDER.format(shm_mb=1, files=100), 3)     # the twin: what a bot may do
     assert "shm True files 100" in ref.console["hoarder"]
     if "ipc-limits" in applied and "private-tmp" in applied:
         words = res.console["hoarder"].split()
@@ -136,13 +139,7 @@ class Prober(Robot):
 
 
 def test_a_seccomp_filter_refuses_what_a_bot_never_needs(tmp_path):
-    from robozoo.bots import sandbox
-    probe, twin = tmp_path / "probe.py", tmp_path / "twin.py"
-    probe.write_text(PROBER.format(probe=True))
-    twin.write_text(PROBER.format(probe=False))
-    res = run_battle([f"{probe}:Prober", "sittingduck"], rounds=1, seed=4)
-    ref = run_battle([f"{twin}:Prober", "sittingduck"], rounds=1, seed=4)
-    applied = sandbox.check(f"{twin}:Prober")["jail"]["applied"]
+    res, ref, applied = _beside_twin(tmp_path, "Prober", PROBER.format(probe=True), PROBER.format(probe=False), 4)
     assert "pid=True" in ref.console["prober"]
     if "seccomp" in applied:
         assert "unshare=refused ptrace=refused keyctl=refused pid=True" in res.console["prober"]

@@ -170,6 +170,7 @@ def build_parser() -> Parser:
                        description="Show the leaderboard of a stored tournament (from --db or a --json document).")
     s.add_argument("--db", default=None, help=f"tournament database (default {DEFAULT_DB})")
     s.add_argument("--json", metavar="PATH", help="a JSON document written by `tournament run --json`")
+    s.add_argument("tournament", nargs="?", metavar="ID", help="tournament id (or prefix); the same as --id")
     s.add_argument("--id", help="tournament id (or prefix) in the database (default: the latest)")
     s.add_argument("--list", action="store_true", help="list the tournaments stored in the database")
     s.add_argument("--wide", action="store_true", help="every column of the tables with its full header")
@@ -454,7 +455,7 @@ def cmd_rumble(a: argparse.Namespace) -> int:
             if len(r.participants()) < 2:
                 raise UsageError("a rumble needs at least two bots: add more with --bots")
             run = runner.make_runner("local", a.workers, isolation={"isolate": True, "trusted": []})
-            todo = len([s for s in r.wanted(cfg["seed"], a.battles_per_pairing) if r.key(s) not in r.stored_keys()])
+            todo = len(r.missing(cfg["seed"], a.battles_per_pairing))
             with LiveView(total=todo, done=0, rounds_per_battle=cfg["rounds"], console=err,
                           enabled=not a.quiet) as view:
                 lb, played = rumble.play(r, run, settings, cfg["seed"], a.battles_per_pairing,
@@ -488,6 +489,9 @@ def cmd_show(a: argparse.Namespace) -> int:
 
     from robozoo.tournament import session, tables, views
     from robozoo.tournament.storage import Store
+    if a.tournament and a.id and a.tournament != a.id:
+        raise UsageError(f"two tournament ids, {a.tournament} and --id {a.id}: give one")
+    a.id = a.id or a.tournament
     if a.json and a.db is None:
         try:
             doc = json.loads(Path(a.json).read_text())
@@ -529,7 +533,7 @@ def cmd_show(a: argparse.Namespace) -> int:
 def cmd_ttest(a: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from robozoo.tournament import runner, ttest
+    from robozoo.tournament import runner, ttest, views
     counts = _int_list(a.battles, "--battles")
     if len(counts) < 2:
         raise UsageError("--battles needs at least two counts for a t-test, e.g. 10,100,500")

@@ -161,6 +161,11 @@ class Rumble:
                                         seed=derive_seed(seed, "rumble", ident, rep)))
         return specs
 
+    def missing(self, seed: int, per_pairing: int) -> list[BattleSpec]:
+        """The wanted battles the rumble does not hold yet."""
+        have = self.stored_keys()
+        return [s for s in self.wanted(seed, per_pairing) if self.key(s) not in have]
+
     @staticmethod
     def key(spec: BattleSpec) -> str:
         return f"{spec.group}#{spec.rep}"
@@ -182,9 +187,7 @@ class Rumble:
 def play(rumble: Rumble, runner: Runner, settings: Settings, seed: int, per_pairing: int,
          live=None) -> tuple[tables.Leaderboard, int]:
     """Play the battles the rumble lacks (each stored as it ends); the rankings and how many were played."""
-    wanted = rumble.wanted(seed, per_pairing)
-    have = rumble.stored_keys()
-    todo = [s for s in wanted if Rumble.key(s) not in have]
+    todo = rumble.missing(seed, per_pairing)
     played = 0
 
     def on_outcome(o: Outcome) -> None:
@@ -198,6 +201,7 @@ def play(rumble: Rumble, runner: Runner, settings: Settings, seed: int, per_pair
     if todo:
         runner.run(todo, settings, on_outcome)
     names = [p.name for p in rumble.participants()]
+    wanted = rumble.wanted(seed, per_pairing)
     results = rumble.results(wanted)
     lb = tables.build("round-robin", settings.rounds, seed, names, results)
     lb.extra = {"rumble": str(rumble.path), "played": played, "battles": len(results),

@@ -79,8 +79,9 @@ def load(db: str | Path, tid: str | None = None):
             results, _ = store.results(row["id"])
             replays = {i: blob for i, blob in store.db.execute(
                 "SELECT idx, data FROM replays WHERE tournament = ?", (row["id"],))}
-            versions = {e[0]: [{"spec": e[1], "fingerprint": "", "version": "", "added": row.get("created", 0),
-                                "updated": row.get("created", 0)}] for e in row["config"]["entrants"]}
+            created = store.db.execute("SELECT created FROM tournaments WHERE id = ?", (row["id"],)).fetchone()[0]
+            versions = {e[0]: [{"spec": e[1], "fingerprint": e[2] if len(e) > 2 else "", "version": "",
+                                "added": created, "updated": created}] for e in row["config"]["entrants"]}
         return f"tournament {row['id'][:12]} ({row['mode']})", lb, results, versions, replays
     raise SiteError(f"{path} holds neither a rumble nor tournaments (tables: {', '.join(sorted(names)[:5])})")
 
