@@ -6,8 +6,8 @@
 Gymnasium env and bots by name are in ``robozoo.bots.envs`` (the bots layer sits above the arena).
 """
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena
+from robozoo.arena.settings import BattleSettings
 
 
 def parallel_env(**kwargs):
@@ -28,4 +28,4 @@ def raw_env(**kwargs):
     return make(**kwargs)
 
 
-__all__ = ["Arena", "ArenaConfig", "Intent", "parallel_env", "env", "raw_env"]
+__all__ = ["Arena", "BattleSettings", "Intent", "parallel_env", "env", "raw_env"]

@@ -15,14 +15,13 @@ from collections import Counter
 from typing import Callable, Sequence
 
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena, arena_class, engine_name
 from robozoo.arena.events import RoundEndedEvent, SkippedTurnEvent
 from robozoo.arena.results import BattleResult, RoundResult
 from robozoo.arena import rules
 from robozoo.arena.controller import Controller
 from robozoo.arena.scoring import Score
-from robozoo.arena.settings import HANG_TIMEOUT_S
+from robozoo.arena.settings import HANG_TIMEOUT_S, BattleSettings
 
 
 class BotTimeout(Exception):
@@ -44,12 +43,12 @@ def robot_names(names: Sequence[str]) -> list[str]:
 
 
 def play_battle(controllers: Sequence[Controller], names: Sequence[str], advanced: Sequence[bool],
-                config: ArenaConfig, seed: int = 0, turn_budget_ms: float | None = None,
+                config: BattleSettings, seed: int = 0, turn_budget_ms: float | None = None,
                 max_skipped_turns: int = rules.MAX_SKIPPED_TURNS, hang_timeout_s: float = HANG_TIMEOUT_S,
                 on_tick: Callable[[Arena], None] | None = None, labels: Sequence[str] | None = None,
                 start_positions=None, engine: str | None = None,
                 bot_time_per_round_s: float | None = None) -> BattleResult:
-    """Fight ``config.num_rounds`` rounds between ``controllers`` (robot ``names``, unique).
+    """Fight ``config.rounds`` rounds between ``controllers`` (robot ``names``, unique).
 
     ``turn_budget_ms`` is the time a controller may use per tick (None: unlimited). A slower tick
     is skipped (its commands are dropped and the robot gets a SkippedTurnEvent); after
@@ -63,7 +62,7 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     a round (None: no cap); a bot past it is disabled for the rest of the battle, whose rounds are
     still played and scored, so a stalling bot costs only itself and never holds the battle up.
     """
-    if config.num_rounds < 1:
+    if config.rounds < 1:
         raise ValueError("rounds must be at least 1")
     if len(controllers) < 2:
         raise ValueError("a battle needs at least two bots")
@@ -72,9 +71,9 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     result = BattleResult(names=list(names), bots=list(labels or names), seed=seed,
                           crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0),
                           engine=engine_name(arena_cls))
-    battle_time = None if bot_time_per_round_s is None else bot_time_per_round_s * config.num_rounds
+    battle_time = None if bot_time_per_round_s is None else bot_time_per_round_s * config.rounds
     with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s, battle_time) as guard, _bot_output():
-        _play_rounds(arena, list(controllers), guard, result, config.num_rounds, on_tick, start_positions)
+        _play_rounds(arena, list(controllers), guard, result, config.rounds, on_tick, start_positions)
     for name, c in zip(names, controllers):
         text = _console_text(c)
         if text:

@@ -85,25 +85,6 @@ def _near_abs_angle(a: float) -> float:
     return a
 
 
-@dataclass(frozen=True)
-class ArenaConfig:
-    """Battle rules that Robocode exposes as battle settings (defaults and limits: ``robozoo.arena.settings``)."""
-
-    width: int = DEFAULT.width
-    height: int = DEFAULT.height
-    gun_cooling_rate: float = DEFAULT.gun_cooling_rate
-    inactivity_time: int = DEFAULT.inactivity_time
-    num_rounds: int = 1
-
-    def __post_init__(self) -> None:
-        check_field(self.width, self.height)
-        check_rules(self.gun_cooling_rate, self.inactivity_time)
-
-    @classmethod
-    def from_settings(cls, s: BattleSettings) -> "ArenaConfig":
-        return cls(s.width, s.height, s.gun_cooling_rate, s.inactivity_time, s.rounds)
-
-
 class Body:
     """Engine-side state of one robot (Robocode's ``RobotPeer``)."""
 
@@ -191,13 +172,13 @@ class Arena:
     the last death, as in Robocode).
     """
 
-    def __init__(self, names: list[str], advanced: list[bool], config: ArenaConfig | None = None,
+    def __init__(self, names: list[str], advanced: list[bool], config: BattleSettings | None = None,
                  seed: int = 0):
         if len(names) < 1:
             raise ValueError("an arena needs at least one robot")
         if len(set(names)) != len(names):
             raise ValueError(f"robot names must be unique, got {names}")
-        self.config = config or ArenaConfig()
+        self.config = config or DEFAULT
         cfg = self.config          # the settings every tick reads, as plain fields (C fields, compiled)
         self.width, self.height = cfg.width, cfg.height
         self.cooling_rate, self.inactivity_time = cfg.gun_cooling_rate, cfg.inactivity_time
@@ -623,7 +604,7 @@ class Arena:
             b.name, b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.velocity, b.energy,
             b.gun_heat, b.distance, b.body_turn, b.gun_turn, b.radar_turn,
             others, self.time, self.round_num,
-            cfg.num_rounds, cfg.width, cfg.height, cfg.gun_cooling_rate, b.alive)
+            cfg.rounds, cfg.width, cfg.height, cfg.gun_cooling_rate, b.alive)
 
     def round_scores(self) -> dict[str, Score]:
         """Every robot's current score this round (Robocode's ``current*`` scores)."""

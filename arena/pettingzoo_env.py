@@ -108,13 +108,12 @@ from robozoo.arena import rules
 from robozoo.arena.battle import RoundLoop, _TickGuard, robot_names
 from robozoo.arena import validation
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena
 from robozoo.arena.observation import (AGE_SCALE, OBS_FIELDS, OBS_HIGH, OBS_LOW, TIME_SCALE,  # noqa: F401
                                        Knowledge, clip)
 from robozoo.arena.results import BattleResult
 from robozoo.arena.rewards import energy_reward
-from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
+from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 
 metadata = {"name": "robozoo_arena_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
             "is_parallelizable": True}
@@ -189,8 +188,8 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
                  opponents=(), opponent_names: list[str] | None = None,
                  action_type: str = "normalized", action_repeat: int = 1, reward="score",
                  max_cycles: int | None = None, finish_rounds: bool = True, num_rounds: int = 1,
-                 gun_cooling_rate: float = rules.DEFAULT_GUN_COOLING_RATE,
-                 inactivity_time: int = rules.DEFAULT_INACTIVITY_TIME,
+                 gun_cooling_rate: float = DEFAULT.gun_cooling_rate,
+                 inactivity_time: int = DEFAULT.inactivity_time,
                  turn_budget_ms: float | None = None, hang_timeout_s: float = HANG_TIMEOUT_S,
                  render_mode: str | None = None, render_scale: float = 1.0, nan: str = "raise"):
         opponents = list(opponents or ())
@@ -232,7 +231,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         n_agents = len(names)
         adv = [advanced] * n_agents if isinstance(advanced, bool) else list(advanced)
         self.advanced = adv + [None] * len(opponents)        # opponents: from their controllers
-        self.config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, num_rounds=num_rounds)
+        self.config = BattleSettings(width, height, num_rounds, gun_cooling_rate, inactivity_time)
         self.action_type = action_type
         self.action_repeat = int(action_repeat)
         self.reward_mode = reward

@@ -364,7 +364,7 @@ class Recorder:
         arena = self._arena
         if arena is None:
             raise ReplayError("nothing was recorded")
-        meta = {"engine": "robozoo", "seed": None, "rounds_total": arena.config.num_rounds,
+        meta = {"engine": "robozoo", "seed": None, "rounds_total": arena.config.rounds,
                 "gun_cooling_rate": arena.config.gun_cooling_rate, **self.meta}
         n = len(arena.bodies)
         return Replay(names=[b.name for b in arena.bodies], width=arena.config.width, height=arena.config.height,

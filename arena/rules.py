@@ -6,7 +6,6 @@ grows clockwise; the origin is the bottom-left corner.
 from __future__ import annotations
 
 from robozoo.arena import libm
-from robozoo.arena import settings as _settings
 
 ACCELERATION = 1.0          # px/tick^2
 DECELERATION = 2.0          # px/tick^2
@@ -25,8 +24,6 @@ HALF_ROBOT = ROBOT_SIZE / 2
 BULLET_RADIUS = 3.0
 START_ENERGY = 100.0
 START_GUN_HEAT = 3.0
-DEFAULT_GUN_COOLING_RATE = _settings.DEFAULT.gun_cooling_rate   # battle settings: robozoo.arena.settings
-DEFAULT_INACTIVITY_TIME = _settings.DEFAULT.inactivity_time
 INACTIVITY_ZAP = 0.1
 INACTIVITY_ENERGY_STEP = 10.0   # energy spent/lost that counts as "activity"
 DISABLED_ENERGY = 0.01          # below this a robot is disabled (energy set to 0)

@@ -1,6 +1,6 @@
 """Battle settings: the one home of the defaults and limits of a battle.
 
-The engine (``robozoo.arena.engine.ArenaConfig``), ``robozoo.bots.battle.run_battle``, the tournament CLI and
+The engine (``robozoo.arena.engine.Arena`` takes a ``BattleSettings``), ``robozoo.bots.battle.run_battle``, the tournament CLI and
 schedule, the ``.battle`` file reader and the trainers all take their defaults and their checks
 from here, so a default changes in one place and the CLI accepts exactly what the engine does.
 

@@ -23,7 +23,7 @@ import numpy as np
 
 from robozoo.arena.battle import RoundLoop, _TickGuard
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.settings import BattleSettings
 from robozoo.arena.engines import arena_class, engine_name
 from robozoo.arena.observation import Knowledge, store_rows
 from robozoo.arena.results import BattleResult
@@ -51,7 +51,7 @@ class Lanes:
     """``n`` lanes of one kind of battle (see the module docstring)."""
 
     def __init__(self, n: int, names: Sequence[str], opponents: Sequence[Callable[[], object]],
-                 config: ArenaConfig, *, program: Callable[[], object] | None = None,
+                 config: BattleSettings, *, program: Callable[[], object] | None = None,
                  action_repeat: int = 1, reward="score", max_cycles: int | None = None,
                  finish_rounds: bool = True, turn_budget_ms: float | None = None,
                  hang_timeout_s: float = HANG_TIMEOUT_S, engine: str | None = None, rich: bool = False,
@@ -111,7 +111,7 @@ class Lanes:
     def restart(self, i: int, next_seed: Callable[[], int]) -> None:
         """Lane ``i``'s next episode: the battle's next round, or a new battle after its last."""
         lane = self.lanes[i]
-        if lane.arena is None or lane.arena.round_num + 1 >= self.config.num_rounds:
+        if lane.arena is None or lane.arena.round_num + 1 >= self.config.rounds:
             self.new_battle(i, next_seed())
             return
         if lane.round is not None:

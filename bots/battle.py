@@ -13,11 +13,10 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from robozoo.arena.battle import play_battle, robot_names
-from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.engines import Arena
 from robozoo.arena.results import BattleResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
-from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
+from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.driver import BotDriver
 from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, resolve
 
@@ -77,7 +76,7 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
     if len(bots) < 2:
         raise ValueError("a battle needs at least two bots")
     names = robot_names([bot_name(b) for b in bots])
-    config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, rounds)
+    config = BattleSettings(width, height, rounds, gun_cooling_rate, inactivity_time)
     controllers = []
     boxes = []
     try:

@@ -58,11 +58,10 @@ from gymnasium.vector.utils import batch_space
 
 from robozoo.arena import pettingzoo_env as _pz
 from robozoo.arena import validation
-from robozoo.arena.engine import ArenaConfig
 from robozoo.arena.observation import OBS_HIGH, OBS_LOW
 from robozoo.arena.engines import arena_class, compiled, engine_name
 from robozoo.arena.vector import REWARDS
-from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S
+from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
 
 INFOS = ("stats", "rich")
@@ -77,8 +76,8 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
                  action_type: str = "normalized", actions: str | Sequence[str] = "paper",
                  action_repeat: int = 1, reward: str = "score", max_cycles: int | None = None,
                  name: str = "learner", width: int = DEFAULT.width, height: int = DEFAULT.height,
-                 gun_cooling_rate: float = _pz.rules.DEFAULT_GUN_COOLING_RATE,
-                 inactivity_time: int = _pz.rules.DEFAULT_INACTIVITY_TIME, num_rounds: int = 1,
+                 gun_cooling_rate: float = DEFAULT.gun_cooling_rate,
+                 inactivity_time: int = DEFAULT.inactivity_time, num_rounds: int = 1,
                  finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = HANG_TIMEOUT_S,
                  nan: str = "raise", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  infos: str = "stats", copy: bool = True, engine: str | None = None,
@@ -105,7 +104,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
                                           for i, f in enumerate(factories)])
         if names[0] != name:
             raise ValueError(f"the learner's name {name!r} clashes with an opponent's")
-        config = ArenaConfig(width, height, gun_cooling_rate, inactivity_time, num_rounds=num_rounds)
+        config = BattleSettings(width, height, num_rounds, gun_cooling_rate, inactivity_time)
         self.num_envs = int(num_envs)
         self.num_workers = int(num_workers)
         if not 1 <= self.num_workers <= max(1, self.num_envs):

@@ -6,7 +6,8 @@ import pytest
 
 from robozoo.bots.battle import run_battle
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import Arena
+from robozoo.arena.settings import BattleSettings
 from robozoo.bots import AdvancedRobot, Robot
 from robozoo.bots.driver import BotDriver
 from robozoo.bots.registry import BotError, available, resolve
@@ -16,7 +17,7 @@ class Script:
     """Drive one bot against a sitting target in a fixed placement, tick by tick."""
 
     def __init__(self, bot_cls, me=(400, 100, 0), other=(400, 400, 0)):
-        self.arena = Arena(["me", "other"], [bot_cls.advanced, True], ArenaConfig(), seed=1)
+        self.arena = Arena(["me", "other"], [bot_cls.advanced, True], BattleSettings(), seed=1)
         self.arena.start_round([me, other])
         self.driver = BotDriver(bot_cls, "me")
         self.intent = self.driver.start_round(self.arena.status(self.arena.bodies[0]))

@@ -10,7 +10,8 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from robozoo.arena import rules
 from robozoo.arena.commands import Intent, action_values, flag, heading, number, sanitize
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import Arena
+from robozoo.arena.settings import BattleSettings
 from robozoo.arena.geometry import box_intersects_segment, segments_intersect, sector_intersects_box
 from robozoo.bots.battle import run_battle
 
@@ -75,7 +76,7 @@ intents = st.one_of(st.none(), st.just("garbage"), st.builds(
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.tuples(intents, intents), min_size=1, max_size=25))
 def test_fuzz_the_engine_boundary(ticks):
-    arena = Arena(["a", "b"], [False, True], ArenaConfig(), seed=3)
+    arena = Arena(["a", "b"], [False, True], BattleSettings(), seed=3)
     arena.start_round()
     for pair in ticks:
         if arena.round_over:

@@ -20,7 +20,7 @@ import pytest
 
 from robozoo.arena import engines
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.settings import BattleSettings
 from robozoo.arena.status import RobotStatus
 from robozoo.bots.battle import run_battle
 from robozoo.bots.table import SAMPLE_BOTS
@@ -197,7 +197,7 @@ def _fuzz_battle(engine: str, seed: int) -> Trace:
     rng = random.Random(seed)
     n = rng.choice([2, 2, 2, 3, 4])
     w, h = rng.choice([400, 500, 800]), rng.choice([400, 600, 1000])
-    cfg = ArenaConfig(w, h, rng.choice([0.1, 0.5, 1.0]), rng.choice([450, 30, 0]), 2)
+    cfg = BattleSettings(w, h, 2, rng.choice([0.1, 0.5, 1.0]), rng.choice([450, 30, 0]))
     arena = engines.arena_class(engine)([f"r{i}" for i in range(n)], [rng.random() < 0.5 for _ in range(n)], cfg, seed)
     trace = Trace()
     for _ in range(rng.choice([1, 2])):

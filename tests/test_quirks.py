@@ -13,7 +13,8 @@ import pytest
 
 from robozoo.arena import rules
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import Arena
+from robozoo.arena.settings import BattleSettings
 from robozoo.arena.events import (BulletHitBulletEvent, DeathEvent, HitByBulletEvent, HitRobotEvent,
                           ScannedRobotEvent)
 from robozoo.bots import AdvancedRobot, Robot
@@ -22,7 +23,7 @@ from robozoo.bots.battle import run_battle
 
 def make_arena(positions, advanced=None, **config):
     names = [f"r{i}" for i in range(len(positions))]
-    a = Arena(names, list(advanced or [True] * len(positions)), ArenaConfig(**config), seed=1)
+    a = Arena(names, list(advanced or [True] * len(positions)), BattleSettings(**config), seed=1)
     a.start_round(positions)
     return a
 

@@ -6,13 +6,14 @@ import pytest
 from robozoo.arena import rules
 from robozoo.bots.battle import run_battle
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import Arena, ArenaConfig
+from robozoo.arena.engine import Arena
+from robozoo.arena.settings import BattleSettings
 from robozoo.arena.events import BulletHitEvent, HitByBulletEvent, HitRobotEvent, HitWallEvent, ScannedRobotEvent
 
 
 def make_arena(positions, advanced=(True, True), **config):
     names = [f"r{i}" for i in range(len(positions))]
-    a = Arena(names, list(advanced), ArenaConfig(**config), seed=1)
+    a = Arena(names, list(advanced), BattleSettings(**config), seed=1)
     a.start_round(positions)
     return a
 
@@ -218,11 +219,13 @@ def test_every_entry_point_takes_its_defaults_from_arena_settings():
     assert {k: sig[k].default for k in DEFAULT.as_dict()} == DEFAULT.as_dict()
     s = schedule.Settings()
     assert {k: getattr(s, k) for k in DEFAULT.as_dict()} == DEFAULT.as_dict()
-    c = ArenaConfig()
-    assert (c.width, c.height, c.gun_cooling_rate, c.inactivity_time) == (
-        DEFAULT.width, DEFAULT.height, DEFAULT.gun_cooling_rate, DEFAULT.inactivity_time)
-    assert (rules.DEFAULT_GUN_COOLING_RATE, rules.DEFAULT_INACTIVITY_TIME) == (
-        DEFAULT.gun_cooling_rate, DEFAULT.inactivity_time)
+    assert Arena(["a", "b"], [True, True]).config is DEFAULT
+    from robozoo.arena.pettingzoo_env import RobocodeParallelEnv
+    from robozoo.bots.vector_env import ArenaVectorEnv
+    for make in (RobocodeParallelEnv, ArenaVectorEnv):
+        sig = inspect.signature(make.__init__).parameters
+        assert {k: sig[k].default for k in ("width", "height", "gun_cooling_rate", "inactivity_time")} == {
+            k: getattr(DEFAULT, k) for k in ("width", "height", "gun_cooling_rate", "inactivity_time")}
     assert robocode_files.DEFAULTS["width"] == DEFAULT.width
 
 
@@ -231,7 +234,7 @@ def test_every_entry_point_takes_its_defaults_from_arena_settings():
 def test_the_cli_and_the_engine_accept_the_same_fields(w, h, ok):
     from robozoo.tournament.cli import UsageError, parse_field
     try:
-        ArenaConfig(width=w, height=h)
+        BattleSettings(width=w, height=h)
         engine_ok = True
     except ValueError:
         engine_ok = False

@@ -9,7 +9,7 @@ import robozoo
 from robozoo.arena import pettingzoo_env as pz
 from robozoo.arena.battle import play_battle
 from robozoo.arena.commands import Intent
-from robozoo.arena.engine import ArenaConfig
+from robozoo.arena.settings import BattleSettings
 from robozoo.arena.validation import ActionError
 from robozoo.bots.driver import BotDriver
 from robozoo.bots.envs import ArenaEnv, DECIDE, _Learner, learner_class
@@ -87,7 +87,7 @@ def test_a_lane_plays_run_battles_battle_tick_for_tick(mode):
         _, _, term, trunc, _ = env.step(a)
         reset_now = bool(term[1] or trunc[1])
     assert len(battle.rounds) == 2
-    cfg = ArenaConfig(400, 400, num_rounds=2)
+    cfg = BattleSettings(400, 400, rounds=2)
     replay_worlds = []
 
     def on_tick(arena):

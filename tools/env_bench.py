@@ -143,11 +143,11 @@ def step_breakdown(seconds: float) -> tuple[float, float]:
     """Microseconds per tick of a 1v1 against Walls, played as the vector env plays it (the native
     core, Walls's Python driver): the engine's tick alone, and Walls's driver with its status."""
     from robozoo.arena.commands import Intent
-    from robozoo.arena.engine import ArenaConfig
+    from robozoo.arena.settings import BattleSettings
     from robozoo.arena.engines import Arena
     from robozoo.bots.driver import BotDriver
     from robozoo.bots.registry import resolve
-    walls, cfg, pc = resolve("walls"), ArenaConfig(400, 400), time.perf_counter
+    walls, cfg, pc = resolve("walls"), BattleSettings(400, 400, rounds=1), time.perf_counter
     engine = driver = 0.0
     ticks, seed, start = 0, 0, pc()
     learner = Intent(distance=100.0, body_turn=5.0, radar_turn=45.0, fire_power=1.0)

@@ -298,7 +298,7 @@ def terminal_view(replay_or_arena, g: int | None = None, cols: int = 80, rows: i
         robots = [(b.name, np.array([b.x, b.y, b.heading, b.gun_heading, b.radar_heading, b.energy, b.velocity,
                                      b.score.total]), b.alive) for b in ar.bodies]
         bullets = [(bl.x, bl.y) for bl in ar.bullets if bl.active]
-        head = f"round {ar.round_num + 1}/{ar.config.num_rounds}  tick {ar.time}"
+        head = f"round {ar.round_num + 1}/{ar.config.rounds}  tick {ar.time}"
         totals = None
     grid = [[" "] * cols for _ in range(rows)]
     styles: dict[tuple[int, int], str] = {}

@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from itertools import combinations
 from pathlib import Path
 
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
-from robozoo.arena.settings import BOT_TIME_PER_ROUND_S, DEFAULT, BattleSettings
+from robozoo.arena.settings import BOT_TIME_PER_ROUND_S, BattleSettings
 
 MODES = ("round-robin", "melee", "series")
 
@@ -22,26 +22,22 @@ class ScheduleError(ValueError):
 
 
 @dataclass(frozen=True)
-class Settings:
-    """Settings shared by every battle of a tournament (Robocode's battle-file keys and our budgets)."""
+class Settings(BattleSettings):
+    """A tournament's settings: the battle settings (``robozoo.arena.settings``) every battle shares,
+    plus its budgets (the per-tick budget, skipped turns, a bot's thinking time a round)."""
 
-    rounds: int = DEFAULT.rounds
-    width: int = DEFAULT.width
-    height: int = DEFAULT.height
-    gun_cooling_rate: float = DEFAULT.gun_cooling_rate
-    inactivity_time: int = DEFAULT.inactivity_time
     turn_budget_ms: float | None = None
     max_skipped_turns: int = MAX_SKIPPED_TURNS
     bot_time_per_round_s: float | None = BOT_TIME_PER_ROUND_S
 
     def __post_init__(self) -> None:
-        self.battle_settings()          # the engine's limits (ValueError with the allowed range)
+        super().__post_init__()         # the engine's limits (ValueError with the allowed range)
         t = self.bot_time_per_round_s
         if t is not None and not (isinstance(t, (int, float)) and t == t and 0 < t < float("inf")):
             raise ValueError(f"--bot-time-per-round must be a positive number of seconds, got {t!r}")
 
     def battle_settings(self) -> BattleSettings:
-        return BattleSettings(self.width, self.height, self.rounds, self.gun_cooling_rate, self.inactivity_time)
+        return BattleSettings(**{f.name: getattr(self, f.name) for f in fields(BattleSettings)})
 
     def battle_kwargs(self) -> dict:
         """Keyword arguments for ``robozoo.bots.battle.run_battle``."""
