@@ -55,8 +55,9 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     ``max_skipped_turns`` in a row, or one tick 100x over budget, the robot is disabled for the
     round, as is a robot whose code raises, or runs ``hang_timeout_s`` in one tick (this guard is
     on even without a budget). ``on_tick(arena)`` is called after every tick (for recording or
-    rendering). ``start_positions`` (one ``(x, y, heading_deg)`` per robot) starts every round
-    there instead of at the seeded random placement, as a ``.battle`` file's initialPositions.
+    rendering). ``start_positions`` (one ``(x, y, heading_deg)`` per robot, in start order) starts
+    every round there instead of at the seeded random placement, as a ``.battle`` file's
+    initialPositions: a ``None`` in one (the file's ``?``) is drawn once for the whole battle.
     ``engine`` picks the engine ("native" or "python"; None: ``robozoo.arena.engines.ENGINE``).
     ``bot_time_per_round_s``: each bot's thinking time for the battle is capped at this many seconds
     a round (None: no cap); a bot past it is disabled for the rest of the battle, whose rounds are
@@ -71,6 +72,8 @@ def play_battle(controllers: Sequence[Controller], names: Sequence[str], advance
     result = BattleResult(names=list(names), bots=list(labels or names), seed=seed,
                           crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0),
                           engine=engine_name(arena_cls))
+    if start_positions is not None:
+        start_positions = arena.draw_positions(start_positions)
     battle_time = None if bot_time_per_round_s is None else bot_time_per_round_s * config.rounds
     with _TickGuard(turn_budget_ms, max_skipped_turns, hang_timeout_s, battle_time) as guard, _bot_output():
         _play_rounds(arena, list(controllers), guard, result, config.rounds, on_tick, start_positions)

@@ -195,8 +195,24 @@ class Arena:
         self.inactivity_energy = 0.0
 
     # ------------------------------------------------------------------ round start
+    def draw_positions(self, positions):
+        """A battle's initial positions with every ``None`` (a ``?`` in a ``.battle`` file) drawn at
+        random, once for the battle, as Robocode's ``Battle.computeInitialPositions`` draws them: an
+        x, a y and a heading for every listed robot, each given value then taking its place."""
+        cfg = self.config
+        rand = self.rng.random
+        out = []
+        for spot in positions:
+            x = rules.ROBOT_SIZE + rand() * (cfg.width - 2 * rules.ROBOT_SIZE)
+            y = rules.ROBOT_SIZE + rand() * (cfg.height - 2 * rules.ROBOT_SIZE)
+            heading = _deg(_TWO_PI * rand())
+            out.append(tuple(drawn if given is None else given for drawn, given in zip((x, y, heading), spot)))
+        return out
+
     def start_round(self, positions: list[tuple[float, float, float]] | None = None) -> None:
-        """Place every robot for a new round (random, or ``positions`` as (x, y, heading))."""
+        """Place every robot for a new round: at ``positions[i]`` (x, y, heading) where one is given
+        and free, else at random (Robocode's ``RobotPeer.initializeRound``: a robot past the list,
+        or whose spot overlaps a robot placed before it, is placed at random)."""
         cfg = self.config
         self.round_num += 1
         self.time = 0
@@ -210,9 +226,10 @@ class Arena:
         placed: list[tuple[float, float]] = []
         rand = self.rng.random
         for i, body in enumerate(self.bodies):
-            if positions is not None:
-                x, y, heading = positions[i]
-            else:
+            spot = positions[i] if positions is not None and i < len(positions) else None
+            if spot is not None:
+                x, y, heading = spot
+            if spot is None or any(geometry.boxes_overlap(x, y, px, py) for px, py in placed):
                 for _ in range(1000):
                     x = rules.ROBOT_SIZE + rand() * (cfg.width - 2 * rules.ROBOT_SIZE)
                     y = rules.ROBOT_SIZE + rand() * (cfg.height - 2 * rules.ROBOT_SIZE)

@@ -80,6 +80,28 @@ def check_rules(gun_cooling_rate: float, inactivity_time: int) -> None:
                          f"{DEFAULT.inactivity_time}), got {inactivity_time!r}")
 
 
+def check_positions(positions, width: int, height: int) -> tuple[tuple[float | None, float | None, float | None], ...]:
+    """A battle's initial positions, one ``(x, y, heading)`` per robot in start order (a ``.battle``
+    file's initialPositions; ``None`` for a value drawn at random, the file's ``?``), as a tuple of
+    tuples. Each robot's body must lie inside the field; ValueError names the value and the range."""
+    from robozoo.arena.rules import HALF_ROBOT
+    out = []
+    for i, spot in enumerate(positions, 1):
+        spot = tuple(spot) if isinstance(spot, (tuple, list)) else (spot,)
+        if len(spot) != 3:
+            raise ValueError(f"initial position {i} is {spot!r}: give (x, y, heading) with numbers or ? (random)")
+        for what, v, side in zip(("x", "y", "heading"), spot, (width, height, None)):
+            if v is None:
+                continue
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or v != v or v in (float("inf"), float("-inf")):
+                raise ValueError(f"initial position {i}: {what} {v!r} is not a number (write a number or ?)")
+            if side is not None and not HALF_ROBOT <= v <= side - HALF_ROBOT:
+                raise ValueError(f"initial position {i}: {what} {v:g} puts the robot outside the {width}x{height} "
+                                 f"field: keep {what} within {HALF_ROBOT:g}..{side - HALF_ROBOT:g}")
+        out.append(tuple(None if v is None else float(v) for v in spot))
+    return tuple(out)
+
+
 def _whole(v) -> bool:
     return isinstance(v, numbers.Real) and not isinstance(v, bool) and v == v and float(v).is_integer()
 

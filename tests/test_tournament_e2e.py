@@ -152,6 +152,18 @@ def test_battle_file(capsys, tmp_path):
     assert lines[0] == "Results for 2 rounds" and lines[2].startswith("1st: sample.SpinBot\t")   # Robocode's names
 
 
+def test_robocodes_intro_battle_plays_with_its_random_spot(capsys, tmp_path):
+    bf = tmp_path / "intro.battle"       # Robocode's own, "?" positions included
+    bf.write_text("robocode.battleField.width=800\nrobocode.battleField.height=600\nrobocode.battle.numRounds=1\n"
+                  "robocode.battle.selectedRobots=sample.Tracker,sample.SittingDuck\n"
+                  "robocode.battle.initialPositions=(50,50,0),(?,?,?)\n")
+    js = tmp_path / "i.json"
+    run_cli(capsys, "run", "--battle-file", bf, "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
+    doc = json.loads(js.read_text())
+    assert doc["settings"]["start_positions"] == [[50, 50, 0], [None, None, None]]
+    assert doc["pairings"][0]["firsts"]["tracker"] == 1
+
+
 def _wait_for_battles(db, n, proc, limit=120):
     t0 = time.time()
     while time.time() - t0 < limit:

@@ -201,7 +201,7 @@ def build_parser() -> Parser:
 
     from robozoo.tournament import replay as _replay
     _replay.add_parsers(sub, DEFAULT_DB)
-    from robozoo.tournament import robocode_bridge as _robocode
+    from robozoo.tournament.robocode import bridge as _robocode
     _robocode.add_parser(sub, POSITIVE_INT, SEED)
 
     ru = sub.add_parser("rumble", help="a persistent 1v1 rumble: add bots, play only the missing pairings",
@@ -311,7 +311,8 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
         from robozoo.bots.registry import available
         bf = robocode_files.load(a.battle_file, lambda: available().keys())
         values.update(rounds=bf.rounds, width=bf.width, height=bf.height,
-                      gun_cooling_rate=bf.gun_cooling_rate, inactivity_time=bf.inactivity_time)
+                      gun_cooling_rate=bf.gun_cooling_rate, inactivity_time=bf.inactivity_time,
+                      start_positions=bf.positions)
         if bf.ignored:
             note(f"battle file: ignoring {', '.join(bf.ignored)} (not supported by robozoo)")
         if bots and [b.lower() for b in bots] != [r.lower() for r in bf.robots]:
@@ -613,8 +614,8 @@ def main(argv: list[str] | None = None) -> int:
         if a.command == "site":
             return cmd_site(a)
         if a.command == "robocode":
-            from robozoo.tournament import robocode_bridge
-            return robocode_bridge.cmd_robocode(a, argv, UsageError)
+            from robozoo.tournament.robocode import bridge
+            return bridge.cmd_robocode(a, argv, UsageError)
         if a.command in ("replay", "watch"):
             from robozoo.tournament import replay
             return (replay.cmd_replay(a) if a.command == "replay"

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
 from robozoo.arena.scoring import Score
-from robozoo.arena.settings import BATTLE_FILE_ROUNDS, DEFAULT, MAX_FIELD, MIN_FIELD
+from robozoo.arena.settings import BATTLE_FILE_ROUNDS, DEFAULT, MAX_FIELD, MIN_FIELD, check_positions
 
 # robocode.battle.* key (lower case) -> (BattleFile attribute, type)
 KEYS = {
@@ -103,20 +103,31 @@ def robocode_class(name: str) -> str:
     return row.robocode if row is not None and row.robocode else name
 
 
-def parse_positions(text: str) -> list[tuple[float, float, float]]:
-    """``"(x,y,h),(x,y,h)"`` (Robocode's initialPositions; headings in degrees, no '?')."""
+def parse_positions(text: str) -> list[tuple[float | None, float | None, float | None]]:
+    """``"(x,y,h),(?,?,?)"``: Robocode's initialPositions, one group per robot in the file's order
+    (headings in degrees). A ``?`` (or a value left out) is None: the arena draws it at random, once
+    for the battle, as Robocode does."""
     groups = re.findall(r"\(([^)]*)\)", text)
-    try:
-        out = [tuple(float(v) for v in g.split(",")) for g in groups]
-    except ValueError:
-        out = []
-    if not out or any(len(t) != 3 for t in out):
-        raise RobocodeFileError(f"bad initial positions {text!r}: write (x,y,heading),(x,y,heading) with numbers")
+    out = []
+    for g in groups:
+        values = [v.strip() for v in g.split(",")]
+        if len(values) > 3:
+            out = []
+            break
+        values += [""] * (3 - len(values))
+        try:
+            out.append(tuple(None if v in ("", "?") else float(v) for v in values))
+        except ValueError:
+            out = []
+            break
+    if not out:
+        raise RobocodeFileError(f"bad initial positions {text!r}: write (x,y,heading),(x,y,heading) with "
+                                f"numbers, or ? for a random one")
     return out  # type: ignore[return-value]
 
 
-def format_positions(positions: Sequence[Sequence[float]]) -> str:
-    return ",".join("(" + ",".join(_num(v) for v in p) + ")" for p in positions)
+def format_positions(positions: Sequence[Sequence[float | None]]) -> str:
+    return ",".join("(" + ",".join("?" if v is None else _num(v) for v in p) + ")" for p in positions)
 
 
 def _num(v: float) -> str:
@@ -167,9 +178,14 @@ def read_battle(text: str, known: Iterable[str] | Callable[[], Iterable[str]], p
                                     f"limits ({MIN_FIELD}..{MAX_FIELD} a side)")
     if values["rounds"] < 1:
         raise RobocodeFileError(f"{p}: robocode.battle.numRounds must be at least 1")
-    if positions is not None and len(positions) != len(robots):
+    if positions is not None and len(positions) > len(robots):
         raise RobocodeFileError(f"{p}: robocode.battle.initialPositions gives {len(positions)} positions "
-                                f"for {len(robots)} robots")
+                                f"for {len(robots)} robots: give one (x,y,heading) per robot")
+    if positions is not None:
+        try:
+            positions = list(check_positions(positions, values["width"], values["height"]))
+        except ValueError as exc:
+            raise RobocodeFileError(f"{p}: robocode.battle.initialPositions: {exc}") from None
     return BattleFile(path=str(p), robots=robots, ignored=ignored, positions=positions, **values)
 
 

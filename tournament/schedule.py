@@ -12,7 +12,7 @@ from itertools import combinations
 from pathlib import Path
 
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
-from robozoo.arena.settings import BOT_TIME_PER_ROUND_S, BattleSettings
+from robozoo.arena.settings import BOT_TIME_PER_ROUND_S, BattleSettings, check_positions
 
 MODES = ("round-robin", "melee", "series")
 
@@ -29,9 +29,13 @@ class Settings(BattleSettings):
     turn_budget_ms: float | None = None
     max_skipped_turns: int = MAX_SKIPPED_TURNS
     bot_time_per_round_s: float | None = BOT_TIME_PER_ROUND_S
+    # a .battle file's initialPositions: (x, y, heading) per start slot, None for its '?' (drawn once a battle)
+    start_positions: tuple[tuple[float | None, float | None, float | None], ...] | None = None
 
     def __post_init__(self) -> None:
         super().__post_init__()         # the engine's limits (ValueError with the allowed range)
+        if self.start_positions is not None:
+            object.__setattr__(self, "start_positions", check_positions(self.start_positions, self.width, self.height))
         t = self.bot_time_per_round_s
         if t is not None and not (isinstance(t, (int, float)) and t == t and 0 < t < float("inf")):
             raise ValueError(f"--bot-time-per-round must be a positive number of seconds, got {t!r}")
@@ -100,7 +104,7 @@ class Tournament:
                 "entrants": [[e.label, e.spec] for e in self.entrants],
                 # plugin code and learned weights: a changed bot is a new tournament
                 **({"fingerprints": fps} if fps else {}),
-                "settings": asdict(self.settings),
+                "settings": _settings_identity(self.settings),
                 "battles": hashlib.sha256(json.dumps([b.as_dict() for b in self.battles])
                                           .encode()).hexdigest()}
 
@@ -112,6 +116,15 @@ class Tournament:
     @property
     def total_rounds(self) -> int:
         return len(self.battles) * self.settings.rounds
+
+
+def _settings_identity(settings: Settings) -> dict:
+    """The settings as the tournament's id hashes them (no initial positions: the key is left out, so
+    tournaments without them keep the ids they had before positions were a setting)."""
+    d = asdict(settings)
+    if d["start_positions"] is None:
+        del d["start_positions"]
+    return d
 
 
 def derive_seed(seed: int, *parts: object) -> int:
