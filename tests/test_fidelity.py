@@ -10,59 +10,9 @@ import json
 
 import pytest
 
+from robozoo.tournament.robocode import battle as real_battle
+from robozoo.tournament.robocode.engine import EngineError
 from tools import fidelity as fd
-
-RESULTS_1V1 = (
-    "Results for 35 rounds\n"
-    "Robot Name\t    Total Score    \tSurvival\tSurv Bonus\tBullet Dmg\tBullet Bonus\tRam Dmg * 2\t"
-    "Ram Bonus\t 1sts \t 2nds \t 3rds \t\n"
-    "1st: sample.Walls\t7028 (78%)\t1750\t350\t4092\t820\t16\t0\t35\t0\t0\t\n"
-    "2nd: sample.Corners\t1972 (22%)\t0\t0\t1970\t0\t2\t0\t0\t35\t0\t\n"
-)
-
-RESULTS_MELEE = (
-    "Results for 10 rounds\n"
-    "Robot Name\t    Total Score    \tSurvival\tSurv Bonus\tBullet Dmg\tBullet Bonus\tRam Dmg * 2\t"
-    "Ram Bonus\t 1sts \t 2nds \t 3rds \t\n"
-    "1st: sample.Walls (1)\t2100 (41%)\t900\t140\t800\t160\t100\t0\t5\t2\t1\t\n"
-    "2nd: sample.Walls (2)\t1900 (37%)\t850\t140\t700\t110\t100\t0\t4\t3\t2\t\n"
-    "3rd: sample.RamFire\t1100 (22%)\t300\t70\t300\t30\t380\t20\t1\t2\t3\t\n"
-)
-
-
-def test_parse_results_1v1():
-    rows = fd.parse_results(RESULTS_1V1)
-    assert [r["name"] for r in rows] == ["sample.Walls", "sample.Corners"]
-    w, c = rows
-    assert (w["rank"], w["total"], w["pct"], w["survival"], w["last_survivor_bonus"]) == (1, 7028, 78, 1750, 350)
-    assert (w["bullet_damage"], w["bullet_kill_bonus"], w["ram_damage"], w["ram_kill_bonus"]) == (4092, 820, 16, 0)
-    assert (w["firsts"], w["seconds"], w["thirds"]) == (35, 0, 0)
-    assert (c["rank"], c["total"], c["seconds"]) == (2, 1972, 35)
-
-
-def test_parse_results_melee_names_and_places():
-    rows = fd.parse_results(RESULTS_MELEE)
-    assert [r["rank"] for r in rows] == [1, 2, 3]
-    assert [fd.class_to_name(r["name"]) for r in rows] == ["walls (1)", "walls (2)", "ramfire"]
-    assert rows[2]["ram_kill_bonus"] == 20 and rows[2]["thirds"] == 3
-
-
-def test_parse_results_rejects_empty_and_malformed():
-    with pytest.raises(fd.FidelityError):
-        fd.parse_results("Results for 1 rounds\nRobot Name\n")
-    with pytest.raises(fd.FidelityError):
-        fd.parse_results("1st: sample.Walls\tlots\t1\t2\t3\t4\t5\t6\t7\t8\t9\n")
-
-
-def test_battle_file_and_command(tmp_path):
-    text = fd.battle_file_text(["sample.Corners", "sample.Walls"], 35, positions="(100,100,0),(700,500,180)")
-    assert "robocode.battle.numRounds=35" in text
-    assert "robocode.battle.selectedRobots=sample.Corners,sample.Walls" in text
-    assert "robocode.battle.initialPositions=(100,100,0),(700,500,180)" in text
-    eng = fd.RealEngine(java="java", jar=tmp_path / "robocode.jar", data=tmp_path)
-    cmd = fd.java_command(eng, tmp_path, tmp_path / "a.battle", tmp_path / "a.results", 7)
-    assert fd.ADD_OPENS in cmd and "-DRANDOMSEED=7" in cmd and cmd[cmd.index("-tps") + 1] == "10000"
-
 
 RECORD = """<?xml version="1.0" encoding="UTF-8"?>
 <record>
@@ -90,7 +40,7 @@ RECORD = """<?xml version="1.0" encoding="UTF-8"?>
 def test_record_xml_header_and_trace(tmp_path):
     p = tmp_path / "r.xml"
     p.write_text(RECORD)
-    assert fd.read_ticks_per_round(p) == [3, 2]
+    assert real_battle.read_ticks_per_round(p) == [3, 2]
     ticks = fd.parse_record_xml(p, 0, 10)
     assert [t["turn"] for t in ticks] == [0, 1]
     c0 = ticks[0]["robots"]["corners"]
@@ -115,7 +65,7 @@ def test_first_divergence():
 
 def test_positions_parse_and_bad_input():
     assert fd.parse_positions("(100,100,0),(700.5,500,180)") == [(100, 100, 0), (700.5, 500, 180)]
-    with pytest.raises(fd.FidelityError):
+    with pytest.raises(EngineError):
         fd.parse_positions("(1,2),(3,4,5)")
 
 

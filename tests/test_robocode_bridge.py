@@ -1,7 +1,7 @@
-"""The bridge to the real Robocode engine (`tournament robocode`).
+"""The real Robocode engine (robozoo.tournament.robocode): its battles, and the bridge (`tournament robocode`).
 
-The real-engine battle runs when Debian's `robocode` is installed (`apt-get install -y robocode`;
-`.ci/run` installs it) and is skipped with the reason otherwise. The rest needs no Java.
+The real-engine battles run when Debian's `robocode` is installed (`apt-get install -y robocode`;
+`.ci/run` installs it) and are skipped with the reason otherwise. The rest needs no Java.
 """
 import json
 import time
@@ -10,8 +10,12 @@ from pathlib import Path
 import pytest
 
 from robozoo.bots import protocol
-from robozoo.tournament import cli, robocode_bridge as rb
-from robozoo.tournament.robocode_engine import EngineError, find_engine
+from robozoo.tournament import cli
+from robozoo.tournament.robocode import battle, bridge as rb
+from robozoo.tournament.robocode.engine import ADD_OPENS, EngineError, RealEngine, find_engine, java_command
+from robozoo.tournament.robocode.robots import robozoo_name
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def _engine():
@@ -22,6 +26,63 @@ def _engine():
     if engine.javac is None:
         pytest.skip("javac is not installed (apt-get install -y default-jdk-headless)")
     return engine
+
+
+def test_robocode_names_map_back_to_robozoo_names():
+    assert robozoo_name("sample.Walls") == robozoo_name("sample.Walls 1.0") == "walls"
+    assert robozoo_name("sample.Walls (2)") == robozoo_name("sample.Walls 1.0* (2)") == "walls (2)"
+    assert robozoo_name("robozoo.RobozooBasicBridge*", {"robozoo.RobozooBasicBridge": "dqn"}) == "dqn"
+    assert robozoo_name("my.Bot 1.2", {"my.Bot": "my.Bot 1.2"}) == "my.Bot 1.2"
+    assert robozoo_name("other.Bot 2.0") == "other.Bot 2.0"      # unknown: Robocode's own name
+
+
+def test_the_headless_command_line(tmp_path):
+    eng = RealEngine(java="java", jar=tmp_path / "robocode.jar", data=tmp_path)
+    cmd = java_command(eng, tmp_path, tmp_path / "a.battle", tmp_path / "a.results", 7, tmp_path / "a.xml",
+                       jvm_args=["-DNOSECURITY=true"])
+    assert ADD_OPENS in cmd and "-DRANDOMSEED=7" in cmd and cmd[cmd.index("-tps") + 1] == "10000"
+    assert cmd.index("-DNOSECURITY=true") < cmd.index("robocode.Robocode") < cmd.index("-recordXML")
+
+
+FAKE_JAVA = """#!/bin/sh
+# stands in for the JVM: prints what Robocode prints, writes the -results file it is given
+while [ $# -gt 0 ]; do [ "$1" = -results ] && out=$2; shift; done
+echo "$FAKE_LOG"
+[ -n "$FAKE_RESULTS" ] && printf '%b' "$FAKE_RESULTS" > "$out"
+exit 0
+"""
+
+
+def test_a_battle_that_did_not_run_is_one_line(tmp_path, monkeypatch):
+    """battle.run: Robocode exits 0 whatever happened; a robot it could not load, or no results
+    file, is an EngineError naming the log; a battle that ran gives its rows."""
+    java = tmp_path / "java"
+    java.write_text(FAKE_JAVA)
+    java.chmod(0o755)
+    eng = RealEngine(java=str(java), jar=tmp_path / "robocode.jar", data=tmp_path)
+    row = "1st: sample.Walls\t10 (100%)\t10\t0\t0\t0\t0\t0\t1\t0\t0\t\n"
+    monkeypatch.setenv("FAKE_RESULTS", "Results for 1 round\n" + row)
+    monkeypatch.setenv("FAKE_LOG", "Can't find 'zoo.Nope'")
+    with pytest.raises(EngineError, match=r"^real Robocode: Can't find 'zoo.Nope' \(log: .*t1.log\)$"):
+        battle.run(eng, tmp_path, ["zoo.Nope", "sample.Walls"], 1, 1, tag="t1")
+    monkeypatch.setenv("FAKE_LOG", "Let the games begin!")
+    run = battle.run(eng, tmp_path, ["sample.Walls", "sample.Walls"], 1, 1, tag="t2")
+    assert [r["name"] for r in run.rows] == ["sample.Walls"] and run.record is None
+    assert not list(tmp_path.glob("t2.*"))                    # its files are gone, unless keep=True
+    monkeypatch.setenv("FAKE_RESULTS", "")
+    with pytest.raises(EngineError, match="wrote no results for t3"):
+        battle.run(eng, tmp_path, ["sample.Walls", "sample.Walls"], 1, 1, tag="t3")
+    with pytest.raises(EngineError, match="log: "):
+        battle.RealRun("t4", "garbage", None, tmp_path / "t4.log", 0.0, 0.0).rows
+
+
+def test_the_bridge_source_ships_as_package_data():
+    import tomllib
+    data = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
+    package_dir = Path(rb.__file__).parent
+    shipped = {p for g in data["robozoo.tournament.robocode"] for p in package_dir.glob(g)}
+    assert {p.name for p in shipped} >= {"Link.java", f"{rb.CLASSES[False]}.java", f"{rb.CLASSES[True]}.java"}
+    assert shipped == set(rb.SOURCE_DIR.glob("*.java"))
 
 
 def test_the_server_speaks_the_bot_protocol_to_the_bridge():

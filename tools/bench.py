@@ -92,12 +92,13 @@ def tick_alone(engine: str, bots: list[str], rounds: int, seed: int) -> float:
 
 def real_process(bots: list[str], rounds: int, seed: int) -> tuple[float, float] | str:
     """Wall and CPU seconds of Debian's robocode running the same battle headless, or why not."""
-    from tools.fidelity import FidelityError, find_engine, prepare_workdir, run_real_battle
+    from robozoo.tournament.robocode.engine import EngineError, find_engine, prepare_workdir
+    from tools.fidelity import run_real_battle
     try:
         engine = find_engine()
         wd = prepare_workdir(engine, Path(tempfile.gettempdir()) / "robozoo-bench-robocode")
         entry = run_real_battle(engine, wd, bots, rounds, seed, record_ticks=False)
-    except FidelityError as exc:
+    except EngineError as exc:
         return str(exc)
     return entry["wall_s"], entry["cpu_s"]
 

@@ -4,6 +4,7 @@ The same battles run headless in real Robocode (one JVM per battle, ``-DRANDOMSE
 repeatability) and in robozoo (``robozoo.bots.battle.run_battle``); ``leaderboards/fidelity.md`` compares
 them. Real-engine results are cached in ``tests/data/fidelity-real.json`` keyed by
 (robots, rounds, seed), so the report can be regenerated without Java (``--robozoo-only``).
+The real engine is run and read by ``robozoo.tournament.robocode`` (``engine``, ``battle``).
 
     python -m tools.fidelity                       # all 55 pairs + melee, seeds 1,2, 35 rounds
     python -m tools.fidelity --real-only --jobs 1  # only fill the real-engine cache
@@ -18,22 +19,22 @@ import itertools
 import json
 import math
 import os
-import re
 import shlex
 import statistics
-import subprocess
 import sys
 import time
-import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Iterable, Sequence
 
 from robozoo.arena import results as arena_results
 from robozoo.arena.settings import DEFAULT
-from tools.paths import curated
 from robozoo.bots import table
-from robozoo.tournament import robocode_engine, robocode_files
+from robozoo.tournament import robocode_files
+from robozoo.tournament.robocode import battle as real_battle
+from robozoo.tournament.robocode.engine import CPU_CONSTANT_NS, EngineError, RealEngine, find_engine, prepare_workdir
+from robozoo.tournament.robocode.robots import SAMPLE_CLASSES, robozoo_name
+from tools.paths import curated
 
 # the real engine's results, cached: a test fixture too (tests/test_fidelity.py), so it lives in tests/data
 DEFAULT_CACHE = Path(__file__).resolve().parent.parent / "tests" / "data" / "fidelity-real.json"
@@ -41,109 +42,33 @@ DEFAULT_REPORT = curated("fidelity.md")
 DEFAULT_SPEED_REPORT = curated("real-engine-speed.md")
 DEFAULT_WORKDIR = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "robozoo" / "robocode"
 
-# robozoo registry name -> Robocode class of the sample robot it ports
-BOTS = {r.name: r.robocode for r in table.BOTS if r.robocode}
-CLASS_TO_BOT = {v: k for k, v in BOTS.items()}
 PAIR_BOTS = [b for b in table.SAMPLE_BOTS if b != "target"]   # the 11 bots of the measured pairs
 MELEE_BOTS = ["corners", "walls", "tracker", "spinbot", "ramfire", "crazy", "velocirobot", "myfirstrobot"]
-SCORE_KEYS = robocode_files.SCORE_KEYS
-ADD_OPENS = robocode_engine.ADD_OPENS
-
-
-FidelityError = robocode_engine.EngineError   # a problem the user can fix; one line
+COMMENT = "Battle Properties (written by tools.fidelity)"
 
 
 # ------------------------------------------------------------------------------------------------
-# The real engine: locate, prepare a working dir, write .battle files, run, parse
+# The real engine (robozoo.tournament.robocode.battle runs it)
 # ------------------------------------------------------------------------------------------------
-
-RealEngine, find_engine, prepare_workdir = robocode_engine.RealEngine, robocode_engine.find_engine, robocode_engine.prepare_workdir
-CPU_CONSTANT_NS = robocode_engine.CPU_CONSTANT_NS
-
-
-def battle_file_text(classes: Sequence[str], rounds: int, width: int = DEFAULT.width, height: int = DEFAULT.height,
-                     gun_cooling_rate: float = DEFAULT.gun_cooling_rate,
-                     inactivity_time: int = DEFAULT.inactivity_time, positions: str | None = None) -> str:
-    """Contents of a Robocode ``.battle`` file (``robozoo.tournament.robocode_files.battle_text``)."""
-    return robocode_files.battle_text(classes, rounds, width, height, gun_cooling_rate, inactivity_time,
-                                      positions, comment="Battle Properties (written by tools.fidelity)")
-
-
-java_command = robocode_engine.java_command   # the headless command line
-
-
-def parse_results(text: str) -> list[dict]:
-    """Parse a Robocode ``-results`` file into one dict per robot, in rank order
-    (``robozoo.tournament.robocode_files.parse_results``)."""
-    try:
-        return robocode_files.parse_results(text)
-    except robocode_files.RobocodeFileError as exc:
-        raise FidelityError(str(exc)) from None
-
-
-def class_to_name(robocode_name: str) -> str:
-    """``sample.Walls`` -> ``walls``; ``sample.Walls (1)`` -> ``walls (1)`` (robozoo's naming)."""
-    m = re.match(r"^(\S+?)\*?(\s+\(\d+\))?$", robocode_name)
-    if m and m.group(1) in CLASS_TO_BOT:
-        return CLASS_TO_BOT[m.group(1)] + (m.group(2) or "")
-    return robocode_name
-
-
-def read_ticks_per_round(xml_path: Path) -> list[int]:
-    """Ticks of each round from the ``<recordInfo>`` header of a ``-recordXML`` file (read only the head)."""
-    ticks: list[int] = []
-    with open(xml_path, encoding="utf-8") as f:
-        for line in f:
-            m = re.search(r'<turns value="(\d+)"', line)
-            if m:
-                ticks.append(int(m.group(1)))
-            if "</recordInfo>" in line:
-                break
-    return ticks
-
-
-def _child_cpu() -> float:
-    """CPU seconds (user + sys) used by finished child processes so far."""
-    import resource
-    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return ru.ru_utime + ru.ru_stime
-
 
 def run_real_battle(engine: RealEngine, wd: Path, bots: Sequence[str], rounds: int, seed: int,
                     record_ticks: bool = True, timeout_s: float = 1800, width: int = DEFAULT.width,
                     height: int = DEFAULT.height) -> dict:
-    """Run one battle in real Robocode and return its cache entry."""
-    classes = [BOTS[b] for b in bots]
-    tag = f"{'+'.join(bots)}-r{rounds}-s{seed}"
-    battle, results, log = wd / f"{tag}.battle", wd / f"{tag}.results", wd / f"{tag}.log"
-    xml = wd / f"{tag}.xml" if record_ticks else None
-    battle.write_text(battle_file_text(classes, rounds, width, height))
-    results.unlink(missing_ok=True)
-    t0, c0 = time.perf_counter(), _child_cpu()
-    with open(log, "w") as lf:
-        try:
-            subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
-                           stderr=subprocess.STDOUT, timeout=timeout_s, check=False)
-        except subprocess.TimeoutExpired:
-            raise FidelityError(f"real Robocode battle {tag} ran over {timeout_s:.0f} s (log: {log})") from None
-    wall, cpu = time.perf_counter() - t0, _child_cpu() - c0
-    if not results.exists():  # the engine exits 0 even when it could not run the battle
-        tail = log.read_text(errors="replace").strip().splitlines()[-3:]
-        raise FidelityError(f"real Robocode wrote no results for {tag} (log {log}: {' | '.join(tail)})")
-    text = results.read_text()
+    """Run one battle of sample bots in real Robocode and return its cache entry."""
+    classes = [SAMPLE_CLASSES[b] for b in bots]
+    run = real_battle.run(engine, wd, classes, rounds, seed, tag=f"{'+'.join(bots)}-r{rounds}-s{seed}",
+                          width=width, height=height, record=record_ticks, timeout_s=timeout_s, comment=COMMENT)
     ticks = []
-    if xml is not None and xml.exists():
-        ticks = read_ticks_per_round(xml)
-        xml.unlink()
+    if run.record is not None:
+        ticks = real_battle.read_ticks_per_round(run.record)
+        run.record.unlink()
     scores = {}
-    for row in parse_results(text):
+    for row in run.rows:
         row = dict(row)
-        scores[class_to_name(row.pop("name"))] = row
-    for p in (battle, results, log):
-        p.unlink(missing_ok=True)
+        scores[robozoo_name(row.pop("name"))] = row
     return {"robots": list(bots), "classes": classes, "rounds": rounds, "seed": seed, "width": width,
-            "height": height, "scores": scores, "ticks_per_round": ticks, "wall_s": round(wall, 2),
-            "cpu_s": round(cpu, 2), "recorded": xml is not None, "results_text": text}
+            "height": height, "scores": scores, "ticks_per_round": ticks, "wall_s": run.wall_s,
+            "cpu_s": run.cpu_s, "recorded": record_ticks, "results_text": run.results_text}
 
 
 # ------------------------------------------------------------------------------------------------
@@ -164,7 +89,7 @@ def load_cache(path: Path) -> dict:
         data = json.loads(path.read_text())
         data["battles"]
     except (ValueError, KeyError, TypeError):
-        raise FidelityError(f"{path} is not a fidelity cache: delete it to rebuild it from the real engine") from None
+        raise EngineError(f"{path} is not a fidelity cache: delete it to rebuild it from the real engine") from None
     return data
 
 
@@ -215,7 +140,7 @@ def run_robozoo_battle(bots: Sequence[str], rounds: int, seed: int) -> dict:
     scores = {}
     for rank, name in enumerate(result.ranking(), 1):
         d = totals[name].as_dict()
-        scores[name] = {"rank": rank, **{k: d[k] for k in SCORE_KEYS}, "total": d["total"]}
+        scores[name] = {"rank": rank, **{k: d[k] for k in robocode_files.SCORE_KEYS}, "total": d["total"]}
     return {"robots": list(bots), "rounds": rounds, "seed": seed, "scores": scores,
             "ticks_per_round": [r.ticks for r in result.rounds], "wall_s": round(wall, 2),
             "crashes": dict(result.crashes)}
@@ -415,23 +340,15 @@ def render_melee(melee: tuple[str, ...], rounds: int, seeds: Sequence[int], cach
 # Per-tick traces from the real engine (-recordXML)
 # ------------------------------------------------------------------------------------------------
 
+HEADINGS = ("heading", "gun_heading", "radar_heading")
+
+
 def _turn_snapshot(el) -> dict:
     """One ``<turn>`` element as robots (by robozoo name) and bullets; headings in degrees."""
-    robots, names = {}, {}
-    for r in el.iter("robot"):
-        names[r.get("id")] = name = class_to_name(r.get("name"))
-        robots[name] = {
-            "x": float(r.get("x")), "y": float(r.get("y")),
-            "heading": math.degrees(float(r.get("bodyHeading"))),
-            "gun_heading": math.degrees(float(r.get("gunHeading"))),
-            "radar_heading": math.degrees(float(r.get("radarHeading"))),
-            "velocity": float(r.get("velocity")), "energy": float(r.get("energy")),
-            "gun_heat": float(r.get("gunHeat")), "state": r.get("state"),
-        }
-    bullets = [{"id": b.get("id"), "owner": names.get(b.get("id", "").split("-")[0]),
-                "state": b.get("state"), "power": float(b.get("power")),
-                "x": float(b.get("x")), "y": float(b.get("y"))} for b in el.iter("bullet")]
-    return {"round": int(el.get("round")), "turn": int(el.get("turn")), "robots": robots, "bullets": bullets}
+    t = real_battle.read_turn(el)
+    t["robots"] = {n: {k: math.degrees(v) if k in HEADINGS else v for k, v in r.items() if k != "score"}
+                   for n, r in t["robots"].items()}
+    return t
 
 
 def iter_record_rounds(xml_path: Path, max_ticks: int | None = None):
@@ -440,9 +357,7 @@ def iter_record_rounds(xml_path: Path, max_ticks: int | None = None):
     ``ticks`` holds at most ``max_ticks`` snapshots (turn 0 = the start of the round).
     """
     current, ticks = None, []
-    for _, el in ET.iterparse(xml_path, events=("end",)):
-        if el.tag != "turn":
-            continue
+    for el in real_battle.iter_turns(xml_path):
         rnd = int(el.get("round"))
         if rnd != current:
             if current is not None:
@@ -450,7 +365,6 @@ def iter_record_rounds(xml_path: Path, max_ticks: int | None = None):
             current, ticks = rnd, []
         if max_ticks is None or len(ticks) < max_ticks:
             ticks.append(_turn_snapshot(el))
-        el.clear()
     if current is not None:
         yield current, ticks
 
@@ -461,13 +375,10 @@ def parse_record_xml(xml_path: Path, round_index: int = 0, max_ticks: int = 100)
     Headings are converted to degrees (0 = north, clockwise). Reading stops after ``max_ticks``.
     """
     ticks: list[dict] = []
-    for _, el in ET.iterparse(xml_path, events=("end",)):
-        if el.tag != "turn":
-            continue
+    for el in real_battle.iter_turns(xml_path):
         rnd = int(el.get("round"))
         if rnd == round_index:
             ticks.append(_turn_snapshot(el))
-        el.clear()
         if rnd > round_index or len(ticks) >= max_ticks:
             break
     return ticks
@@ -477,13 +388,8 @@ def real_trace(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: int
                round_index: int = 0, positions: str | None = None) -> dict:
     """Run a short real battle with ``-recordXML`` and return the first ticks of one round."""
     wd = prepare_workdir(engine, workdir / "trace")
-    battle, results, xml = wd / "trace.battle", wd / "trace.results", wd / "trace.xml"
-    battle.write_text(battle_file_text([BOTS[b] for b in bots], round_index + 1, positions=positions))
-    with open(wd / "trace.log", "w") as lf:
-        subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
-                       stderr=subprocess.STDOUT, timeout=600, check=False)
-    if not xml.exists():
-        raise FidelityError(f"real Robocode wrote no record (see {wd / 'trace.log'})")
+    xml = real_battle.run(engine, wd, [SAMPLE_CLASSES[b] for b in bots], round_index + 1, seed, tag="trace",
+                          positions=positions, record=True, timeout_s=600, comment=COMMENT).record
     ticks = parse_record_xml(xml, round_index, max_ticks)
     xml.unlink()
     return {"engine": "real Robocode 1.9.3.9", "robots": list(bots), "seed": seed, "round": round_index,
@@ -495,11 +401,15 @@ class _StopTrace(Exception):
 
 
 def parse_positions(text: str) -> list[tuple[float, float, float]]:
-    """``"(x,y,h),(x,y,h)"`` -> [(x, y, h), ...] (Robocode's initialPositions syntax, no '?')."""
+    """``"(x,y,h),(x,y,h)"`` -> [(x, y, h), ...] (Robocode's initialPositions syntax, without its '?':
+    both engines must start from the same known spot)."""
     try:
-        return robocode_files.parse_positions(text)
+        out = robocode_files.parse_positions(text)
     except robocode_files.RobocodeFileError:
-        raise FidelityError(f"bad --positions {text!r}: write (x,y,heading),(x,y,heading) with numbers") from None
+        out = []
+    if not out or any(v is None for p in out for v in p):
+        raise EngineError(f"bad --positions {text!r}: write (x,y,heading),(x,y,heading) with numbers")
+    return out
 
 
 def _state(body) -> str:
@@ -580,13 +490,8 @@ def replay_rounds(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: 
     started, so per-battle state (Corners' corner) is not carried over from earlier rounds.
     """
     wd = prepare_workdir(engine, workdir / "replay")
-    battle, results, xml = wd / "replay.battle", wd / "replay.results", wd / "replay.xml"
-    battle.write_text(battle_file_text([BOTS[b] for b in bots], rounds))
-    with open(wd / "replay.log", "w") as lf:
-        subprocess.run(java_command(engine, wd, battle, results, seed, xml), stdout=lf,
-                       stderr=subprocess.STDOUT, timeout=1800, check=False)
-    if not xml.exists():
-        raise FidelityError(f"real Robocode wrote no record (see {wd / 'replay.log'})")
+    xml = real_battle.run(engine, wd, [SAMPLE_CLASSES[b] for b in bots], rounds, seed, tag="replay", record=True,
+                          comment=COMMENT).record
     out = []
     from rich.progress import Progress
     with Progress(transient=True) as progress:
@@ -595,7 +500,6 @@ def replay_rounds(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: 
             first = ticks[0]["robots"]
             start = [(first[b]["x"], first[b]["y"], first[b]["heading"]) for b in bots]
             zoo = robozoo_trace(bots, seed, 100_000, 0, start)
-            real = {"ticks": ticks}
             out.append({
                 "round": rnd, "start": start,
                 "real_ticks": ticks[-1]["turn"], "robozoo_ticks": zoo["ticks"][-1]["turn"] if zoo["ticks"] else 0,
@@ -605,7 +509,7 @@ def replay_rounds(engine: RealEngine, workdir: Path, bots: Sequence[str], seed: 
                 "real_energy": {n: r["energy"] for n, r in ticks[-1]["robots"].items()},
                 "robozoo_energy": {n: r["energy"] for n, r in zoo["ticks"][-1]["robots"].items()}
                 if zoo["ticks"] else {},
-                "first_divergence": (d := first_divergence(real, zoo)),
+                "first_divergence": (d := first_divergence({"ticks": ticks}, zoo)),
                 # both engines' snapshots around the divergence, for reading
                 "window": None if d is None else {
                     "real": [t for t in ticks if d["turn"] - 6 <= t["turn"] <= d["turn"] + 2],
@@ -664,7 +568,7 @@ def speed_figures(engine: RealEngine, workdir: Path, bots: Sequence[str], rounds
 def render_speed(command: str, fig: dict) -> str:
     a, b = fig["bots"]
     out = ["# Real Robocode 1.9.3.9: speed of a headless battle", "", f"Produced by: `{command}`", "",
-           f"{a} vs {b} (`{BOTS[a]}`, `{BOTS[b]}`), 800x600, `-tps 10000 -nodisplay -nosound`, one JVM per battle "
+           f"{a} vs {b} (`{SAMPLE_CLASSES[a]}`, `{SAMPLE_CLASSES[b]}`), 800x600, `-tps 10000 -nodisplay -nosound`, one JVM per battle "
            "(OpenJDK 17), no recording. Wall = whole process (JVM start, engine start, robot loading, battle, "
            "results file). Ticks counted in a separate run of the same battle with `-recordXML`. "
            "Machine: 2 shared CPU cores.", "",
@@ -691,9 +595,9 @@ def render_speed(command: str, fig: dict) -> str:
 
 def _bot_list(text: str) -> list[str]:
     bots = [b.strip() for b in text.split(",") if b.strip()]
-    unknown = [b for b in bots if b not in BOTS]
+    unknown = [b for b in bots if b not in SAMPLE_CLASSES]
     if unknown:
-        raise FidelityError(f"unknown bot(s) {', '.join(unknown)}: choose from {', '.join(BOTS)}")
+        raise EngineError(f"unknown bot(s) {', '.join(unknown)}: choose from {', '.join(SAMPLE_CLASSES)}")
     return bots
 
 
@@ -704,7 +608,7 @@ def _pairs(text: str | None, bots: list[str]) -> list[tuple[str, str]]:
     for p in text.split(","):
         ab = _bot_list(p.replace(":", ","))
         if len(ab) != 2:
-            raise FidelityError(f"bad pair {p!r}: write pairs as a:b,c:d (e.g. corners:walls)")
+            raise EngineError(f"bad pair {p!r}: write pairs as a:b,c:d (e.g. corners:walls)")
         out.append((ab[0], ab[1]))
     return out
 
@@ -796,7 +700,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"wrote {args.speed_report}", file=sys.stderr)
             return 0
         if args.real_only and args.robozoo_only:
-            raise FidelityError("--real-only and --robozoo-only exclude each other: pick one")
+            raise EngineError("--real-only and --robozoo-only exclude each other: pick one")
         seeds = [int(s) for s in args.seeds.split(",") if s.strip()]
         pairs = _pairs(args.pairs, _bot_list(args.bots))
         melee = tuple(_bot_list(args.melee)) if args.melee.strip() else None
@@ -815,7 +719,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.report.write_text(render_report(command, pairs, melee, args.rounds, seeds, cache, rz, args.flag))
         print(f"wrote {args.report}", file=sys.stderr)
         return 0
-    except FidelityError as e:
+    except EngineError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

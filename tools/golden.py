@@ -1,7 +1,7 @@
 """Golden traces: short real-Robocode ``-recordXML`` excerpts that robozoo must replay tick for tick.
 
-Recording needs Java and Debian's ``robocode`` (``tools.fidelity.find_engine``); replaying needs
-neither, so the committed traces in ``tests/golden/`` run in CI (``tests/test_golden.py``).
+Recording needs Java and Debian's ``robocode`` (run and read by ``robozoo.tournament.robocode``:
+``engine.find_engine``, ``battle.run``, ``battle.read_turn``); replaying needs neither, so the committed traces in ``tests/golden/`` run in CI (``tests/test_golden.py``).
 
 A trace is a gzip'd JSON document::
 
@@ -24,13 +24,14 @@ import argparse
 import gzip
 import json
 import math
-import subprocess
 import sys
-import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 from robozoo.arena.settings import DEFAULT, parse_field
+from robozoo.tournament import robocode_files
+from robozoo.tournament.robocode import battle as real_battle
+from robozoo.tournament.robocode.robots import robozoo_name
 
 ROOT = Path(__file__).absolute().parent.parent
 GOLDEN_DIR = ROOT / "tests" / "golden"
@@ -39,10 +40,6 @@ GOLDEN_DIR = ROOT / "tests" / "golden"
 TOLERANCE = {"x": 1e-6, "y": 1e-6, "heading": 1e-9, "gun_heading": 1e-9, "radar_heading": 1e-9,
              "velocity": 1e-9, "energy": 1e-6, "gun_heat": 1e-9}
 SCORE_TOLERANCE = 1e-6
-# real record score attribute -> robozoo Score field (the record has no per-round last-survivor bonus)
-SCORE_ATTRS = {"currentSurvivalScore": "survival", "currentBulletDamageScore": "bullet_damage",
-               "currentBulletKillBonus": "bullet_kill_bonus", "currentRammingDamageScore": "ram_damage",
-               "currentRammingKillBonus": "ram_kill_bonus"}
 LIVE_BULLETS = ("FIRED", "MOVING")
 ORDER_SEEDS = (2, 3, 4, 5, 6)
 
@@ -51,40 +48,25 @@ ORDER_SEEDS = (2, 3, 4, 5, 6)
 # Reading a real record
 # ------------------------------------------------------------------------------------------------
 
-def _snapshot(el, class_to_name) -> dict:
-    robots, ids = {}, {}
-    for r in el.iter("robot"):
-        name = class_to_name(r.get("name"))
-        ids[r.get("id")] = name
-        score = r.find("score")
-        robots[name] = {
-            "x": float(r.get("x")), "y": float(r.get("y")),
-            "heading": float(r.get("bodyHeading")), "gun_heading": float(r.get("gunHeading")),
-            "radar_heading": float(r.get("radarHeading")),
-            "velocity": float(r.get("velocity")), "energy": float(r.get("energy")),
-            "gun_heat": float(r.get("gunHeat")), "state": r.get("state"),
-            "score": {f: float(score.get(a)) for a, f in SCORE_ATTRS.items()} if score is not None else {},
-        }
-    bullets = [{"owner": ids.get(b.get("id", "").split("-")[0]), "power": float(b.get("power")),
-                "x": float(b.get("x")), "y": float(b.get("y"))}
-               for b in el.iter("bullet") if b.get("state") in LIVE_BULLETS]
-    return {"turn": int(el.get("turn")), "robots": robots, "bullets": bullets}
+def _snapshot(el, name_of) -> dict:
+    """A ``<turn>`` as a trace stores it: robots as recorded (radians, score components), bullets in flight."""
+    t = real_battle.read_turn(el, name_of)
+    bullets = [{k: b[k] for k in ("owner", "power", "x", "y")} for b in t["bullets"] if b["state"] in LIVE_BULLETS]
+    return {"turn": t["turn"], "robots": t["robots"], "bullets": bullets}
 
 
-def read_record(xml_path: Path, keep, class_to_name) -> list[dict]:
-    """Rounds of a ``-recordXML`` file; ``keep(round, turn)`` picks the ticks stored (turn 0 is dropped)."""
+def read_record(xml_path: Path, keep, name_of: Callable[[str], str] = robozoo_name) -> list[dict]:
+    """Rounds of a ``-recordXML`` file; ``keep(round, turn)`` picks the ticks stored (turn 0 is dropped);
+    ``name_of`` maps Robocode's robot names to the trace's (default: the sample bots' robozoo names)."""
     rounds: dict[int, dict] = {}
-    for _, el in ET.iterparse(xml_path, events=("end",)):
-        if el.tag != "turn":
-            continue
+    for el in real_battle.iter_turns(xml_path):
         rnd, turn = int(el.get("round")), int(el.get("turn"))
         entry = rounds.setdefault(rnd, {"round": rnd, "ticks_total": 0, "start": None, "ticks": []})
         entry["ticks_total"] = max(entry["ticks_total"], turn)
         if turn == 0:
-            entry["start"] = _snapshot(el, class_to_name)["robots"]
+            entry["start"] = _snapshot(el, name_of)["robots"]
         elif keep(rnd, turn):
-            entry["ticks"].append(_snapshot(el, class_to_name))
-        el.clear()
+            entry["ticks"].append(_snapshot(el, name_of))
     return [rounds[k] for k in sorted(rounds)]
 
 
@@ -98,20 +80,17 @@ def record(name: str, bots: Sequence[str], positions: str, quirk: str, rounds: i
     ``stride`` keeps only every n-th tick (and the last) of every round but the last one: robozoo
     still plays those rounds in full, the trace only checks them more sparsely.
     """
+    from robozoo.tournament.robocode.engine import find_engine, prepare_workdir
+    from robozoo.tournament.robocode.robots import SAMPLE_CLASSES
     from tools import fidelity as fd
-    engine = fd.find_engine()
-    wd = fd.prepare_workdir(engine, workdir or fd.DEFAULT_WORKDIR / "golden")
-    battle, results, xml = wd / f"{name}.battle", wd / f"{name}.results", wd / f"{name}.xml"
-    battle.write_text(fd.battle_file_text([fd.BOTS[b] for b in bots], rounds, width, height,
-                                          positions=positions))
-    with open(wd / f"{name}.log", "w") as lf:
-        subprocess.run(fd.java_command(engine, wd, battle, results, seed, xml), stdout=lf,
-                       stderr=subprocess.STDOUT, timeout=600, check=False)
-    if not xml.exists():
-        raise fd.FidelityError(f"real Robocode wrote no record (see {wd / (name + '.log')})")
+    engine = find_engine()
+    wd = prepare_workdir(engine, workdir or fd.DEFAULT_WORKDIR / "golden")
+    run = real_battle.run(engine, wd, [SAMPLE_CLASSES[b] for b in bots], rounds, seed, tag=name, width=width,
+                          height=height, positions=positions, record=True, timeout_s=600,
+                          comment="Battle Properties (written by tools.golden)")
     kept = set(range(rounds)) if rounds_kept is None else set(rounds_kept)
-    recorded = read_record(xml, lambda r, t: r in kept and from_tick < t <= from_tick + ticks, fd.class_to_name)
-    xml.unlink()
+    recorded = read_record(run.record, lambda r, t: r in kept and from_tick < t <= from_tick + ticks)
+    run.record.unlink()
     for rec in recorded[:-1]:
         if stride > 1 and rec["ticks"]:
             last = rec["ticks"][-1]
@@ -119,7 +98,7 @@ def record(name: str, bots: Sequence[str], positions: str, quirk: str, rounds: i
     doc = {"name": name, "quirk": quirk, "bots": list(bots), "positions": fd.parse_positions(positions),
            "rounds": rounds, "seed": seed, "width": width, "height": height,
            "engine": "Robocode 1.9.3.9 (Debian package robocode), OpenJDK 17, -recordXML",
-           "results": results.read_text() if results.exists() else "",
+           "results": run.results_text,
            "rounds_recorded": recorded}
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{name}.json.gz"
@@ -169,7 +148,7 @@ def replay(doc: dict, seed: int | None = None) -> dict[int, dict[int, dict]]:
                 "robots": {b.name: {"x": b.x, "y": b.y, "heading": b.heading_rad, "gun_heading": b.gun_heading_rad,
                                     "radar_heading": b.radar_heading_rad, "velocity": b.velocity,
                                     "energy": b.energy, "gun_heat": b.gun_heat, "state": _state(b),
-                                    "score": {f: getattr(b.score, f) for f in SCORE_ATTRS.values()}}
+                                    "score": {f: getattr(b.score, f) for f in real_battle.RECORD_SCORES.values()}}
                            for b in arena.bodies},
                 "bullets": [{"owner": bl.owner.name, "power": bl.power, "x": bl.x, "y": bl.y}
                             for bl in arena.bullets if bl.active]}
@@ -197,14 +176,12 @@ def compare_results(doc: dict) -> list[str]:
     """The real ``-results`` file against robozoo's battle results, as Robocode prints them
     (integers); only for ``complete`` traces."""
     from robozoo.bots.battle import run_battle
-    from tools import fidelity as fd
-    from robozoo.tournament import robocode_files
     res = run_battle(list(doc["bots"]), rounds=doc["rounds"], seed=doc["seed"], width=doc["width"],
                      height=doc["height"], start_positions=[tuple(p) for p in doc["positions"]])
     totals = res.totals
     diffs = []
     for row in robocode_files.parse_results(doc["results"]):
-        name = fd.class_to_name(row["name"])
+        name = robozoo_name(row["name"])
         s = totals[name]
         for key in robocode_files.SCORE_KEYS + ("total",):
             mine = getattr(s, key)

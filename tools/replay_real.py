@@ -12,19 +12,20 @@ and a button on the page::
     python -m tools.replay_real --golden corners-walls --side-by-side --html cw.html --gif cw.gif
 
 The XML is read by ``tools.golden.read_record`` (robots with their score components, bullets);
-running the real engine is ``tools.fidelity``'s (``find_engine``, ``prepare_workdir``,
-``java_command``).
+the real engine is run by ``robozoo.tournament.robocode`` (``engine.find_engine``, ``battle.run``).
 """
 from __future__ import annotations
 
 import argparse
 import math
-import subprocess
 import sys
 from pathlib import Path
 from typing import Sequence
 
 from robozoo.arena.replay import Recorder, Replay
+from robozoo.tournament.robocode import battle as real_battle
+from robozoo.tournament.robocode.engine import EngineError, find_engine, prepare_workdir
+from robozoo.tournament.robocode.robots import SAMPLE_CLASSES
 from tools import fidelity as fd
 from tools import golden
 
@@ -52,9 +53,9 @@ def from_record_rounds(names: Sequence[str], width: int, height: int, rounds: li
 
 def load_xml(path: str | Path, width: int = 800, height: int = 600) -> Replay:
     """A real ``-recordXML`` file as a replay (every round, every turn from 0)."""
-    rounds = golden.read_record(Path(path), lambda r, t: True, fd.class_to_name)
+    rounds = golden.read_record(Path(path), lambda r, t: True)
     if not rounds or not rounds[0]["ticks"]:
-        raise fd.FidelityError(f"{path} holds no recorded turns")
+        raise EngineError(f"{path} holds no recorded turns")
     names = list((rounds[0].get("start") or rounds[0]["ticks"][0]["robots"]).keys())
     return from_record_rounds(names, width, height, rounds, {"engine": REAL, "title": REAL,
                                                               "rounds_total": len(rounds)})
@@ -66,7 +67,7 @@ def load_golden(name_or_path: str) -> tuple[Replay, dict]:
     if not p.exists():
         p = golden.GOLDEN_DIR / f"{name_or_path}.json.gz"
     if not p.exists():
-        raise fd.FidelityError(f"no golden trace {name_or_path!r} (in {golden.GOLDEN_DIR}: "
+        raise EngineError(f"no golden trace {name_or_path!r} (in {golden.GOLDEN_DIR}: "
                                f"{', '.join(t.name.split('.')[0] for t in golden.traces())})")
     doc = golden.load(p)
     rp = from_record_rounds(doc["bots"], doc["width"], doc["height"], doc["rounds_recorded"],
@@ -78,16 +79,11 @@ def load_golden(name_or_path: str) -> tuple[Replay, dict]:
 def run_real(bots: Sequence[str], seed: int, rounds: int = 1, positions: str | None = None,
              workdir: Path | None = None) -> Path:
     """Play a battle in the real engine with ``-recordXML``; returns the record's path."""
-    engine = fd.find_engine()
-    wd = fd.prepare_workdir(engine, workdir or fd.DEFAULT_WORKDIR / "replay")
-    battle, results, xml = wd / "viewer.battle", wd / "viewer.results", wd / "viewer.xml"
-    battle.write_text(fd.battle_file_text([fd.BOTS[b] for b in bots], rounds, positions=positions))
-    with open(wd / "viewer.log", "w") as lf:
-        subprocess.run(fd.java_command(engine, wd, battle, results, seed, xml), stdout=lf,
-                       stderr=subprocess.STDOUT, timeout=1800, check=False)
-    if not xml.exists():
-        raise fd.FidelityError(f"real Robocode wrote no record (see {wd / 'viewer.log'})")
-    return xml
+    engine = find_engine()
+    wd = prepare_workdir(engine, workdir or fd.DEFAULT_WORKDIR / "replay")
+    return real_battle.run(engine, wd, [SAMPLE_CLASSES[b] for b in bots], rounds, seed, tag="viewer",
+                           positions=positions, record=True,
+                           comment="Battle Properties (written by tools.replay_real)").record
 
 
 def _degrees(ticks: list[dict]) -> dict:
@@ -106,7 +102,7 @@ def robozoo_beside(real: Replay, bots: Sequence[str], seed: int, round_pos: int 
     from robozoo.bots.battle import run_battle
     r = real.rounds[round_pos]
     if r["first_turn"] != 0:
-        raise fd.FidelityError("the real record has no turn 0 (start positions) for that round")
+        raise EngineError("the real record has no turn 0 (start positions) for that round")
     g0 = r["start"]
     start = [(float(real.robots[g0, i, 0]), float(real.robots[g0, i, 1]), float(real.robots[g0, i, 2]))
              for i in range(len(real.names))]
@@ -174,7 +170,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             rounds, bots, seed = doc["rounds_recorded"], list(doc["bots"]), doc["seed"] if a.seed == 1 else a.seed
         else:
             xml = Path(a.xml) if a.xml else run_real(fd._bot_list(a.run), a.seed, a.rounds, a.positions)
-            rounds = golden.read_record(xml, lambda r, t: True, fd.class_to_name)
+            rounds = golden.read_record(xml, lambda r, t: True)
             real = load_xml(xml)
             bots = fd._bot_list(a.bots) if a.bots else (fd._bot_list(a.run) if a.run else list(real.names))
             seed = a.seed
@@ -200,7 +196,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             replay_html.write_html(a.html, replays, titles=titles, note=d["text"] if d else None,
                                    jump={"round": 0, "turn": d["turn"]} if d and d.get("field") else None)
             print(f"wrote {a.html}")
-    except fd.FidelityError as exc:
+    except EngineError as exc:
         print(f"replay_real: error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -1,10 +1,8 @@
 """Debian's real Robocode engine: find it, prepare a working folder, build its command line.
 
-Shared by ``tournament robocode`` (``robozoo.tournament.robocode_bridge``) and the research tools
-(``tools.fidelity``, ``tools.golden``, ``tools.replay_real``), which import it from here.
 Robocode 1.9 headless, as its own documentation gives it: Java 17 needs ``--add-opens`` for the jar
 URL handler, the CPU constant is pinned so that a loaded machine skips no turns, and
-``-tps 10000`` runs unthrottled.
+``-tps 10000`` runs unthrottled. ``robozoo.tournament.robocode.battle`` runs a battle with it.
 """
 from __future__ import annotations
 

@@ -1,18 +1,18 @@
-"""robozoo bots inside the real Robocode engine: the bridge robot, its decision server, battles.
+"""robozoo bots inside the real Robocode engine: the bridge robot, its decision server, ``tournament robocode``.
 
-``bridge/java/robozoo/`` is a Robocode robot (``RobozooBasicBridge`` for basic robozoo bots,
+``java/robozoo/`` (beside this module, installed with it) is a Robocode robot (``RobozooBasicBridge`` for basic robozoo bots,
 ``RobozooBridge``, an AdvancedRobot, for ``advanced = True`` ones) that speaks the engine side of
 the bot protocol (``robozoo.bots.protocol``) over a localhost TCP socket. ``DecisionServer`` is the bot side:
 it hosts any robozoo bot with the ordinary in-process ``robozoo.bots.driver.BotDriver``, so the bot gets
 exactly the status, events and protocol decoding it gets in the arena. ``build_bridge`` compiles
 the Java source with the machine's ``javac`` against Debian's ``robocode.jar`` into a private
-working folder; ``play`` runs one battle headless (``-DNOSECURITY=true``: Robocode's security
-manager blocks sockets) and reads Robocode's own results file back as a ``BattleResult``.
+working folder; ``play`` runs one battle headless (``battle.run``, with ``-DNOSECURITY=true``:
+Robocode's security manager blocks sockets) and reads Robocode's own results file back as a
+``BattleResult``. ``add_parser`` and ``cmd_robocode`` are the ``tournament robocode`` command.
 """
 from __future__ import annotations
 
 import hashlib
-import re
 import shutil
 import socket
 import subprocess
@@ -26,15 +26,15 @@ from robozoo.arena.events import BulletInfo, RoundEndedEvent
 from robozoo.arena.results import BattleResult, RoundResult
 from robozoo.arena.scoring import Score
 from robozoo.arena.settings import DEFAULT
-from robozoo.bots import protocol, table
+from robozoo.bots import protocol
 from robozoo.tournament import robocode_files
-from robozoo.tournament.robocode_engine import EngineError, RealEngine, java_command, prepare_workdir
+from robozoo.tournament.robocode import battle
+from robozoo.tournament.robocode.engine import EngineError, RealEngine, prepare_workdir
+from robozoo.tournament.robocode.robots import SAMPLE_CLASSES, robozoo_name
 
-SOURCE_DIR = Path(__file__).resolve().parent.parent / "bridge" / "java" / "robozoo"
+SOURCE_DIR = Path(__file__).resolve().parent / "java" / "robozoo"   # package data (pyproject.toml)
 PACKAGE = "robozoo"
 CLASSES = {False: "RobozooBasicBridge", True: "RobozooBridge"}   # by the bot's ``advanced``
-SAMPLE_CLASSES = {r.name: r.robocode for r in table.BOTS if r.robocode}
-CLASS_TO_BOT = {v: k for k, v in SAMPLE_CLASSES.items()}
 BUILD_TAG = b"properties-2"     # change to force a rebuild when the generated files change
 
 
@@ -133,13 +133,7 @@ class DecisionServer:
 
     # names ------------------------------------------------------------------------------------------
     def _name(self, robocode_name):
-        if robocode_name is None:
-            return None
-        m = re.match(r"^(\S+?)\*?(\s+\(\d+\))?$", robocode_name)
-        base = m.group(1) if m else robocode_name
-        if base in self.names:
-            return self.names[base] + ((m.group(2) or "") if m else "")
-        return robocode_name
+        return None if robocode_name is None else robozoo_name(robocode_name, self.names)
 
     def _event(self, d: dict):
         e = protocol.decode_event(d)
@@ -263,35 +257,21 @@ def play(engine: RealEngine, wd: Path, bot: str, opponent: str, rounds: int, see
                             | {SAMPLE_CLASSES[opponent]: other})
     bridge_cls = f"{PACKAGE}.{CLASSES[server.advanced]}*"
     tag = f"{name}-vs-{opponent}-r{rounds}-s{seed}"
-    battle, results, log = wd / f"{tag}.battle", wd / f"{tag}.results", wd / f"{tag}.log"
-    battle.write_text(robocode_files.battle_text([bridge_cls, SAMPLE_CLASSES[opponent]], rounds, width, height,
-                                                 comment="Battle Properties (written by tournament robocode)"))
-    results.unlink(missing_ok=True)
-    cmd = java_command(engine, wd, battle, results, seed,
-                       jvm_args=["-DNOSECURITY=true", f"-Drobozoo.bridge.port={server.port}"])
-    t0 = time.perf_counter()
     try:
-        with open(log, "w") as lf:
-            subprocess.run(cmd, stdout=lf, stderr=subprocess.STDOUT, timeout=timeout_s, check=False)
-    except subprocess.TimeoutExpired:
-        raise EngineError(f"real Robocode battle {tag} ran over {timeout_s:.0f} s (log: {log})") from None
+        run = battle.run(engine, wd, [bridge_cls, SAMPLE_CLASSES[opponent]], rounds, seed, tag=tag, width=width,
+                         height=height, jvm_args=["-DNOSECURITY=true", f"-Drobozoo.bridge.port={server.port}"],
+                         timeout_s=timeout_s, keep=True, comment="Battle Properties (written by tournament robocode)")
     finally:
         server.close()
-    wall = time.perf_counter() - t0
-    if not results.exists():
-        tail = log.read_text(errors="replace").strip().splitlines()[-3:]
-        raise EngineError(f"real Robocode wrote no results for {tag} (log {log}: {' | '.join(tail)})")
-    text = results.read_text()
-    rows = robocode_files.parse_results(text)
-    labels = {server._name(r["name"]): r for r in rows}
+    labels = {server._name(r["name"]): r for r in run.rows}
     if set(labels) != {name, other}:
-        raise EngineError(f"unexpected robots in {results}: {sorted(labels)}")
+        raise EngineError(f"unexpected robots in {tag}.results: {sorted(labels)} (log: {run.log})")
     stats = server.stats.summary()
     if server.stats.turns == 0:
-        raise EngineError(f"the bridge robot never reached the decision server (log: {log})")
+        raise EngineError(f"the bridge robot never reached the decision server (log: {run.log})")
     return RealBattle(result=to_battle_result([name, other], [bot, opponent], seed, rounds, labels,
                                               stats["skipped_turns"], name),
-                      stats=stats, results_text=text, wall_s=round(wall, 2))
+                      stats=stats, results_text=run.results_text, wall_s=run.wall_s)
 
 
 def to_battle_result(names: Sequence[str], bots: Sequence[str], seed: int, rounds: int, rows: dict[str, dict],
@@ -345,7 +325,7 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
     from robozoo.arena import settings as _settings
     from robozoo.bots.registry import BotError, bot_name
     from robozoo.tournament import schedule, session, tables, views
-    from robozoo.tournament.robocode_engine import find_engine
+    from robozoo.tournament.robocode.engine import find_engine
 
     err = Console(stderr=True)
     # robozoo names, Robocode's (sample.Walls) and versioned ones (sample.Walls 1.0) alike
