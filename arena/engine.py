@@ -26,7 +26,7 @@ from robozoo.arena.status import RobotStatus
 _PI = libm.pi
 _TWO_PI = 2.0 * libm.pi
 _HALF_PI = libm.pi / 2.0
-_MAX_TURN_RATE_RAD = libm.radians(rules.MAX_TURN_RATE)
+_MAX_TURN_RATE_RAD = rules.MAX_TURN_RATE_RAD
 _GUN_TURN_RATE_RAD = libm.radians(rules.GUN_TURN_RATE)
 _RADAR_TURN_RATE_RAD = libm.radians(rules.RADAR_TURN_RATE)
 _HALF = rules.HALF_ROBOT
@@ -404,7 +404,7 @@ class Arena:
         remaining = b.body_turn_rad
         if remaining == 0.0:
             return                     # no turn: the heading is not re-normalized either
-        rate = min(b.max_turn_rate_rad, (0.4 + 0.6 * (1.0 - abs(b.velocity) / rules.MAX_VELOCITY)) * _MAX_TURN_RATE_RAD)
+        rate = min(b.max_turn_rate_rad, rules.body_turn_rate(b.velocity))
         turn = _limited(remaining, rate)
         b.body_turn_rad = 0.0 if turn == remaining else remaining - turn
         b.heading_rad += turn

@@ -16,6 +16,7 @@ MAX_BULLET_POWER = 3.0
 MAX_TURN_RATE = 10.0        # deg/tick, body at rest
 GUN_TURN_RATE = 20.0        # deg/tick
 RADAR_TURN_RATE = 45.0      # deg/tick
+MAX_TURN_RATE_RAD = libm.radians(MAX_TURN_RATE)   # the engine turns in radians, as Robocode does
 ROBOT_HIT_DAMAGE = 0.6      # energy each robot loses in a ram
 ROBOT_HIT_BONUS = 1.2       # ram score for the robot at fault
 
@@ -56,8 +57,10 @@ def normalize_absolute(angle: float) -> float:
 
 
 def body_turn_rate(velocity: float) -> float:
-    """Maximum body turn per tick at this speed: 10 - 0.75 |v|."""
-    return MAX_TURN_RATE - 0.75 * abs(velocity)
+    """Maximum body turn per tick at this speed, in radians: 10 - 0.75 |v| degrees, written as
+    Robocode's ``RobotPeer.updateHeading`` computes it, (0.4 + 0.6 (1 - |v| / 8)) x 10 degrees,
+    so that its doubles are Robocode's."""
+    return (0.4 + 0.6 * (1.0 - abs(velocity) / MAX_VELOCITY)) * MAX_TURN_RATE_RAD
 
 
 def wall_hit_damage(velocity: float) -> float:

@@ -46,7 +46,7 @@ def test_move_of_100px_stops_exactly():
 
 
 def test_turn_rate_at_full_speed_is_4_degrees():
-    assert rules.body_turn_rate(8) == 4 and rules.body_turn_rate(0) == 10
+    assert math.degrees(rules.body_turn_rate(8)) == pytest.approx(4) and rules.body_turn_rate(0) == math.radians(10)
     a = make_arena([(400, 100, 0), (100, 500, 90)])
     while a.bodies[0].velocity < 8:
         a.tick([Intent(distance=math.inf), None])
