@@ -16,6 +16,7 @@ LONG_FIRST = (
     "test_tournament_e2e.py::test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal",
     "test_tournament_e2e.py::test_example_plugin_package_installs_and_plays",
     "test_robocode_bridge.py::test_a_short_real_engine_battle",
+    "test_robocode_bridge.py::test_a_robot_jar_and_a_class_folder_play_through_the_bridge",
     "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
     "test_replay.py::test_tournament_record_and_replay_commands",
     "test_dqn_tools.py::test_keep_learning_plays_the_training_path_frozen_or_learning",

@@ -4,7 +4,9 @@ The real-engine battles run when Debian's `robocode` is installed (`apt-get inst
 `.ci/run` installs it) and are skipped with the reason otherwise. The rest needs no Java.
 """
 import json
+import subprocess
 import time
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -13,7 +15,7 @@ from robozoo.bots import protocol
 from robozoo.tournament import cli
 from robozoo.tournament.robocode import battle, bridge as rb
 from robozoo.tournament.robocode.engine import ADD_OPENS, EngineError, RealEngine, find_engine, java_command
-from robozoo.tournament.robocode.robots import robozoo_name
+from robozoo.tournament.robocode.robots import install, parse_robot, robozoo_name
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -26,6 +28,47 @@ def _engine():
     if engine.javac is None:
         pytest.skip("javac is not installed (apt-get install -y default-jdk-headless)")
     return engine
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    """One Robocode working folder for this file's real battles: the bridge is compiled once."""
+    return tmp_path_factory.mktemp("robocode-wd")
+
+
+# a robot that is no sample: it circles, sweeping its gun (and so its radar), and fires at what it sees
+CIRCLER = """package zoo.tests;
+
+import robocode.*;
+
+public class Circler extends Robot {
+    public void run() {
+        while (true) { ahead(100); turnRight(40); turnGunRight(90); }
+    }
+    public void onScannedRobot(ScannedRobotEvent e) { fire(2); }
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def circler(tmp_path_factory):
+    """zoo.tests.Circler compiled with javac against robocode.jar: its class folder, and a jar of
+    it with the properties file Robocode loads a packaged robot by."""
+    engine = _engine()
+    d = tmp_path_factory.mktemp("circler")
+    src = d / "src" / "zoo" / "tests" / "Circler.java"
+    src.parent.mkdir(parents=True)
+    src.write_text(CIRCLER)
+    classes = d / "classes"
+    out = subprocess.run([engine.javac, "-nowarn", "-cp", str(engine.jar), "-d", str(classes), str(src)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    jar = d / "zoo-circler.jar"
+    with zipfile.ZipFile(jar, "w") as z:
+        z.write(classes / "zoo" / "tests" / "Circler.class", "zoo/tests/Circler.class")
+        z.writestr("zoo/tests/Circler.properties", "robot.classname=zoo.tests.Circler\nrobot.version=1.0\n"
+                   "robot.name=Circler\nrobot.description=robozoo's test robot\nrobocode.version=1.9.3.9\n")
+    return classes, jar
 
 
 def test_robocode_names_map_back_to_robozoo_names():
@@ -117,13 +160,59 @@ def test_unknown_opponent_is_one_line(capsys):
     assert "unknown Robocode sample bot" in capsys.readouterr().err
 
 
-def test_a_short_real_engine_battle(tmp_path, capsys):
+def _fake_robots(tmp_path: Path) -> tuple[Path, Path]:
+    """A jar and a class folder that look like robots to robozoo (Robocode is never started)."""
+    jar = tmp_path / "bots.jar"
+    with zipfile.ZipFile(jar, "w") as z:
+        z.writestr("pkg/Bot.class", b"\xca\xfe\xba\xbe")
+        z.writestr("pkg/Bot.properties", "robot.classname=pkg.Bot\nrobot.version=2.1\n")
+        z.writestr("pkg/Bare.class", b"\xca\xfe\xba\xbe")
+    classes = tmp_path / "classes"
+    (classes / "pkg").mkdir(parents=True)
+    (classes / "pkg" / "Bot.class").write_bytes(b"\xca\xfe\xba\xbe")
+    return jar, classes
+
+
+def test_robot_jars_and_class_folders_are_checked_in_one_line(tmp_path, capsys):
+    jar, classes = _fake_robots(tmp_path)
+    (tmp_path / "notes.txt").write_text("not a jar")
+    for spec, says in [(f"{tmp_path}/nope.jar:pkg.Bot", "no robot jar or folder of classes"),
+                       (f"{jar}:pkg.Nope", "has no class pkg.Nope; robots in it: pkg.Bot"),
+                       (f"{jar}:pkg.Bare", "has pkg.Bare but no pkg/Bare.properties"),
+                       (f"{classes}:pkg.Nope", "has no pkg/Nope.class"),
+                       (f"{tmp_path}/notes.txt:pkg.Bot", "is not a robot jar"),
+                       (f"{jar}:pkg Bot", "write a robot in a jar or a folder of classes as PATH:pkg.Bot"),
+                       ("sample.Nosuch", "unknown Robocode sample bot 'sample.Nosuch'")]:
+        assert cli.main(["robocode", "--bot", "walls", "--opponents", spec]) == 2, spec
+        err = capsys.readouterr().err.strip()
+        assert says in err and err.count("\n") == 0, err
+    assert (parse_robot(f"{jar}:pkg.Bot").label, parse_robot(f"{jar}:pkg.Bot").selector) == ("pkg.Bot 2.1", "pkg.Bot")
+    assert (parse_robot(f"{classes}:pkg.Bot").label, parse_robot(f"{classes}:pkg.Bot").selector) == ("pkg.Bot", "pkg.Bot*")
+    assert parse_robot("sample.Walls 1.0").classname == "sample.Walls" and parse_robot("walls").source is None
+
+
+def test_install_puts_robots_where_robocode_loads_them_and_takes_them_back(tmp_path):
+    jar, classes = _fake_robots(tmp_path)
+    robots = tmp_path / "wd" / "robots"
+    (robots / "sample").mkdir(parents=True)
+    (robots / "robot.database").write_text("")
+    install([parse_robot(f"{jar}:pkg.Bot"), parse_robot(f"{classes}:pkg.Bot"), parse_robot("walls")], tmp_path / "wd")
+    assert (robots / "pkg" / "Bot.class").is_file() and len(list(robots.glob("bots-*.jar"))) == 1
+    assert not (robots / "robot.database").exists()          # Robocode rescans its robots
+    install([], tmp_path / "wd")                              # the next battle's: none of those
+    assert sorted(p.name for p in robots.iterdir()) == [".robozoo-installed", "sample"]
+    (classes / "sample").mkdir()
+    with pytest.raises(EngineError, match="would replace .*sample"):
+        install([parse_robot(f"{classes}:pkg.Bot")], tmp_path / "wd")
+
+
+def test_a_short_real_engine_battle(workdir, tmp_path, capsys):
     """dqn through the bridge vs real sample.SittingDuck (named as Robocode names it, with its
     version): it plays, scores, skips no turn."""
     _engine()
     out = tmp_path / "r.json"
     code = cli.main(["robocode", "--bot", "dqn", "--opponents", "sample.SittingDuck 1.0", "--rounds", "2", "--seed", "1",
-                     "--json", str(out), "--workdir", str(tmp_path / "wd")])
+                     "--json", str(out), "--workdir", str(workdir)])
     assert code == 0, capsys.readouterr().err
     doc = json.loads(out.read_text())
     bots = {b["name"]: b for b in doc["bots"]}
@@ -143,3 +232,23 @@ def test_a_short_real_engine_battle(tmp_path, capsys):
     assert cells[2] == "2" and float(cells[3]) == pytest.approx(doc["pairings"][0]["share"]["dqn"] / 100.0, abs=1e-3)
     assert float(cells[4]) > 0.9 and cells[6] == "2" and cells[7] == "2.0"    # the arena's share and wins
     assert "`dqn`: mean |share diff|" in report.read_text()
+
+
+def test_a_robot_jar_and_a_class_folder_play_through_the_bridge(circler, workdir, tmp_path, capsys):
+    """A robot that is no sample, compiled here, plays a bridged robozoo bot in the real engine:
+    from its jar (named by the jar's properties, with its version) and from its class folder."""
+    classes, jar = circler
+    out = tmp_path / "r.json"
+    code = cli.main(["robocode", "--bot", "sittingduck", "--opponents",
+                     f"{jar}:zoo.tests.Circler,{classes}:zoo.tests.Circler", "--rounds", "2", "--seed", "1",
+                     "--json", str(out), "--workdir", str(workdir)])
+    assert code == 0, capsys.readouterr().err
+    doc = json.loads(out.read_text())
+    bots = {b["name"]: b for b in doc["bots"]}
+    assert set(bots) == {"sittingduck", "zoo.tests.Circler 1.0", "zoo.tests.Circler"}
+    for circ in ("zoo.tests.Circler 1.0", "zoo.tests.Circler"):
+        assert bots[circ]["total_score"] > 0 and bots[circ]["bullet_damage"] > 0
+    assert [p["bots"] for p in doc["pairings"]] == [["sittingduck", "zoo.tests.Circler 1.0"],
+                                                    ["sittingduck", "zoo.tests.Circler"]]
+    assert all(p["rounds"] == 2 for p in doc["pairings"])
+    assert all(b["bridge"]["rounds"] == 2 and not b["bridge"]["errors"] for b in doc["robocode"])

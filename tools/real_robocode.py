@@ -4,7 +4,8 @@
 reads ``tournament robocode --json`` documents (the real-engine side: the bot through the bridge
 against Robocode's own sample bots), plays the same pairings in the arena (same rounds; arena seeds
 ``--seeds``) and writes the side-by-side table: score share, round wins and bullet damage, with the
-bridge's round trip per turn and skipped turns.
+bridge's round trip per turn and skipped turns. A battle against a robot from a jar or a class
+folder has no arena counterpart and is left out, with a note.
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from pathlib import Path
 from typing import Sequence
 
 from robozoo.arena.results import share
+from robozoo.tournament.robocode.robots import SAMPLE_CLASSES
 from tools.paths import curated
 
 DEFAULT_REPORT = curated("real-robocode.md")
@@ -98,6 +100,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     a = p.parse_args(argv)
     seeds = [int(s) for s in a.seeds.split(",") if s.strip()]
     rows = [r for path in a.real for r in real_rows(json.loads(Path(path).read_text()))]
+    for r in rows:
+        if r["opponent"] not in SAMPLE_CLASSES:
+            print(f"left out {r['bot']} vs {r['opponent']}: no sample bot, so no arena battle", file=sys.stderr)
+    rows = [r for r in rows if r["opponent"] in SAMPLE_CLASSES]
     arena = {}
     for r in rows:
         if _key(r) not in arena:

@@ -1,18 +1,21 @@
 """robozoo bots inside the real Robocode engine: the bridge robot, its decision server, ``tournament robocode``.
 
-``java/robozoo/`` (beside this module, installed with it) is a Robocode robot (``RobozooBasicBridge`` for basic robozoo bots,
-``RobozooBridge``, an AdvancedRobot, for ``advanced = True`` ones) that speaks the engine side of
-the bot protocol (``robozoo.bots.protocol``) over a localhost TCP socket. ``DecisionServer`` is the bot side:
-it hosts any robozoo bot with the ordinary in-process ``robozoo.bots.driver.BotDriver``, so the bot gets
-exactly the status, events and protocol decoding it gets in the arena. ``build_bridge`` compiles
-the Java source with the machine's ``javac`` against Debian's ``robocode.jar`` into a private
-working folder; ``play`` runs one battle headless (``battle.run``, with ``-DNOSECURITY=true``:
-Robocode's security manager blocks sockets) and reads Robocode's own results file back as a
-``BattleResult``. ``add_parser`` and ``cmd_robocode`` are the ``tournament robocode`` command.
+``java/robozoo/`` (beside this module, installed with it) is a Robocode robot
+(``RobozooBasicBridge`` for basic robozoo bots, ``RobozooBridge``, an AdvancedRobot, for
+``advanced = True`` ones) that speaks the engine side of the bot protocol (``robozoo.bots.protocol``)
+over a localhost TCP socket. ``DecisionServer`` is the bot side: it hosts any robozoo bot with the
+ordinary in-process ``robozoo.bots.driver.BotDriver``, so the bot gets exactly the status, events
+and protocol decoding it gets in the arena. ``build_bridge`` compiles the Java source with the
+machine's ``javac`` against Debian's ``robocode.jar`` into a private working folder; ``play`` puts
+the opponent there (a sample, or a robot from a jar or a class folder: ``robots.install``), runs
+one battle headless (``battle.run``, with ``-DNOSECURITY=true``: Robocode's security manager blocks
+sockets) and reads Robocode's own results file back as a ``BattleResult``. ``add_parser`` and
+``cmd_robocode`` are the ``tournament robocode`` command.
 """
 from __future__ import annotations
 
 import hashlib
+import re
 import shutil
 import socket
 import subprocess
@@ -30,10 +33,9 @@ from robozoo.bots import protocol
 from robozoo.tournament import robocode_files
 from robozoo.tournament.robocode import battle
 from robozoo.tournament.robocode.engine import EngineError, RealEngine, prepare_workdir
-from robozoo.tournament.robocode.robots import SAMPLE_CLASSES, robozoo_name
+from robozoo.tournament.robocode.robots import BRIDGE_PACKAGE, RealRobot, install, parse_robot, robozoo_name
 
-SOURCE_DIR = Path(__file__).resolve().parent / "java" / "robozoo"   # package data (pyproject.toml)
-PACKAGE = "robozoo"
+SOURCE_DIR = Path(__file__).resolve().parent / "java" / BRIDGE_PACKAGE   # package data (pyproject.toml)
 CLASSES = {False: "RobozooBasicBridge", True: "RobozooBridge"}   # by the bot's ``advanced``
 BUILD_TAG = b"properties-2"     # change to force a rebuild when the generated files change
 
@@ -43,7 +45,7 @@ def build_bridge(engine: RealEngine, wd: Path) -> None:
     """Compile the bridge into ``wd/robots/robozoo`` (again only when its source changed)."""
     sources = sorted(SOURCE_DIR.glob("*.java"))
     digest = hashlib.sha256(b"".join(p.read_bytes() for p in sources) + BUILD_TAG).hexdigest()
-    out = wd / "robots" / PACKAGE
+    out = wd / "robots" / BRIDGE_PACKAGE
     stamp = out / ".source-sha256"
     if stamp.exists() and stamp.read_text() == digest and all((out / f"{c}.class").exists() for c in CLASSES.values()):
         return
@@ -59,7 +61,7 @@ def build_bridge(engine: RealEngine, wd: Path) -> None:
         raise EngineError(f"javac failed on the bridge robot: {run.stderr.strip()[:400]}")
     for cls in CLASSES.values():
         (out / f"{cls}.properties").write_text(
-            f"robot.classname={PACKAGE}.{cls}\nrobot.name={cls}\n"
+            f"robot.classname={BRIDGE_PACKAGE}.{cls}\nrobot.name={cls}\n"
             "robot.description=a robozoo bot, played through the robozoo bot protocol\n"
             "robot.java.source.included=false\nrobocode.version=1.9.3.9\n")
     (wd / "robots" / "robot.database").unlink(missing_ok=True)    # rescan: the robot is new
@@ -239,26 +241,30 @@ class RealBattle:
     wall_s: float
 
 
-def opponent_label(opponent: str, bot_name: str) -> str:
-    return opponent if opponent != bot_name else f"{opponent} (sample)"
+def opponent_label(opponent: RealRobot, bot_name: str) -> str:
+    """The opponent's name in the tables; a robozoo bot facing the sample it ports keeps its name."""
+    if opponent.label != bot_name:
+        return opponent.label
+    return f"{opponent.label} ({'sample' if opponent.source is None else 'real'})"
 
 
-def play(engine: RealEngine, wd: Path, bot: str, opponent: str, rounds: int, seed: int,
+def play(engine: RealEngine, wd: Path, bot: str, opponent: RealRobot | str, rounds: int, seed: int,
          width: int = DEFAULT.width, height: int = DEFAULT.height, timeout_s: float = 1800) -> RealBattle:
-    """One battle in real Robocode: robozoo ``bot`` (through the bridge) vs the sample ``opponent``."""
+    """One battle in real Robocode: robozoo ``bot`` (through the bridge) vs ``opponent``, a sample
+    (``walls``, ``sample.Walls``) or a robot from a jar or a class folder (``robots.parse_robot``)."""
     from robozoo.bots.registry import bot_name
-    if opponent not in SAMPLE_CLASSES:
-        raise EngineError(f"'{opponent}' is not a Robocode sample bot; choose from: {', '.join(SAMPLE_CLASSES)}")
+    opponent = parse_robot(opponent) if isinstance(opponent, str) else opponent
     prepare_workdir(engine, wd)
     build_bridge(engine, wd)
+    install([opponent], wd)
     name = bot_name(bot)
     other = opponent_label(opponent, name)
-    server = DecisionServer(bot, name, {f"{PACKAGE}.{c}": name for c in CLASSES.values()}
-                            | {SAMPLE_CLASSES[opponent]: other})
-    bridge_cls = f"{PACKAGE}.{CLASSES[server.advanced]}*"
-    tag = f"{name}-vs-{opponent}-r{rounds}-s{seed}"
+    server = DecisionServer(bot, name, {f"{BRIDGE_PACKAGE}.{c}": name for c in CLASSES.values()}
+                            | {opponent.classname: other})
+    bridge_cls = f"{BRIDGE_PACKAGE}.{CLASSES[server.advanced]}*"
+    tag = re.sub(r"[^\w.+-]+", "_", f"{name}-vs-{opponent.label}-r{rounds}-s{seed}")
     try:
-        run = battle.run(engine, wd, [bridge_cls, SAMPLE_CLASSES[opponent]], rounds, seed, tag=tag, width=width,
+        run = battle.run(engine, wd, [bridge_cls, opponent.selector], rounds, seed, tag=tag, width=width,
                          height=height, jvm_args=["-DNOSECURITY=true", f"-Drobozoo.bridge.port={server.port}"],
                          timeout_s=timeout_s, keep=True, comment="Battle Properties (written by tournament robocode)")
     finally:
@@ -269,7 +275,7 @@ def play(engine: RealEngine, wd: Path, bot: str, opponent: str, rounds: int, see
     stats = server.stats.summary()
     if server.stats.turns == 0:
         raise EngineError(f"the bridge robot never reached the decision server (log: {run.log})")
-    return RealBattle(result=to_battle_result([name, other], [bot, opponent], seed, rounds, labels,
+    return RealBattle(result=to_battle_result([name, other], [bot, opponent.spec], seed, rounds, labels,
                                               stats["skipped_turns"], name),
                       stats=stats, results_text=run.results_text, wall_s=run.wall_s)
 
@@ -298,11 +304,14 @@ DEFAULT_WORKDIR_NAME = "robocode-bridge"
 def add_parser(sub, positive_int, seed_type) -> None:
     r = sub.add_parser("robocode", help="play a robozoo bot inside the real Robocode engine",
                        description="Play a robozoo bot in Debian's real Robocode 1.9.3.9 (headless, through the "
-                       "bridge robot and the bot protocol) against Robocode's own sample bots; the tables and "
-                       "--json document are those of `tournament run`.")
+                       "bridge robot and the bot protocol) against Robocode's own sample bots or any Robocode "
+                       "robot from a jar or a folder of classes; the tables and --json document are those of "
+                       "`tournament run`. The engine runs with -DNOSECURITY=true (its security manager blocks "
+                       "the bridge's socket), so the opponents run unsandboxed: play only robots you trust.")
     r.add_argument("--bot", required=True, help="the robozoo bot to bridge (a registry name or path/file.py:Class)")
-    r.add_argument("--opponents", required=True, metavar="A,B", help="Robocode sample bots (robozoo names: "
-                   "corners,walls,...); each gets one battle against --bot")
+    r.add_argument("--opponents", required=True, metavar="A,B", help="Robocode robots, each of which gets one "
+                   "battle against --bot: sample bots (corners, sample.Walls, sample.Walls 1.0) or a robot in a jar "
+                   "or a folder of compiled classes (path/to/robots.jar:pkg.Bot, path/to/classes:pkg.Bot)")
     r.add_argument("--rounds", type=positive_int, default=DEFAULT.rounds, metavar="N",
                    help=f"rounds per battle (default {DEFAULT.rounds})")
     r.add_argument("--seed", type=seed_type, default=0, metavar="S",
@@ -328,13 +337,14 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
     from robozoo.tournament.robocode.engine import find_engine
 
     err = Console(stderr=True)
-    # robozoo names, Robocode's (sample.Walls) and versioned ones (sample.Walls 1.0) alike
+    # robozoo names, Robocode's (sample.Walls), versioned ones (sample.Walls 1.0), PATH:pkg.Bot
     given = [x.strip() for x in a.opponents.split(",") if x.strip()]
-    opponents = [robocode_files.robot_name(o, SAMPLE_CLASSES) or o for o in given]
-    bad = [g for g, o in zip(given, opponents) if o not in SAMPLE_CLASSES]
-    if not opponents or bad:
-        raise usage_error(f"unknown Robocode sample bot(s) {', '.join(bad) or '(none given)'}; choose from: "
-                          f"{', '.join(SAMPLE_CLASSES)}")
+    if not given:
+        raise usage_error("--opponents names no robot (e.g. sample.Walls or path/to/robots.jar:pkg.Bot)")
+    try:
+        opponents = [parse_robot(g) for g in given]
+    except EngineError as exc:
+        raise usage_error(str(exc)) from None
     try:
         from robozoo.bots.registry import resolve
         resolve(a.bot)
@@ -348,7 +358,7 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
     name = bot_name(a.bot)
     results, per_battle = [], []
     for k, opp in enumerate(opponents):
-        err.print(f"real Robocode: {name} vs {SAMPLE_CLASSES[opp]}, {a.rounds} rounds ...", markup=False,
+        err.print(f"real Robocode: {name} vs {opp}, {a.rounds} rounds ...", markup=False,
                   highlight=False)
         try:
             rb = play(engine, wd, a.bot, opp, a.rounds, a.seed)
@@ -356,7 +366,7 @@ def cmd_robocode(a, argv: list[str], usage_error) -> int:
             raise usage_error(str(exc)) from None
         labels = tuple(rb.result.names)
         spec = schedule.BattleSpec(index=k, pairing=labels, group="+".join(labels), labels=labels,
-                                   bots=(a.bot, opp), rep=0, seed=a.seed)
+                                   bots=(a.bot, opp.spec), rep=0, seed=a.seed)
         results.append((spec, rb.result))
         per_battle.append({"bots": list(labels), "wall_s": rb.wall_s, "bridge": rb.stats,
                            "results_text": rb.results_text})
