@@ -17,7 +17,7 @@ def _filled(n=64, n_step=1):
     return buf
 
 
-@pytest.mark.parametrize("cfg", [LearnerConfig(), LearnerConfig(double=True, dueling=True, n_step=3, loss="mse")])
+@pytest.mark.parametrize("cfg", [LearnerConfig(obs="frames"), LearnerConfig(obs="frames", double=True, dueling=True, n_step=3, loss="mse")])
 def test_one_training_step_changes_the_weights(cfg):
     torch.set_num_threads(1)
     learner = Learner(cfg, seed=0)
@@ -30,7 +30,7 @@ def test_one_training_step_changes_the_weights(cfg):
 
 
 def test_target_network_is_copied_every_target_update():
-    learner = Learner(LearnerConfig(target_update=2), seed=0)
+    learner = Learner(LearnerConfig(obs="frames", target_update=2), seed=0)
     buf = _filled()
     learner.update(buf.sample(4))
     assert not all(torch.equal(a, b) for a, b in zip(learner.q.parameters(), learner.target.parameters()))
@@ -39,7 +39,7 @@ def test_target_network_is_copied_every_target_update():
 
 
 def test_save_load_round_trip(tmp_path):
-    learner = Learner(LearnerConfig(dueling=True), seed=3)
+    learner = Learner(LearnerConfig(obs="frames", dueling=True), seed=3)
     learner.update(_filled().sample(4))
     learner.counters.env_steps = 7
     path = tmp_path / "dqn.pt"
@@ -77,3 +77,15 @@ def test_checkpoints_with_retired_fields_still_load():
     assert state["config"]["optimizer"] == "adam" and "battles" in state["counters"]
     back = Learner.load(DEFAULT_CHECKPOINT)
     assert back.counters.updates == state["counters"]["updates"] and back.config.double == state["config"]["double"]
+
+
+def test_the_learners_defaults_are_the_training_configs():
+    from dataclasses import fields
+
+    from robozoo.agents.dqn.config import Config
+    table = Config()
+    for f in fields(LearnerConfig):
+        if f.name != "n_actions":
+            assert getattr(LearnerConfig(), f.name) == getattr(table, f.name), f.name
+    assert LearnerConfig.from_config(Config(gamma=0.5, obs="frames"), n_actions=8) == LearnerConfig(
+        n_actions=8, gamma=0.5, obs="frames")

@@ -15,6 +15,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from robozoo.agents.dqn.config import Config
 from robozoo.agents.dqn.network import N_ACTIONS, QNetwork, make_network
 from robozoo.agents.dqn.replay_buffer import Batch
 
@@ -25,22 +26,30 @@ class CheckpointError(Exception):
     """A checkpoint that is missing, unreadable or not a robozoo DQN checkpoint (one-line message)."""
 
 
+_TABLE = Config()   # the one table of hyperparameter defaults, with their help (robozoo.agents.dqn.config)
+
+
 @dataclass
 class LearnerConfig:
-    """Every hyperparameter of the update; defaults are documented in ``train.py``'s flags."""
+    """The hyperparameters the update reads: the fields of the training ``Config`` of the same names
+    (defaults and meaning there; ``from_config`` copies them), plus the number of actions."""
 
     n_actions: int = N_ACTIONS
-    gamma: float = 0.99
-    lr: float = 1e-4
-    loss: str = "huber"            # huber | mse
-    double: bool = False
-    dueling: bool = False
-    n_step: int = 1
-    target_update: int = 1000      # updates between target-network copies
-    grad_clip: float = 10.0        # max gradient norm; 0 = off
-    reward_scale: float = 0.1      # rewards are multiplied by this before learning
-    obs: str = "frames"            # frames (the paper's CNN) | vector (MLP on the knowledge vector)
-    bf16: bool = False             # bf16 autocast for the update's forward passes (CPU AMX)
+    gamma: float = _TABLE.gamma
+    lr: float = _TABLE.lr
+    loss: str = _TABLE.loss
+    double: bool = _TABLE.double
+    dueling: bool = _TABLE.dueling
+    n_step: int = _TABLE.n_step
+    target_update: int = _TABLE.target_update
+    grad_clip: float = _TABLE.grad_clip
+    reward_scale: float = _TABLE.reward_scale
+    obs: str = _TABLE.obs
+    bf16: bool = _TABLE.bf16
+
+    @classmethod
+    def from_config(cls, config: Config, n_actions: int) -> "LearnerConfig":
+        return cls(n_actions=n_actions, **{f.name: getattr(config, f.name) for f in fields(cls) if f.name != "n_actions"})
 
 
 @dataclass
@@ -152,7 +161,7 @@ class Learner:
         """A learner restored from ``path``; raises CheckpointError with a one-line message."""
         state = read_checkpoint(path)
         cfg = _known(LearnerConfig, state["config"])
-        cfg.setdefault("obs", "frames")
+        cfg.setdefault("obs", "frames")    # checkpoints from before the obs field are all the paper's CNN
         arch = {k: cfg[k] for k in ("n_actions", "dueling", "obs")}
         cfg.update(overrides or {})
         cfg.update(arch)       # the architecture always comes from the checkpoint

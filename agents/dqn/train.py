@@ -126,10 +126,7 @@ def train(cfg: Config) -> Path:
     ckpt = out / "dqn.pt"
 
     # -- the learner, fresh or resumed ------------------------------------------------------
-    lcfg = LearnerConfig(n_actions=len(actions), gamma=cfg.gamma, lr=cfg.lr, double=cfg.double,
-                         dueling=cfg.dueling, n_step=cfg.n_step, target_update=cfg.target_update,
-                         grad_clip=cfg.grad_clip, reward_scale=cfg.reward_scale, loss=cfg.loss,
-                         obs=cfg.obs, bf16=cfg.bf16)
+    lcfg = LearnerConfig.from_config(cfg, n_actions=len(actions))
     progress_state = {"battles": 0, "stage": 0, "stage_battles": 0, "streak": 0}
     if cfg.resume and ckpt.exists():
         try:
