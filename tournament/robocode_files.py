@@ -5,10 +5,11 @@
 ``robocode.battle.rules.inactivityTime``, ``robocode.battle.selectedRobots`` (``sample.Corners``
 -> ``corners``) and ``robocode.battle.initialPositions``; other Robocode keys are listed as
 ignored, keys Robocode does not know are an error. ``battle_text`` writes one (the tournament's
-``--battle-file`` reads what ``tools.fidelity`` and ``tools.golden`` hand to the real engine).
+``--battle-file`` reads what ``robozoo.tournament.robocode.battle`` hands to the real engine).
 
 ``-results``: ``results_text`` writes Robocode's table (the ``--results`` file of ``tournament
-run``), ``parse_results`` reads it back (the real engine's output, in ``tools.fidelity``).
+run``), ``parse_results`` reads it back (the real engine's output, in
+``robozoo.tournament.robocode.battle``).
 ``tests/test_robocode_files.py`` round-trips both.
 """
 from __future__ import annotations
