@@ -1,7 +1,8 @@
-"""tournament rumble: a persistent 1v1 rumble that plays only what it lacks, with battle identity
-independent of order, case and aliases, and a new version's pairings played again."""
+"""tournament rumble: a persistent 1v1 or melee rumble that plays only what it lacks, with battle
+identity independent of order, case and aliases, and a new version's pairings played again."""
 import json
 import sqlite3
+from collections import Counter
 
 import pytest
 
@@ -81,3 +82,30 @@ def test_killing_a_rumble_loses_nothing(capsys, tmp_path):
     whole = tmp_path / "w" / "r.sqlite"
     rumble(capsys, whole, "--bots", "corners,walls,spinbot,crazy", "--rounds", 2)
     assert battles(db) == battles(whole)
+
+
+def test_a_melee_rumble_plays_battles_of_all_its_bots_and_a_newcomer_only_its_own(capsys, tmp_path):
+    db = tmp_path / "m.sqlite"
+    doc = rumble(capsys, db, "--preset", "melee", "--bots", "corners,walls,spinbot", "--rounds", 1)
+    assert doc["played"] == 1 and doc["mode"] == "melee" and doc["field"] == "1000x1000"
+    assert {p["battles"] for p in doc["pairings"]} == {1} and len(doc["pairings"]) == 3   # every pair of the battle
+    doc = rumble(capsys, db, "--bots", "tracker")
+    (new,) = [b for k, b in battles(db).items() if "tracker" in k]
+    assert doc["played"] == 1 and sorted(new["names"]) == ["corners", "spinbot", "tracker", "walls"]
+    assert len(doc["pairings"]) == 6 and rumble(capsys, db, "--preset", "melee")["played"] == 0
+    assert main(["rumble", "--db", str(db), "--preset", "1v1"]) == 2              # the first call's preset holds
+    assert "plays mode='melee'" in capsys.readouterr().err
+
+
+def test_a_melee_rumble_caps_its_battles_at_ten_bots_and_gives_every_bot_its_battles(tmp_path):
+    from robozoo.tournament import rumble as rm
+    with rm.Rumble(tmp_path / "m.sqlite") as r:
+        r.settings({"mode": "melee"}, {"mode": "1v1", "rounds": 1, "seed": 0})
+        r.join([rm.Participant(f"bot{i:02d}", "walls", f"fp{i}") for i in range(23)])
+        plan = r.wanted(seed=5, per_pairing=2)
+        again = r.wanted(seed=5, per_pairing=2)
+    assert [s.group for s in plan] == [s.group for s in again]                   # the same plan every call
+    assert all(len(s.bots) == rm.MELEE_BOTS for s in plan)
+    per_bot = Counter(n for s in plan for n in s.labels)
+    assert len(per_bot) == 23 and min(per_bot.values()) >= 2
+    assert len(plan) <= -(-23 * 2 // rm.MELEE_BOTS) + 2                           # the fewest-battles bots fill each one

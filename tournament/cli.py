@@ -204,18 +204,22 @@ def build_parser() -> Parser:
     from robozoo.tournament.robocode import bridge as _robocode
     _robocode.add_parser(sub, POSITIVE_INT, SEED)
 
-    ru = sub.add_parser("rumble", help="a persistent 1v1 rumble: add bots, play only the missing pairings",
-                        description="Keep a RoboRumble-style 1v1 rumble in --db: each call adds the listed bots "
+    ru = sub.add_parser("rumble", help="a persistent rumble (1v1 or melee): add bots, play only the missing battles",
+                        description="Keep a RoboRumble-style rumble in --db: each call adds the listed bots "
                         "and plays only the battles the rumble lacks (a new bot's pairings, a new version's, "
-                        "or up to --battles-per-pairing), then prints the rankings.")
+                        "or up to --battles-per-pairing), then prints the rankings. --preset melee keeps a "
+                        "melee rumble instead: battles of up to 10 bots on a 1000x1000 field.")
     ru.add_argument("--db", required=True, help="the rumble's file (created by the first call)")
     ru.add_argument("--bots", default="", help="bots to add (comma-separated; may be empty to re-rank)")
+    ru.add_argument("--preset", choices=("1v1", "melee"), default=None,
+                    help="1v1 (the default) or melee: battles of up to 10 bots, 1000x1000, as RoboRumble's melee "
+                    "rumble (fixed by the first call)")
     ru.add_argument("--rounds", type=POSITIVE_INT, default=None,
                     help=f"rounds a battle (default {_settings.DEFAULT.rounds}; fixed by the first call)")
     ru.add_argument("--field", default=None, help="battlefield WxH (default 800x600; fixed by the first call)")
     ru.add_argument("--seed", type=SEED, default=None, help="the rumble's seed (default 0; fixed by the first call)")
     ru.add_argument("--battles-per-pairing", type=POSITIVE_INT, default=1, metavar="N",
-                    help="battles each pairing should have; missing ones are played (default 1)")
+                    help="battles each pairing (melee: each bot) should have; missing ones are played (default 1)")
     ru.add_argument("--workers", type=POSITIVE_INT, default=None, help="parallel battle processes (default: all cores)")
     ru.add_argument("--json", metavar="PATH", help="also write the rankings as JSON, with \"played\": battles this call played")
     ru.add_argument("--quiet", action="store_true", help="no live progress view")
@@ -441,9 +445,10 @@ def cmd_rumble(a: argparse.Namespace) -> int:
     try:
         with rumble.Rumble(a.db) as r:
             d = _settings.DEFAULT
+            width, height = rumble.MELEE_FIELD if a.preset == "melee" else (d.width, d.height)
             cfg = r.settings({"rounds": a.rounds, "width": field[0] if field else None,
-                              "height": field[1] if field else None, "seed": a.seed},
-                             {"rounds": d.rounds, "width": d.width, "height": d.height, "seed": 0})
+                              "height": field[1] if field else None, "seed": a.seed, "mode": a.preset},
+                             {"rounds": d.rounds, "width": width, "height": height, "seed": 0, "mode": "1v1"})
             joining = [rumble.Participant(rumble.canonical_name(s), schedule._spec_path(s) if ":" in s else bot_name(s),
                                           fingerprint(s)) for s in ok]
             names = [p.name for p in joining]
@@ -468,7 +473,8 @@ def cmd_rumble(a: argparse.Namespace) -> int:
               f"({len(lb.rows)} bots)", markup=False, highlight=False)
     if a.json:
         from robozoo.tournament import tables
-        Path(a.json).write_text(json.dumps({**tables.to_json(lb), "played": played}, indent=2))
+        Path(a.json).write_text(json.dumps({**tables.to_json(lb), "played": played,
+                                            "field": f"{settings.width}x{settings.height}"}, indent=2))
         err.print(f"wrote {a.json}", markup=False, highlight=False)
     return 0
 

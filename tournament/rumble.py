@@ -1,8 +1,16 @@
-"""A persistent 1v1 rumble, RoboRumble-style: bots join over time, and each call plays only the
-battles the rumble lacks.
+"""A persistent rumble, RoboRumble-style: bots join over time, and each call plays only the
+battles the rumble lacks. Two presets, as RoboRumble's: 1v1 (the default) and melee.
 
     tournament rumble --db runs/rumble.sqlite --bots corners,walls --rounds 35
     tournament rumble --db runs/rumble.sqlite --bots tracker          # plays tracker's pairings only
+    tournament rumble --db runs/melee.sqlite --preset melee --bots corners,walls,spinbot,tracker
+
+1v1: every pairing of two bots, ``--battles-per-pairing`` battles each (start order alternating).
+Melee (``--preset melee``: battles of up to ``MELEE_BOTS`` = 10 bots on a 1000x1000 field, as
+RoboRumble's melee rumble): every bot should be in ``--battles-per-pairing`` current battles; a
+bot short of them gets a battle with the bots that have the fewest (ties drawn from the rumble's
+seed and the bot's identity), so a new bot plays only battles of its own, and every pair of bots
+in a melee battle counts as a pairing in the tables, as in LiteRumble.
 
 The rumble's file holds its settings (rounds, field, seed: fixed by the first call), its
 participants (name, spec, fingerprint, version, when added and updated) and every battle, each
@@ -11,7 +19,8 @@ A battle's identity is the sorted identities of its two bots (canonical name plu
 the bot's code or weights) and its repetition: its seed and its start order come from that
 identity and the rumble's seed alone, so the order of ``--bots``, the case of a name or an alias
 (``sample.Walls``) never change a battle. A bot whose fingerprint changed (a new version) gets
-its pairings played again; its old battles stay in the file, out of the rankings.
+its pairings played again; its old battles stay in the file, out of the rankings (in a melee rumble,
+a battle is current while all of its bots are).
 ``--battles-per-pairing N`` tops every pairing up to N battles. The rankings are the tables of
 every current battle: APS, PWIN, survival, ANPP, vote and Glicko-2 with intervals.
 """
@@ -19,8 +28,10 @@ from __future__ import annotations
 
 import json
 import os
+import random
 import sqlite3
 import time
+from collections import Counter
 from dataclasses import dataclass
 from itertools import combinations
 from pathlib import Path
@@ -48,6 +59,11 @@ CREATE TABLE IF NOT EXISTS rumble_battles (
     finished REAL NOT NULL
 );
 """
+
+
+RUMBLE_MODES = ("1v1", "melee")
+MELEE_BOTS = 10                 # bots in a melee battle (RoboRumble's melee rumble)
+MELEE_FIELD = (1000, 1000)      # its battlefield
 
 
 class RumbleError(Exception):
@@ -108,7 +124,9 @@ class Rumble:
         """The rumble's settings: fixed by its first call (``given``, else ``defaults``); a later call that
         gives another value is refused."""
         stored = {k: json.loads(v) for k, v in self.db.execute("SELECT key, value FROM rumble_settings")}
-        if not stored:
+        if stored:
+            stored.setdefault("mode", "1v1")     # a rumble file from before the melee preset
+        else:
             first = {k: given[k] if given.get(k) is not None else defaults[k] for k in defaults}
             with self.db:
                 self.db.executemany("INSERT INTO rumble_settings VALUES (?, ?)",
@@ -119,6 +137,12 @@ class Rumble:
                 raise RumbleError(f"this rumble plays {k}={stored[k]!r}, not {v!r} (fixed by its first call): "
                                   f"leave the flag out, or start another rumble with another --db")
         return stored
+
+    @property
+    def mode(self) -> str:
+        """``1v1`` or ``melee`` (fixed by the first call)."""
+        row = self.db.execute("SELECT value FROM rumble_settings WHERE key = 'mode'").fetchone()
+        return json.loads(row[0]) if row else "1v1"
 
     # -- participants -------------------------------------------------------------------------------
     def join(self, participants: list[Participant]) -> list[str]:
@@ -149,7 +173,11 @@ class Rumble:
 
     # -- battles ---------------------------------------------------------------------------------------
     def wanted(self, seed: int, per_pairing: int) -> list[BattleSpec]:
-        """Every battle the current participants should have (``per_pairing`` a pairing), in a stable order."""
+        """Every battle the current participants should have (``per_pairing`` a pairing, or in a
+        melee rumble a bot), in a stable order."""
+        if self.mode == "melee":
+            current, todo = self._melee(seed, per_pairing)
+            return current + todo
         specs = []
         for a, b in combinations(sorted(self.participants(), key=lambda p: p.identity), 2):
             ident = f"{a.identity}|{b.identity}"
@@ -160,6 +188,43 @@ class Rumble:
                                         bots=(_spec_path(first.spec), _spec_path(second.spec)), rep=rep,
                                         seed=derive_seed(seed, "rumble", ident, rep)))
         return specs
+
+    def _melee(self, seed: int, per_bot: int) -> tuple[list[BattleSpec], list[BattleSpec]]:
+        """A melee rumble's current stored battles, and the battles to play so that every bot is in
+        ``per_bot`` current ones: a bot short of them joins the bots with the fewest (ties drawn
+        from the rumble's seed and its identity) in a battle of up to ``MELEE_BOTS``."""
+        bots = {p.identity: p for p in self.participants()}
+        size = min(MELEE_BOTS, len(bots))
+        current: list[BattleSpec] = []
+        count: Counter = Counter()
+        reps: Counter = Counter()
+        for key, idents, bseed in self.db.execute("SELECT key, bots, seed FROM rumble_battles ORDER BY key"):
+            members = json.loads(idents)
+            reps["|".join(members)] += 1
+            if all(i in bots for i in members):
+                current.append(self._melee_spec(len(current), [bots[i] for i in members],
+                                                int(key.rsplit("#", 1)[1]), bseed))
+                count.update(members)
+        todo: list[BattleSpec] = []
+        for ident in sorted(bots):
+            while count[ident] < per_bot:
+                rng = random.Random(derive_seed(seed, "melee", ident, count[ident]))
+                ties = {i: rng.random() for i in sorted(bots) if i != ident}
+                others = sorted(ties, key=lambda i: (count[i], ties[i]))[:size - 1]
+                members = sorted([ident, *others])
+                group = "|".join(members)
+                rep = reps[group]
+                reps[group] += 1
+                todo.append(self._melee_spec(len(current) + len(todo), [bots[i] for i in members], rep,
+                                             derive_seed(seed, "rumble", group, rep)))
+                count.update(members)
+        return current, todo
+
+    @staticmethod
+    def _melee_spec(index: int, members: list[Participant], rep: int, seed: int) -> BattleSpec:
+        names = tuple(p.name for p in members)
+        return BattleSpec(index=index, pairing=names, group="|".join(p.identity for p in members),
+                          labels=names, bots=tuple(_spec_path(p.spec) for p in members), rep=rep, seed=seed)
 
     def missing(self, seed: int, per_pairing: int) -> list[BattleSpec]:
         """The wanted battles the rumble does not hold yet."""
@@ -203,8 +268,8 @@ def play(rumble: Rumble, runner: Runner, settings: Settings, seed: int, per_pair
     names = [p.name for p in rumble.participants()]
     wanted = rumble.wanted(seed, per_pairing)
     results = rumble.results(wanted)
-    lb = tables.build("round-robin", settings.rounds, seed, names, results)
-    lb.extra = {"rumble": str(rumble.path), "played": played, "battles": len(results),
+    lb = tables.build("melee" if rumble.mode == "melee" else "round-robin", settings.rounds, seed, names, results)
+    lb.extra = {"rumble": str(rumble.path), "rumble_mode": rumble.mode, "played": played, "battles": len(results),
                 "battles_wanted": len(wanted), "battles_per_pairing": per_pairing,
                 "participants": rumble.participant_rows()}
     return lb, played

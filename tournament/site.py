@@ -66,8 +66,9 @@ def load(db: str | Path, tid: str | None = None):
             wanted = r.wanted(cfg.get("seed", 0), per)
             results = r.results(wanted)
             participants = r.participant_rows()
+            mode = "melee" if r.mode == "melee" else "round-robin"
         bots = [p["name"] for p in participants]
-        lb = tables.build("round-robin", cfg.get("rounds", 0), cfg.get("seed", 0), bots, results)
+        lb = tables.build(mode, cfg.get("rounds", 0), cfg.get("seed", 0), bots, results)
         versions = {p["name"]: [p] for p in participants}
         return f"rumble {path.name}", lb, results, versions, {}
     if "tournaments" in names:
