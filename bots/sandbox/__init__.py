@@ -2,7 +2,8 @@
 
 ``SandboxController`` is an ``robozoo.arena.controller.Controller``: the engine sees one more robot
 controller, while the bot's code runs in a child process started through ``jail.py`` (namespaces,
-its own uid, a private tmpfs, rlimits: see there and the README's "Isolation" section). The
+a root built of only what the bot needs, its own uid, a private tmpfs, rlimits, seccomp: see there
+and the README's "Isolation" section). The
 child holds no reference to any engine or tournament object: it gets the robot's status and
 events as JSON and answers with its intent, which the engine checks like every other input.
 
@@ -20,6 +21,7 @@ Two kinds of sandboxed bots:
 """
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import select
@@ -41,7 +43,9 @@ from robozoo.bots import protocol
 JAIL = Path(__file__).resolve().parent / "jail.py"
 EXEC_PREFIX = "exec:"
 _IDLE = Intent()
-_REPO = Path(__file__).resolve().parents[2]
+# the import packages robozoo gives bots, bound read-only in the jail (in a checkout installed
+# editable they are folders of the checkout: those folders are bound, never the checkout)
+ROBOZOO_PACKAGES = ("robozoo", "robozoo.arena", "robozoo.bots", "robozoo.agents", "robozoo.tournament")
 
 
 @dataclass(frozen=True)
@@ -73,14 +77,63 @@ def exec_path(spec: str) -> Path:
     return Path(spec[len(EXEC_PREFIX):].strip())
 
 
-def _python_paths() -> list[str]:
-    """What a Python child needs to read: the interpreter's prefixes, site-packages, robozoo."""
-    out = {os.path.realpath(p) for p in (sys.base_prefix, sys.prefix, sys.exec_prefix, str(_REPO))}
-    out.add(os.path.dirname(os.path.realpath(sys.executable)))
+def _package_dirs() -> list[str]:
+    """The folders of robozoo's import packages (``ROBOZOO_PACKAGES``)."""
+    out = []
+    for name in ROBOZOO_PACKAGES:
+        spec = importlib.util.find_spec(name)
+        if spec is not None and spec.submodule_search_locations:
+            out += [os.path.abspath(p) for p in spec.submodule_search_locations]
+    return out
+
+
+def _checkout() -> str | None:
+    """The source tree robozoo runs from (an editable install), or None when it is installed."""
+    spec = importlib.util.find_spec("robozoo")
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    top = os.path.dirname(os.path.abspath(list(spec.submodule_search_locations)[0]))
+    return top if any(os.path.exists(os.path.join(top, f)) for f in ("setup.py", "pyproject.toml")) else None
+
+
+def _interpreter_paths() -> list[str]:
+    """The Python installation; in a virtual environment also its pyvenv.cfg, its interpreter's
+    folder and its site-packages."""
+    out = [os.path.abspath(p) for p in (sys.base_prefix, sys.base_exec_prefix)]
+    if sys.prefix != sys.base_prefix:
+        import site
+        out += [os.path.join(sys.prefix, "pyvenv.cfg"), os.path.dirname(os.path.abspath(sys.executable))]
+        out += [os.path.abspath(p) for p in site.getsitepackages()]
+    return out
+
+
+def _is_inside(path: str, folder: str) -> bool:
+    return path == folder or path.startswith(folder.rstrip(os.sep) + os.sep)
+
+
+def _installed_import_paths(checkout: str | None) -> list[str]:
+    """The entries of the import path that hold installed code: site folders and PYTHONPATH's
+    (plugins installed with ``pip --target``), never the checkout nor a folder holding it, the home
+    or the current folder (a script's folder and pytest's test folders are left out too)."""
+    wanted = {os.path.abspath(p) for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p}
+    out = []
     for p in sys.path:
-        if p and os.path.isdir(p):
-            out.add(os.path.realpath(p))
-    return sorted(out)
+        if not p or not os.path.exists(p):
+            continue
+        p = os.path.abspath(p)
+        if p not in wanted and os.path.basename(p) not in ("site-packages", "dist-packages"):
+            continue
+        private = [d for d in (checkout, os.path.expanduser("~"), os.getcwd()) if d]
+        if any(_is_inside(d, p) for d in private) or (checkout and _is_inside(p, checkout)):
+            continue
+        out.append(p)
+    return out
+
+
+def _runtime_paths() -> list[str]:
+    """What the jail binds read-only for a bot: the interpreter, its installed packages, robozoo's
+    package folders (``jail.py`` adds /usr, a minimal /etc and /dev)."""
+    return sorted(set(_interpreter_paths() + _package_dirs() + _installed_import_paths(_checkout())))
 
 
 def _base_env() -> dict[str, str]:
@@ -211,8 +264,8 @@ class SandboxController:
     def _start(self, command: list[str], copy_in: dict[str, str], expose: list[str]) -> None:
         lim = self.limits
         os.chmod(self._tmp.name, 0o755)
-        cfg = {"copy_in": copy_in, "expose": expose or _python_paths(), "disk_mb": lim.disk_mb,
-               "fallback_dir": self._tmp.name, "env": _base_env(),
+        cfg = {"copy_in": copy_in, "expose": expose or _runtime_paths(), "disk_mb": lim.disk_mb,
+               "root_dir": self._tmp.name, "fallback_dir": self._tmp.name, "env": _base_env(),
                "limits": {"cpu_s": lim.cpu_s, "as_bytes": lim.memory_mb << 20, "fsize_bytes": lim.file_mb << 20,
                           "nofile": lim.nofile, "core": 0, "nproc": lim.nproc}}
         log = open(self._log_path, "wb")

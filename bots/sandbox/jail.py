@@ -7,24 +7,41 @@ execs ``CMD`` (``{workdir}`` in it is replaced by the working folder).
 
 As root (the full sandbox):
   * new mount, PID, network, IPC and UTS namespaces: the bot sees only a down loopback device
-    (no network), only its own processes, and a fresh ``/proc``;
-  * fresh tmpfs on ``/tmp``, ``/var/tmp``, ``/dev/shm`` and ``/run/lock`` (the world-writable
-    places), size-capped; its working folder is ``/tmp/sandbox``, which is where the bot's files
-    are copied in;
-  * folders that the bot needs but that the new user could not reach (a Python under ``/root``)
-    are re-mounted at the same path under a tmpfs that hides everything else of their parent;
+    (no network, no abstract unix sockets of the host), only its own processes, and its own
+    hostname (``sandbox``);
+  * a root built from nothing (a tmpfs, then ``pivot_root``; the host's root is detached, not
+    just hidden), read-only, holding only:
+      - ``/usr`` bound read-only (the runtimes and their shared libraries: Python's, Node's, the
+        JVM's, a C program's; distribution files, no host state), and ``/bin``, ``/sbin``,
+        ``/lib*`` as the same links into it (or bound read-only where they are folders);
+      - ``CONFIG["expose"]``, each bound read-only at its own path: the Python installation, the
+        virtual environment's ``pyvenv.cfg``, interpreter and site-packages, robozoo's package
+        folders (chosen by the parent: never a whole checkout or home folder);
+      - ``/etc`` with ``passwd``, ``group``, ``hosts`` and ``nsswitch.conf`` written for the
+        jail, and the host's ``ld.so.cache``, ``alternatives`` (links into /usr) and
+        ``java-*`` (the JVM's configuration) read-only; nothing else of the host's /etc;
+      - ``/dev`` with ``null``, ``zero``, ``full``, ``random``, ``urandom``, the ``fd`` and
+        ``std*`` links, and a private ``/dev/shm`` (1 MiB, 64 files);
+      - a fresh ``/proc`` (its PID namespace's processes only), no ``/sys``;
+      - a private ``/tmp`` capped in bytes (``disk_mb``) and files (``TMP_INODES``), holding its
+        working folder ``/tmp/sandbox``, where the bot's files are copied in;
+    so no checkout, ``runs/``, home, ``/var``, ``/run``, other bot or host socket file is there;
+  * in its IPC namespace, System V IPC capped (``IPC_LIMITS``);
   * a fresh uid/gid of its own (``UID_BASE`` + the jail's pid: no two live sandboxes share one)
     with no supplementary groups and ``no_new_privs``: it can write only its tmpfs folders;
-  * rlimits: CPU seconds, address space, file size, open files, processes (2: itself and at most
-    one more thread or process), no core files;
+  * rlimits: CPU seconds (each process), address space, file size, open files, processes of its
+    uid, no core files;
+  * a seccomp filter refusing ``DENIED_SYSCALLS`` with EPERM;
   * killed with its parent (``PR_SET_PDEATHSIG``); when its PID namespace's first process dies,
     the kernel kills every process left in it.
-Without root: the rlimits, a temporary working folder (not a jail: other files of the user stay
-writable), and a network namespace if unprivileged user namespaces are allowed.
+Without root: the rlimits, seccomp, a temporary working folder (not a jail: other
+files of the user stay readable and writable), and a network namespace if unprivileged user
+namespaces are allowed.
 """
 from __future__ import annotations
 
 import ctypes
+import glob
 import json
 import os
 import resource
@@ -33,12 +50,34 @@ import sys
 
 CLONE_NEWNS, CLONE_NEWUTS, CLONE_NEWIPC = 0x00020000, 0x04000000, 0x08000000
 CLONE_NEWUSER, CLONE_NEWPID, CLONE_NEWNET = 0x10000000, 0x20000000, 0x40000000
-MS_RDONLY, MS_NOSUID, MS_NODEV, MS_NOEXEC = 1, 2, 4, 8
-MS_BIND, MS_MOVE, MS_REC, MS_PRIVATE = 4096, 8192, 16384, 1 << 18
+MS_RDONLY, MS_NOSUID, MS_NODEV, MS_NOEXEC, MS_REMOUNT = 1, 2, 4, 8, 32
+MS_NOATIME, MS_NODIRATIME, MS_BIND, MS_MOVE, MS_REC = 1024, 2048, 4096, 8192, 16384
+MS_PRIVATE, MS_RELATIME = 1 << 18, 1 << 21
+MNT_DETACH = 2
 PR_SET_PDEATHSIG, PR_SET_NO_NEW_PRIVS = 1, 38
+SYS_PIVOT_ROOT = {"x86_64": 155, "aarch64": 41}     # elsewhere: move the new root onto / and chroot
 UID_BASE = 1_000_000
+HOSTNAME = "sandbox"
+WORKDIR = "/tmp/sandbox"
 
 _libc = ctypes.CDLL(None, use_errno=True)
+
+# -- the new root ------------------------------------------------------------------------------
+ROOT_TMPFS = "mode=0755,size=1m,nr_inodes=1024"      # folders, mount points and /etc's few files
+DEV_TMPFS = "mode=0755,size=64k,nr_inodes=64"
+SHM_TMPFS = "mode=1777,size=1m,nr_inodes=64"          # POSIX shared memory and semaphores
+TMP_INODES = 4096          # files and folders a bot may make in its /tmp
+SYSTEM_TREE = "/usr"       # bound read-only whole: the runtimes and every shared library
+TOP_LEVEL_LINKS = ("/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32")   # links into /usr (merged /usr)
+ETC_FROM_HOST = ("/etc/ld.so.cache", "/etc/alternatives", "/etc/java-*")     # read-only, where present
+DEVICES = ("null", "zero", "full", "random", "urandom")
+DEV_LINKS = {"fd": "/proc/self/fd", "stdin": "/proc/self/fd/0", "stdout": "/proc/self/fd/1",
+             "stderr": "/proc/self/fd/2"}
+NOT_EXPOSABLE = ("/proc", "/dev", "/sys", "/etc")   # never bound from the host (nor what is under them)
+# System V IPC inside the jail's own IPC namespace (the host's limits are unlimited): shared memory
+# at most 16 MiB in all, a few segments and queues; the memory cap cannot be got round through shm
+IPC_LIMITS = {"kernel/shmmax": 16 << 20, "kernel/shmall": (16 << 20) // 4096, "kernel/shmmni": 8,
+              "kernel/msgmni": 8, "kernel/msgmax": 8192, "kernel/msgmnb": 16384, "kernel/sem": "32 256 32 8"}
 
 
 def _check(rc: int, what: str) -> None:
@@ -60,14 +99,154 @@ def _prctl(option: int, arg: int) -> None:
     _check(_libc.prctl(option, ctypes.c_ulong(arg), 0, 0, 0), "prctl")
 
 
-HIDDEN = ("/tmp", "/var/tmp", "/dev/shm", "/run/lock", "/run/shm")   # replaced by fresh tmpfs
-TMP_INODES = 4096          # files and folders a bot may make in its /tmp
-# System V IPC inside the jail's own IPC namespace (the host's limits are unlimited): shared memory
-# at most 16 MiB in all, a few segments and queues; the memory cap cannot be got round through shm
-IPC_LIMITS = {"kernel/shmmax": 16 << 20, "kernel/shmall": (16 << 20) // 4096, "kernel/shmmni": 8,
-              "kernel/msgmni": 8, "kernel/msgmax": 8192, "kernel/msgmnb": 16384, "kernel/sem": "32 256 32 8"}
+def _under(path: str, folder: str) -> bool:
+    return path == folder or path.startswith(folder.rstrip("/") + "/")
 
 
+def _mountpoint(target: str, is_dir: bool) -> None:
+    """An empty folder (or file) to mount on, with its missing parents (0755, root's)."""
+    if is_dir:
+        os.makedirs(target, mode=0o755, exist_ok=True)
+        return
+    os.makedirs(os.path.dirname(target), mode=0o755, exist_ok=True)
+    if not os.path.lexists(target):
+        open(target, "w").close()
+
+
+def _kept_flags(src: str) -> int:
+    """The flags of the mount under ``src`` that a read-only remount of its bind must keep."""
+    f = os.statvfs(src).f_flag
+    kept = f & (MS_NOEXEC | MS_NOATIME | MS_NODIRATIME)
+    return kept | (MS_RELATIME if f & os.ST_RELATIME else 0)
+
+
+def _bind(src: str, target: str, read_only: bool = True, flags: int = MS_NOSUID | MS_NODEV) -> None:
+    """Bind ``src`` (alone, without the mounts under it) at ``target``, then remount it with
+    ``flags`` (read-only unless told): a bind mount takes new flags only from a remount."""
+    _mountpoint(target, os.path.isdir(src))
+    _mount(src, target, None, MS_BIND)
+    extra = MS_RDONLY if read_only else 0
+    _mount("none", target, None, MS_REMOUNT | MS_BIND | flags | extra | _kept_flags(src))
+
+
+def _add_system(new: str) -> None:
+    """``/usr`` read-only, and the top-level links into it (or folders bound like it)."""
+    _bind(SYSTEM_TREE, new + SYSTEM_TREE)
+    for top in TOP_LEVEL_LINKS:
+        if os.path.islink(top):
+            os.symlink(os.readlink(top), new + top)
+        elif os.path.isdir(top):
+            _bind(top, new + top)
+
+
+def _etc_files(uid: int) -> dict[str, str]:
+    """The /etc files written for the jail: its users, its hostname, files-only lookups."""
+    return {
+        "passwd": (f"root:x:0:0:root:/:/usr/sbin/nologin\n"
+                   f"sandbox:x:{uid}:{uid}:sandbox:{WORKDIR}:/usr/sbin/nologin\n"
+                   f"nobody:x:65534:65534:nobody:/nonexistent:/usr/sbin/nologin\n"),
+        "group": f"root:x:0:\nsandbox:x:{uid}:\nnogroup:x:65534:\n",
+        "hosts": f"127.0.0.1\tlocalhost {HOSTNAME}\n::1\tlocalhost\n",
+        "nsswitch.conf": "passwd: files\ngroup: files\nshadow: files\nhosts: files\n",
+    }
+
+
+def _add_etc(new: str, uid: int) -> None:
+    os.mkdir(new + "/etc", 0o755)
+    for name, text in _etc_files(uid).items():
+        with open(f"{new}/etc/{name}", "w") as f:
+            f.write(text)
+    for pattern in ETC_FROM_HOST:
+        for path in sorted(glob.glob(pattern)):
+            _bind(path, new + path)
+
+
+def _add_dev(new: str) -> None:
+    """A minimal /dev: the harmless character devices, the fd links and a private /dev/shm."""
+    dev = new + "/dev"
+    os.mkdir(dev, 0o755)
+    _mount("tmpfs", dev, "tmpfs", MS_NOSUID | MS_NOEXEC, DEV_TMPFS)
+    for name in DEVICES:
+        if os.path.exists(f"/dev/{name}"):
+            _bind(f"/dev/{name}", f"{dev}/{name}", read_only=False, flags=MS_NOSUID | MS_NOEXEC)
+    for name, target in DEV_LINKS.items():
+        os.symlink(target, f"{dev}/{name}")
+    os.mkdir(f"{dev}/shm", 0o1777)
+    _mount("tmpfs", f"{dev}/shm", "tmpfs", MS_NOSUID | MS_NODEV | MS_NOEXEC, SHM_TMPFS)
+
+
+def _add_tmp(new: str, disk_mb: int) -> None:
+    # size= caps the bytes, nr_inodes= the files (each costs host kernel memory too)
+    os.mkdir(new + "/tmp", 0o1777)
+    _mount("tmpfs", new + "/tmp", "tmpfs", MS_NOSUID | MS_NODEV, f"mode=1777,size={int(disk_mb)}m,nr_inodes={TMP_INODES}")
+
+
+def _add_exposed(new: str, paths: list[str]) -> tuple[list[str], list[str]]:
+    """Bind each of ``paths`` read-only at its own path (shortest first; one inside a folder
+    already there is covered by it). Returns (bound, failed)."""
+    bound, failed = [], []
+    covered = [SYSTEM_TREE]
+    for p in sorted({os.path.abspath(p) for p in paths}, key=lambda p: (p.count("/"), p)):
+        if p == "/" or not os.path.exists(p) or any(_under(p, c) for c in (*covered, *NOT_EXPOSABLE)):
+            continue
+        try:
+            _bind(p, new + p)
+        except OSError:
+            failed.append(p)
+            continue
+        bound.append(p)
+        covered.append(p)
+    return bound, failed
+
+
+def _build_root(new: str, cfg: dict, uid: int) -> tuple[list[str], list[str]]:
+    """A tmpfs at ``new`` holding only what the bot needs (the module docstring); (bound, failed)."""
+    os.umask(0o022)
+    _mount("tmpfs", new, "tmpfs", MS_NOSUID | MS_NODEV, ROOT_TMPFS)
+    _add_system(new)
+    _add_etc(new, uid)
+    _add_dev(new)
+    os.mkdir(new + "/proc", 0o555)
+    _mount("proc", new + "/proc", "proc", MS_NOSUID | MS_NODEV | MS_NOEXEC)
+    _add_tmp(new, cfg.get("disk_mb", 64))
+    return _add_exposed(new, cfg.get("expose", []))
+
+
+def _enter_root(new: str) -> None:
+    """Make ``new`` the root and detach the host's (``pivot_root``; elsewhere, move and chroot)."""
+    os.chdir(new)
+    nr = SYS_PIVOT_ROOT.get(os.uname().machine)
+    if nr is not None and _libc.syscall(nr, b".", b".") == 0:
+        _check(_libc.umount2(b".", MNT_DETACH), "detach the host's root")
+    else:
+        _mount(".", "/", None, MS_MOVE)
+        os.chroot(".")
+    os.chdir("/")
+
+
+def _seal_root() -> None:
+    """The root's and /dev's tmpfs read-only (/tmp and /dev/shm stay writable)."""
+    _mount("none", "/", None, MS_REMOUNT | MS_RDONLY | MS_NOSUID | MS_NODEV)
+    _mount("none", "/dev", None, MS_REMOUNT | MS_RDONLY | MS_NOSUID | MS_NOEXEC)
+
+
+def _limit_ipc() -> bool:
+    """Set ``IPC_LIMITS`` in the jail's IPC namespace (its /proc/sys is the namespace's own)."""
+    try:
+        for key, value in IPC_LIMITS.items():
+            with open(f"/proc/sys/{key}", "w") as f:
+                f.write(str(value))
+    except OSError:
+        return False
+    return True
+
+
+def _set_hostname() -> bool:
+    name = HOSTNAME.encode()
+    return _libc.sethostname(name, len(name)) == 0
+
+
+# -- seccomp --------------------------------------------------------------------------------------
 # System calls a bot never needs, refused with EPERM by a seccomp filter (libseccomp): tracing and
 # reading other processes, mounts and namespaces (no new user namespace either: clone with
 # CLONE_NEWUSER is refused, and clone3, whose flags a filter cannot read, answers ENOSYS so that
@@ -81,19 +260,23 @@ DENIED_SYSCALLS = (
     "name_to_handle_at", "userfaultfd", "fanotify_init", "quotactl", "acct", "settimeofday",
     "clock_settime", "clock_adjtime", "adjtimex", "iopl", "ioperm", "vhangup", "syslog", "lookup_dcookie",
 )
-CLONE_NEWUSER = 0x10000000
 
 
-def _seccomp() -> bool:
-    """Load the filter of ``DENIED_SYSCALLS`` (after no_new_privs); False where libseccomp is missing."""
-    import ctypes
+def _seccomp_library():
+    """libseccomp, loaded while the host's libraries are still reachable (None where missing)."""
     import ctypes.util
     name = ctypes.util.find_library("seccomp")
     if name is None:
-        return False
+        return None
     try:
-        lib = ctypes.CDLL(name)
+        return ctypes.CDLL(name)
     except OSError:
+        return None
+
+
+def _seccomp(lib) -> bool:
+    """Load the filter of ``DENIED_SYSCALLS`` (after no_new_privs); False where it cannot."""
+    if lib is None:
         return False
 
     class ArgCmp(ctypes.Structure):
@@ -129,71 +312,88 @@ def _seccomp() -> bool:
         lib.seccomp_release(ctx)
 
 
-def _limit_ipc() -> bool:
-    """Set ``IPC_LIMITS`` in the jail's IPC namespace (its /proc/sys is the namespace's own)."""
-    try:
-        for key, value in IPC_LIMITS.items():
-            with open(f"/proc/sys/{key}", "w") as f:
-                f.write(str(value))
-    except OSError:
-        return False
-    return True
-SYS_OPEN_TREE, SYS_MOVE_MOUNT = 428, 429
-OPEN_TREE_CLONE, AT_RECURSIVE, O_CLOEXEC, MOVE_MOUNT_F_EMPTY_PATH, AT_FDCWD = 1, 0x8000, 0o2000000, 4, -100
+# -- the steps of main ----------------------------------------------------------------------------
+def _read_copies(cfg: dict) -> tuple[dict[str, bytes], dict[str, bool]]:
+    """The files to copy in, read now (their sources are out of reach once the root is new)."""
+    copies, runnable = {}, {}
+    for name, src in cfg.get("copy_in", {}).items():
+        with open(src, "rb") as f:
+            copies[name] = f.read()
+        runnable[name] = name.endswith((".sh", ".bin")) or os.access(src, os.X_OK)
+    return copies, runnable
 
 
-def _blocked_ancestor(path: str) -> str | None:
-    """The highest folder above ``path`` that others cannot enter (or a HIDDEN one it is in)."""
-    cur = os.sep
-    for p in os.path.abspath(path).split(os.sep)[1:]:
-        cur = os.path.join(cur, p)
-        if cur in HIDDEN:
-            return cur
-        try:
-            if not os.stat(cur).st_mode & 0o001:
-                return cur
-        except OSError:
-            return None
-    return None
-
-
-def _clone_trees(paths: list[str]) -> tuple[dict[str, int], set[str], list[str]]:
-    """Detached copies (open_tree) of the ``paths`` that would be unreachable in the sandbox:
-    under a folder others cannot enter (a Python in /root) or under a HIDDEN folder."""
-    wanted: dict[str, str] = {}
-    for p in paths:
-        p = os.path.abspath(p)
-        a = _blocked_ancestor(p)
-        try:
-            readable = os.stat(p).st_mode & (0o005 if os.path.isdir(p) else 0o004)
-        except OSError:
-            continue
-        if a is not None and readable:     # (a folder others cannot read stays out of reach)
-            wanted[p] = a
-    keep = sorted(wanted, key=len)
-    keep = [p for p in keep if not any(p != q and p.startswith(q + os.sep) for q in keep)]
-    fds, failed = {}, []
-    for p in keep:
-        fd = _libc.syscall(SYS_OPEN_TREE, AT_FDCWD, p.encode(), OPEN_TREE_CLONE | AT_RECURSIVE | O_CLOEXEC)
-        if fd < 0:
-            failed.append(p)
-        else:
-            fds[p] = fd
-    return fds, {wanted[p] for p in fds if wanted[p] not in HIDDEN}, failed
-
-
-def _place_trees(fds: dict[str, int]) -> list[str]:
-    done = []
-    for p, fd in fds.items():
-        isdir = os.path.isdir(f"/proc/self/fd/{fd}")
-        os.makedirs(p if isdir else os.path.dirname(p), mode=0o755, exist_ok=True)
-        if not isdir and not os.path.exists(p):
-            open(p, "w").close()
-        rc = _libc.syscall(SYS_MOVE_MOUNT, fd, b"", AT_FDCWD, p.encode(), MOVE_MOUNT_F_EMPTY_PATH)
+def _wait_for(pid: int) -> int:
+    """The jail's outer process: give up the pipe, wait for the namespace's first process."""
+    for fd in (0, 1):
         os.close(fd)
-        if rc == 0:
-            done.append(p)
-    return done
+    while True:
+        try:
+            _, status = os.waitpid(pid, 0)
+            return os.waitstatus_to_exitcode(status) & 0xFF
+        except ChildProcessError:
+            return 1
+        except InterruptedError:
+            continue
+
+
+def _jail_as_root(cfg: dict, uid: int, applied: list[str], missing: list[str]) -> str:
+    """Inside the new namespaces: the new root, IPC limits, hostname; returns the working folder."""
+    _mount("none", "/", None, MS_REC | MS_PRIVATE)
+    bound, failed = _build_root(cfg["root_dir"], cfg, uid)
+    _enter_root(cfg["root_dir"])
+    applied.append("new-root")
+    (applied if _limit_ipc() else missing).append("ipc-limits")
+    if _set_hostname():
+        applied.append("own-hostname")
+    if bound:
+        applied.append("exposed:" + ",".join(bound))
+    if failed:
+        missing.append("exposed:" + ",".join(failed))
+    os.mkdir(WORKDIR, 0o700)
+    _seal_root()
+    applied.append("private-tmp")
+    return WORKDIR
+
+
+def _write_copies(workdir: str, copies: dict[str, bytes], runnable: dict[str, bool]) -> None:
+    for name, data in copies.items():
+        p = os.path.join(workdir, name)
+        with open(p, "wb") as f:
+            f.write(data)
+        os.chmod(p, 0o755 if runnable[name] else 0o644)
+
+
+RLIMITS = (("cpu_s", resource.RLIMIT_CPU), ("as_bytes", resource.RLIMIT_AS),
+           ("fsize_bytes", resource.RLIMIT_FSIZE), ("nofile", resource.RLIMIT_NOFILE),
+           ("core", resource.RLIMIT_CORE))
+
+
+def _set_rlimits(lim: dict, applied: list[str], missing: list[str]) -> None:
+    for key, res in RLIMITS:
+        v = lim.get(key)
+        if v is None:
+            continue
+        try:
+            hard = v + 1 if key == "cpu_s" else v   # SIGXCPU at the soft limit, SIGKILL a second later
+            resource.setrlimit(res, (v, hard))
+            applied.append(f"rlimit-{key}")
+        except (ValueError, OSError):
+            missing.append(f"rlimit-{key}")
+
+
+def _become(uid: int, workdir: str, copies: dict[str, bytes], nproc: int | None, applied: list[str]) -> None:
+    """Hand the working folder to ``uid``, then drop root for it (no groups, nproc capped)."""
+    os.chown(workdir, uid, uid)
+    for name in copies:
+        os.chown(os.path.join(workdir, name), uid, uid)
+    if nproc is not None:
+        resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
+        applied.append("rlimit-nproc")
+    os.setgroups([])
+    os.setgid(uid)
+    os.setuid(uid)
+    applied += ["own-uid", "write-protection"]
 
 
 def main(argv: list[str]) -> int:
@@ -210,11 +410,8 @@ def main(argv: list[str]) -> int:
         applied.append("dies-with-parent")
     except OSError:
         missing.append("dies-with-parent")
-    copies, runnable = {}, {}
-    for name, src in cfg.get("copy_in", {}).items():   # read now: a source under /tmp is hidden once /tmp is private
-        with open(src, "rb") as f:
-            copies[name] = f.read()
-        runnable[name] = name.endswith((".sh", ".bin")) or os.access(src, os.X_OK)
+    copies, runnable = _read_copies(cfg)
+    seccomp_lib = _seccomp_library()
     root = os.geteuid() == 0 and not cfg.get("no_root_features")
     workdir = cfg.get("fallback_dir") or os.getcwd()
     uid = None
@@ -222,53 +419,19 @@ def main(argv: list[str]) -> int:
         try:
             _unshare(CLONE_NEWNS | CLONE_NEWPID | CLONE_NEWNET | CLONE_NEWIPC | CLONE_NEWUTS)
             applied += ["mount-namespace", "pid-namespace", "no-network", "ipc-namespace"]
+            root_ns = True
         except OSError as exc:
             missing.append(f"namespaces ({exc.strerror})")
             root_ns = False
-        else:
-            root_ns = True
         if root_ns:
             # the first process of the new PID namespace is our child; we only wait for it
             jail_pid = os.getpid()
             pid = os.fork()
             if pid:
-                for fd in (0, 1):
-                    os.close(fd)
-                while True:
-                    try:
-                        _, status = os.waitpid(pid, 0)
-                        break
-                    except ChildProcessError:
-                        return 1
-                    except InterruptedError:
-                        continue
-                return os.waitstatus_to_exitcode(status) & 0xFF
+                return _wait_for(pid)
+            uid = UID_BASE + jail_pid
             try:
-                _mount("none", "/", None, MS_REC | MS_PRIVATE)
-                fds, ancestors, failed = _clone_trees(cfg.get("expose", []))
-                # size= caps the bytes, nr_inodes= the files (each costs host kernel memory too)
-                size = f"size={int(cfg.get('disk_mb', 64))}m,nr_inodes={TMP_INODES}"
-                _mount("tmpfs", "/tmp", "tmpfs", MS_NOSUID | MS_NODEV, f"mode=1777,{size}")
-                for extra in HIDDEN[1:]:
-                    if os.path.isdir(extra) and not os.path.islink(extra):
-                        _mount("tmpfs", extra, "tmpfs", MS_NOSUID | MS_NODEV | MS_NOEXEC,
-                               "mode=0755,size=1m,nr_inodes=64")
-                for ancestor in sorted(ancestors):   # hide the rest of e.g. /root
-                    _mount("tmpfs", ancestor, "tmpfs", MS_NOSUID | MS_NODEV, "mode=0755,size=1m,nr_inodes=64")
-                _mount("proc", "/proc", "proc", MS_NOSUID | MS_NODEV | MS_NOEXEC)
-                if _limit_ipc():
-                    applied.append("ipc-limits")
-                else:
-                    missing.append("ipc-limits")
-                exposed = _place_trees(fds)
-                if exposed:
-                    applied.append("exposed:" + ",".join(exposed))
-                if failed:
-                    missing.append("exposed:" + ",".join(failed))
-                workdir = "/tmp/sandbox"
-                os.makedirs(workdir, mode=0o700)
-                applied.append("private-tmp")
-                uid = UID_BASE + jail_pid
+                workdir = _jail_as_root(cfg, uid, applied, missing)
             except OSError as exc:
                 print(f"jail: {exc}", file=sys.stderr)
                 return 111
@@ -281,36 +444,12 @@ def main(argv: list[str]) -> int:
     if uid is None:
         missing.append("own-uid (not root)" if not root else "own-uid")
         missing.append("write-protection (not root)" if not root else "write-protection")
-    for name, data in copies.items():
-        p = os.path.join(workdir, name)
-        with open(p, "wb") as f:
-            f.write(data)
-        os.chmod(p, 0o755 if runnable[name] else 0o644)
+    _write_copies(workdir, copies, runnable)
     lim = cfg.get("limits", {})
-    for key, res in (("cpu_s", resource.RLIMIT_CPU), ("as_bytes", resource.RLIMIT_AS),
-                     ("fsize_bytes", resource.RLIMIT_FSIZE), ("nofile", resource.RLIMIT_NOFILE),
-                     ("core", resource.RLIMIT_CORE)):
-        v = lim.get(key)
-        if v is None:
-            continue
-        try:
-            hard = v + 1 if key == "cpu_s" else v   # SIGXCPU at the soft limit, SIGKILL a second later
-            resource.setrlimit(res, (v, hard))
-            applied.append(f"rlimit-{key}")
-        except (ValueError, OSError):
-            missing.append(f"rlimit-{key}")
+    _set_rlimits(lim, applied, missing)
     if uid is not None:
         try:
-            os.chown(workdir, uid, uid)
-            for name in copies:
-                os.chown(os.path.join(workdir, name), uid, uid)
-            if lim.get("nproc") is not None:
-                resource.setrlimit(resource.RLIMIT_NPROC, (lim["nproc"], lim["nproc"]))
-                applied.append("rlimit-nproc")
-            os.setgroups([])
-            os.setgid(uid)
-            os.setuid(uid)
-            applied += ["own-uid", "write-protection"]
+            _become(uid, workdir, copies, lim.get("nproc"), applied)
         except OSError as exc:
             print(f"jail: cannot drop privileges: {exc}", file=sys.stderr)
             return 111
@@ -322,7 +461,7 @@ def main(argv: list[str]) -> int:
         _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)   # cleared by the uid change: set it again
     except OSError:
         missing.append("no-new-privs")
-    if _seccomp():
+    if _seccomp(seccomp_lib):
         applied.append("seccomp")
     else:
         missing.append("seccomp (no libseccomp)")
