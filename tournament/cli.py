@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 from robozoo.arena import settings as _settings
+from robozoo.arena.rules import MAX_SKIPPED_TURNS
 
 # generated outputs go to runs/ (or $ROBOZOO_RUNS), never into the source tree's leaderboards/
 DEFAULT_DB = str(_settings.runs_dir("tournaments.sqlite"))
@@ -131,8 +132,8 @@ def build_parser() -> Parser:
                    help="time a bot may think per tick, in ms: a slower tick is skipped; --max-skipped-turns "
                    "in a row, or one tick 100x over budget (at least 0.5 s, which also stops a bot that "
                    "hangs), disable the bot for the round (default: no budget)")
-    r.add_argument("--max-skipped-turns", type=POSITIVE_INT, default=30, metavar="N",
-                   help="skipped ticks in a row that disable a bot for the round (default 30, as Robocode)")
+    r.add_argument("--max-skipped-turns", type=POSITIVE_INT, default=MAX_SKIPPED_TURNS, metavar="N",
+                   help=f"skipped ticks in a row that disable a bot for the round (default {MAX_SKIPPED_TURNS}, as Robocode)")
     r.add_argument("--battle-timeout", type=POSITIVE, default=900.0, metavar="S",
                    help="seconds a battle may take before its worker is killed and the battle is recorded "
                    "as failed (default 900; for bots that hang, --turn-budget-ms handles it inside the battle)")

@@ -8,10 +8,13 @@ held (scaled by ``REWARD_SCALE``), plus ``WIN_REWARD`` / ``-DEATH_PENALTY`` at t
 """
 from __future__ import annotations
 
-from robozoo.bots.actions import LEAD, STRAFE_DISTANCE
+from robozoo.bots.actions import LEAD, MACRO_TICKS, MOVES, STRAFE_DISTANCE
 from robozoo.bots.community.common import CommunityBot
 
-ACTIONS = ("advance", "retreat", "strafe_cw", "strafe_ccw", "fire_1", "fire_2", "fire_3")
+# the tactics' moves (robozoo.bots.actions) in the order the learned parameters index them, then fire
+MOVEMENTS = ("advance", "retreat", "strafe_cw", "strafe_ccw")
+assert sorted(MOVEMENTS) == sorted(MOVES), "the community bots move as the tactics do"
+ACTIONS = (*MOVEMENTS, "fire_1", "fire_2", "fire_3")
 FIRE_POWER = {"fire_1": 1.0, "fire_2": 2.0, "fire_3": 3.0}
 REWARD_SCALE = 0.1
 WIN_REWARD = 5.0
@@ -21,7 +24,7 @@ DEATH_PENALTY = 5.0
 class MacroBot(CommunityBot):
     """Calls ``choose(obs)`` every ``decision_ticks`` and ``learn(...)`` on each transition."""
 
-    decision_ticks = 8
+    decision_ticks = MACRO_TICKS       # the tactics' decision period
     strafe_distance = STRAFE_DISTANCE   # strafing steers gently toward this distance (the tactics')
     lead = LEAD
 

@@ -20,8 +20,8 @@ import math
 import numpy as np
 
 from robozoo.agents.dqn.bot import DQNRobot, GreedyPolicy, default_policy
+from robozoo.arena.rules import HALF_ROBOT   # a line of fire farther than this from the rival's centre misses it
 
-HALF_ROBOT = 18.0      # px: a line of fire farther than this from the rival's centre misses it
 
 
 class _Watched(GreedyPolicy):
