@@ -8,7 +8,7 @@ held (scaled by ``REWARD_SCALE``), plus ``WIN_REWARD`` / ``-DEATH_PENALTY`` at t
 """
 from __future__ import annotations
 
-from robozoo.bots.actions import LEAD, MACRO_TICKS, MOVES, STRAFE_DISTANCE
+from robozoo.bots.actions import LEAD, MACRO_TICKS, MOVES, STRAFE_DISTANCE, STRAFE_GAIN
 from robozoo.bots.community.common import CommunityBot
 
 # the tactics' moves (robozoo.bots.actions) in the order the learned parameters index them, then fire
@@ -79,7 +79,7 @@ class MacroBot(CommunityBot):
         elif self.movement == "retreat":
             self.retreat()
         else:
-            self.orbit(self.strafe_distance, 0.15)
+            self.orbit(self.strafe_distance, STRAFE_GAIN)
         if self.pending_power:
             if self.aim_and_fire(self.pending_power, self.lead):
                 self.pending_power = 0.0
