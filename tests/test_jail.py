@@ -1,22 +1,33 @@
-"""The jail's root (issue 26, item 1), each attack beside its benign twin: the twin is the
-attacking bot without the attack, played the same way, and shows that what a bot legitimately does
-still works: a bot reads nothing of the host (its /etc, the checkout, a tournament database, the
-home folder, another bot's file) and reaches no host unix socket; the twin reads its own files and
-the standard library.
+"""The jail's root and its whole-jail limits (issue 26, items 1, 2 and 4), each attack beside its
+benign twin: the twin is the attacking bot without the attack, played the same way, and shows that
+what a bot legitimately does still works.
+
+* the root: a bot reads nothing of the host (its /etc, the checkout, a tournament database, the
+  home folder, another bot's file) and reaches no host unix socket; the twin reads its own files
+  and the standard library;
+* the cgroup: a relay of processes cannot burn more CPU than the battle allows, shared memory and
+  tmpfs files cannot get past the memory cap, a fork bomb stops at pids.max; the parent kills and
+  removes the cgroup, also after the worker that owned it was SIGKILLed; and where no cgroup can be
+  had, a sandboxed bot is refused in one line.
 """
 import json
 import os
 import shutil
+import signal
 import socket
 import sqlite3
+import subprocess
+import sys
 import tempfile
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
 
 from robozoo import run_battle
 from robozoo.bots import sandbox
+from robozoo.bots.sandbox import cgroup
 
 ROOT = Path(__file__).resolve().parent.parent
 HOME = Path(os.path.expanduser("~"))
@@ -209,3 +220,212 @@ def test_an_exec_bot_sees_the_same_root(tmp_path, host_dir):
     assert "probe.sh" in console                                      # its own copy is there
     if "new-root" in sandbox.check(f"exec:{probe}")["jail"]["applied"]:
         assert "READ-HOST" not in console
+
+
+# -- the cgroup: memory, CPU and processes of the whole jail -------------------------------------------
+RELAY = '''import os, sys, time
+from robozoo.bots import Robot
+
+
+def burn(seconds):
+    end = time.process_time() + seconds
+    while time.process_time() < end:
+        pass
+
+
+def relay(links, each_s):
+    """A chain of processes, each burning each_s of CPU (under the per-process limit), then
+    handing on to a fresh child: together links * each_s."""
+    for k in range(links):
+        pid = os.fork()
+        if pid:
+            os.waitpid(pid, 0)
+            os._exit(0)
+        burn(each_s)
+        print("link", k, file=sys.stderr, flush=True)
+    print("relay done", file=sys.stderr, flush=True)
+
+
+class Relay(Robot):
+    def run(self):
+        pid = os.fork()
+        if pid == 0:
+            relay({links}, {each_s})
+            os._exit(0)
+        os.waitpid(pid, 0)
+        while True:
+            yield from self.ahead(20)
+'''
+
+
+def test_a_relay_of_processes_cannot_pass_the_battles_cpu_budget(tmp_path):
+    limits = sandbox.Limits(cpu_s=2)
+    t0 = time.monotonic()
+    res, ref, applied = _beside_twin(tmp_path, "Relay", RELAY.format(links=10, each_s=0.5),
+                                     RELAY.format(links=2, each_s=0.1), 7, limits)
+    assert "relay done" in ref.console["relay"] and ref.crashes["relay"] == 0
+    if "cgroup-cpu-time" not in applied:
+        return
+    assert "relay done" not in res.console["relay"]                   # 5 s of CPU were wanted, 2 s allowed
+    assert res.console["relay"].count("link") <= 5
+    assert res.crashes["relay"] == 1 and "s of CPU, over the 2 s" in res.errors["relay"][0]
+    assert time.monotonic() - t0 < 30
+
+
+HOARDER = '''import ctypes, os, sys
+from robozoo.bots import Robot
+
+
+class Hoarder(Robot):
+    def run(self):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.shmat.restype = ctypes.c_void_p
+        seg = libc.shmget(0, 16 << 20, 0o1600)                     # System V: IPC_PRIVATE, 16 MiB
+        ctypes.memset(libc.shmat(seg, None, 0), 1, 16 << 20)
+        with open("/dev/shm/posix", "wb") as f:                     # POSIX shared memory
+            f.write(b"x" * (512 << 10))
+        held = 16
+        chunk = b"y" * (4 << 20)
+        for i in range({tmp_mb} // 4):                               # tmpfs files in its /tmp
+            with open(f"/tmp/f{{i}}", "wb") as f:
+                f.write(chunk)
+            held += 4
+            print("held", held, file=sys.stderr, flush=True)
+        print("held all", file=sys.stderr, flush=True)
+        while True:
+            yield from self.ahead(20)
+'''
+
+
+def test_shared_memory_and_tmpfs_files_cannot_pass_the_jails_memory_cap(tmp_path):
+    limits = sandbox.Limits(memory_mb=96, disk_mb=192)   # the tmpfs alone would take 192 MiB
+    res, ref, applied = _beside_twin(tmp_path, "Hoarder", HOARDER.format(tmp_mb=160), HOARDER.format(tmp_mb=8),
+                                     8, limits)
+    assert "held all" in ref.console["hoarder"] and ref.crashes["hoarder"] == 0
+    if "cgroup-memory" not in applied:
+        return
+    console = res.console["hoarder"]
+    held = [int(line.split()[1]) for line in console.splitlines() if line.startswith("held ") and line != "held all"]
+    assert "held all" not in console and held and max(held) < 96       # killed before it held the cap
+    assert res.crashes["hoarder"] == 1 and "killed for memory" in res.errors["hoarder"][0]
+
+
+FORKER = '''import os, sys, time
+from robozoo.bots import Robot
+
+
+class Forker(Robot):
+    def run(self):
+        n = 0
+        for _ in range({forks}):
+            try:
+                if os.fork() == 0:
+                    time.sleep(30)
+                    os._exit(0)
+                n += 1
+            except OSError:
+                break
+        print("forked", n, file=sys.stderr)
+        while True:
+            yield from self.ahead(20)
+'''
+
+
+def test_a_fork_bomb_stops_at_the_jails_pids_max(tmp_path):
+    limits = sandbox.Limits(nproc=16)
+    res, ref, applied = _beside_twin(tmp_path, "Forker", FORKER.format(forks=100), FORKER.format(forks=4), 9, limits)
+    assert "forked 4" in ref.console["forker"]
+    forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
+    if "cgroup-pids" in applied:
+        assert forked < 16
+    assert res.totals["sittingduck"] == ref.totals["sittingduck"]
+
+
+def _in_cgroup(cg: cgroup.JailCgroup, code: str, *args) -> subprocess.Popen:
+    """A Python process that enters ``cg`` first, then runs ``code``."""
+    enter = "import sys\nfor f in sys.argv[1].split(','): open(f, 'w').write(str(__import__('os').getpid()))\n"
+    return subprocess.Popen([sys.executable, "-c", enter + textwrap.dedent(code), ",".join(cg.join_files()), *args],
+                            stdout=subprocess.PIPE, text=True)
+
+
+def _cgroup_or_skip(name: str, **kw) -> cgroup.JailCgroup:
+    try:
+        return cgroup.JailCgroup.create(name, **{"memory_bytes": 64 << 20, "pids": 8, "cpus": 1.0, **kw})
+    except cgroup.CgroupUnavailable as exc:
+        pytest.skip(f"no cgroup here: {exc}")
+
+
+FORK_LOOP = """
+    import os, sys, time
+    n = 0
+    for _ in range(int(sys.argv[2])):
+        try:
+            if os.fork() == 0:
+                time.sleep(30)
+                os._exit(0)
+            n += 1
+        except OSError:
+            break
+    print(n, flush=True)
+    time.sleep(30)
+"""
+
+
+@pytest.mark.parametrize("forks,most", [(3, 3), (50, 7)], ids=["twin", "fork-bomb"])
+def test_pids_max_holds_for_all_processes_and_the_parent_removes_the_cgroup(forks, most):
+    """pids.max alone (no rlimit here, and root is exempt from RLIMIT_NPROC) stops the bomb at 8
+    processes with itself; its twin's few forks all work; kill() and remove() leave no process and
+    no folder."""
+    cg = _cgroup_or_skip(f"{sandbox.SANDBOX_PREFIX}{os.getpid()}-pids-{forks}")
+    try:
+        p = _in_cgroup(cg, FORK_LOOP, str(forks))
+        assert int(p.stdout.readline()) == most
+        assert len(cg.pids()) == most + 1
+        cg.kill()
+        p.wait(timeout=5)
+        p.stdout.close()
+        assert not cg.pids()
+    finally:
+        assert cg.remove()
+    assert not any(d.exists() for d in cg.dirs.values())
+
+
+def test_a_killed_workers_sandbox_cgroup_is_swept(tmp_path):
+    bot = tmp_path / "bot.py"
+    bot.write_text("from robozoo.bots import Robot\n\n\nclass Bot(Robot):\n    def run(self):\n"
+                   "        while True:\n            yield from self.ahead(20)\n")
+    code = textwrap.dedent(f"""
+        import time
+        from robozoo.bots import sandbox
+        c = sandbox.controller_for({str(bot) + ':Bot'!r}, "bot")
+        assert c.dead is None, c.dead
+        print(" ".join(str(d) for d in sorted(set(c._cgroup.dirs.values()))), flush=True)
+        time.sleep(60)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True, cwd=ROOT)
+    dirs = [Path(d) for d in proc.stdout.readline().split()]
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    proc.stdout.close()
+    assert dirs and all(d.is_dir() and d.name.startswith(f"{sandbox.SANDBOX_PREFIX}{proc.pid}-") for d in dirs)
+    assert sandbox.sweep(proc.pid) == 1
+    assert not any(d.exists() for d in dirs)                          # killed and removed by the sweep
+
+
+def test_without_a_cgroup_a_sandboxed_bot_is_refused_in_one_line(tmp_path, monkeypatch):
+    bot = tmp_path / "bot.py"
+    bot.write_text("from robozoo.bots import Robot\n\n\nclass Bot(Robot):\n    def run(self):\n"
+                   "        while True:\n            yield from self.ahead(20)\n")
+    try:                                                              # the twin: with cgroups, it starts
+        hello = sandbox.check(f"{bot}:Bot")
+    except sandbox.SandboxError as exc:
+        assert "cgroup" in str(exc)
+    else:
+        assert hello["name"] == "bot" and "cgroup-memory" in hello["jail"]["applied"]
+    monkeypatch.setattr(cgroup, "_v2_base", lambda: None)
+    monkeypatch.setattr(cgroup, "_v1_bases", lambda: {})
+    with pytest.raises(sandbox.SandboxError) as err:
+        sandbox.check(f"{bot}:Bot")
+    line = str(err.value)
+    assert "\n" not in line and "cgroup" in line and "--trusted" in line
+    assert not list(Path(tempfile.gettempdir()).glob(f"{sandbox.SANDBOX_PREFIX}{os.getpid()}-*"))

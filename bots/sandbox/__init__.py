@@ -3,9 +3,13 @@
 ``SandboxController`` is an ``robozoo.arena.controller.Controller``: the engine sees one more robot
 controller, while the bot's code runs in a child process started through ``jail.py`` (namespaces,
 a root built of only what the bot needs, its own uid, a private tmpfs, rlimits, seccomp: see there
-and the README's "Isolation" section). The
-child holds no reference to any engine or tournament object: it gets the robot's status and
-events as JSON and answers with its intent, which the engine checks like every other input.
+and the README's "Isolation" section), inside a cgroup this process makes for it, owns and removes
+(``cgroup.py``: memory, processes and CPU capped for the whole jail). The child holds no reference
+to any engine or tournament object: it gets the robot's status and events as JSON and answers with
+its intent, which the engine checks like every other input.
+
+Where no cgroup can be had, a sandboxed bot is refused (``SandboxError``, one line), never run
+with weaker limits.
 
 Whatever the child does (raise, hang, print garbage, flood, exit, get killed by a limit) costs
 only its own robot: the controller marks it crashed (the robot is disabled), kills the process,
@@ -39,26 +43,37 @@ from robozoo.arena.events import Event, RoundEndedEvent
 from robozoo.arena.status import RobotStatus
 from robozoo.arena.settings import HANG_TIMEOUT_S
 from robozoo.bots import protocol
+from robozoo.bots.sandbox.cgroup import CgroupUnavailable, JailCgroup, sweep as sweep_cgroups
 
 JAIL = Path(__file__).resolve().parent / "jail.py"
 EXEC_PREFIX = "exec:"
 _IDLE = Intent()
+SANDBOX_PREFIX = "robozoo-sandbox-"
 # the import packages robozoo gives bots, bound read-only in the jail (in a checkout installed
 # editable they are folders of the checkout: those folders are bound, never the checkout)
 ROBOZOO_PACKAGES = ("robozoo", "robozoo.arena", "robozoo.bots", "robozoo.agents", "robozoo.tournament")
+CPU_CHECK_EVERY_S = 0.1       # how often the jail's total CPU time is read while it plays
+NO_CGROUP_FIX = ("run the tournament as root on Linux with the memory, pids and cpuacct cgroup "
+                 "controllers mounted writable (cgroup v2, or v1 under /sys/fs/cgroup), or trust the bot "
+                 "with --trusted to play it unsandboxed")
 
 
 @dataclass(frozen=True)
 class Limits:
     """What a sandboxed bot may use (see ``jail.py`` for how each is enforced)."""
 
-    cpu_s: int = 900                  # CPU seconds for the whole battle (RLIMIT_CPU)
-    memory_mb: int = 2048             # address space (RLIMIT_AS)
+    cpu_s: int = 900                  # CPU seconds for the whole battle, all its processes together
+                                      # (the cgroup's total, read by the parent) and each (RLIMIT_CPU)
+    cpus: float = 1.0                 # cores it may use at a time (the cgroup's CPU rate, where there)
+    memory_mb: int = 2048             # memory of the whole jail (cgroup): its processes, shared memory,
+                                      # tmpfs files and the kernel memory they cost, together
+    address_space_mb: int = 2048      # address space of each process (RLIMIT_AS)
     file_mb: int = 16                 # size of any file it writes, its log included (RLIMIT_FSIZE)
     disk_mb: int = 64                 # its private /tmp (tmpfs size; root only)
     nofile: int = 64                  # open files (RLIMIT_NOFILE)
-    nproc: int = 64                   # processes and threads of its uid (root only): enough for a Node or
-                                      # JVM runtime to start, few enough that a fork bomb stops at 64
+    nproc: int = 64                   # processes and threads of the jail (cgroup) and of its uid (root
+                                      # only): enough for a Node or JVM runtime to start, few enough that
+                                      # a fork bomb stops at 64
     start_timeout_s: float = 20.0     # time to import and answer the hello
 
 
@@ -67,6 +82,10 @@ DEFAULT_LIMITS = Limits()
 
 class SandboxError(Exception):
     """The sandboxed bot could not be started; the message is one line."""
+
+
+class _OverBudget(Exception):
+    """The jail's processes together used more CPU than the battle allows; the message says how much."""
 
 
 def is_exec_spec(spec: str) -> bool:
@@ -111,6 +130,13 @@ def _is_inside(path: str, folder: str) -> bool:
     return path == folder or path.startswith(folder.rstrip(os.sep) + os.sep)
 
 
+def _cwd() -> str | None:
+    try:
+        return os.getcwd()
+    except OSError:          # (a folder deleted under this process)
+        return None
+
+
 def _installed_import_paths(checkout: str | None) -> list[str]:
     """The entries of the import path that hold installed code: site folders and PYTHONPATH's
     (plugins installed with ``pip --target``), never the checkout nor a folder holding it, the home
@@ -123,7 +149,7 @@ def _installed_import_paths(checkout: str | None) -> list[str]:
         p = os.path.abspath(p)
         if p not in wanted and os.path.basename(p) not in ("site-packages", "dist-packages"):
             continue
-        private = [d for d in (checkout, os.path.expanduser("~"), os.getcwd()) if d]
+        private = [d for d in (checkout, os.path.expanduser("~"), _cwd()) if d]
         if any(_is_inside(d, p) for d in private) or (checkout and _is_inside(p, checkout)):
             continue
         out.append(p)
@@ -174,13 +200,14 @@ def exec_command(spec: str) -> tuple[list[str], dict[str, str]]:
 class _Channel:
     """The protocol pipe to one child: lines out, lines in, each with a deadline."""
 
-    def __init__(self, proc: subprocess.Popen):
+    def __init__(self, proc: subprocess.Popen, watch=lambda: None):
         self.proc = proc
         self.out_fd = proc.stdin.fileno()
         self.in_fd = proc.stdout.fileno()
         os.set_blocking(self.out_fd, False)
         os.set_blocking(self.in_fd, False)
         self.buf = bytearray()
+        self.watch = watch          # called while waiting, at least every CPU_CHECK_EVERY_S (may raise)
 
     def send(self, data: bytes, deadline: float) -> None:
         view = memoryview(data)
@@ -196,7 +223,8 @@ class _Channel:
             left = deadline - time.monotonic()
             if left <= 0:
                 raise TimeoutError
-            select.select([], [self.out_fd], [], left)
+            select.select([], [self.out_fd], [], min(left, CPU_CHECK_EVERY_S))
+            self.watch()
 
     def receive(self, deadline: float) -> bytes:
         while True:
@@ -213,7 +241,8 @@ class _Channel:
                 left = deadline - time.monotonic()
                 if left <= 0:
                     raise TimeoutError from None
-                select.select([self.in_fd], [], [], left)
+                select.select([self.in_fd], [], [], min(left, CPU_CHECK_EVERY_S))
+                self.watch()
                 continue
             except OSError:
                 chunk = b""
@@ -252,6 +281,8 @@ class SandboxController:
         self._log_path = Path(self._tmp.name) / "stderr.log"
         self.proc: subprocess.Popen | None = None
         self._chan: _Channel | None = None
+        self._cgroup: JailCgroup | None = None
+        self._next_cpu_check = 0.0
         if not command:
             self._die("no program to start")
             return
@@ -261,13 +292,24 @@ class SandboxController:
             self._die(str(exc))
 
     # -- process ----------------------------------------------------------------------------------
+    def _make_cgroup(self) -> dict:
+        """The sandbox's cgroup (refused, in one line, where none can be had); how the jail joins it."""
+        lim = self.limits
+        try:
+            self._cgroup = JailCgroup.create(Path(self._tmp.name).name, lim.memory_mb << 20, lim.nproc, lim.cpus)
+        except CgroupUnavailable as exc:
+            raise SandboxError(f"refusing to run a sandboxed bot without a cgroup to cap its memory, processes "
+                               f"and CPU: {exc}; {NO_CGROUP_FIX}") from None
+        return {"join": self._cgroup.join_files(), "applied": self._cgroup.applied}
+
     def _start(self, command: list[str], copy_in: dict[str, str], expose: list[str]) -> None:
         lim = self.limits
         os.chmod(self._tmp.name, 0o755)
         cfg = {"copy_in": copy_in, "expose": expose or _runtime_paths(), "disk_mb": lim.disk_mb,
                "root_dir": self._tmp.name, "fallback_dir": self._tmp.name, "env": _base_env(),
-               "limits": {"cpu_s": lim.cpu_s, "as_bytes": lim.memory_mb << 20, "fsize_bytes": lim.file_mb << 20,
-                          "nofile": lim.nofile, "core": 0, "nproc": lim.nproc}}
+               "cgroup": self._make_cgroup(),
+               "limits": {"cpu_s": lim.cpu_s, "as_bytes": lim.address_space_mb << 20,
+                          "fsize_bytes": lim.file_mb << 20, "nofile": lim.nofile, "core": 0, "nproc": lim.nproc}}
         log = open(self._log_path, "wb")
         try:
             self.proc = subprocess.Popen([sys.executable, "-I", "-S", str(JAIL), json.dumps(cfg), "--", *command],
@@ -278,12 +320,14 @@ class SandboxController:
         finally:
             log.close()
         (Path(self._tmp.name) / "jail.pid").write_text(str(self.proc.pid))
-        self._chan = _Channel(self.proc)
+        self._chan = _Channel(self.proc, self._check_cpu)
         deadline = time.monotonic() + lim.start_timeout_s
         try:
             self.jail = protocol.loads(self._chan.receive(deadline))
             if self.jail.get("type") != "jail":
                 raise protocol.ProtocolError("the sandbox did not start")
+            if "cgroup-memory" not in self.jail.get("applied", []):
+                raise protocol.ProtocolError("the sandbox did not enter its cgroup")
             msg = protocol.loads(self._chan.receive(deadline))
             self.hello = msg
             self._renames = {f"{self.jail.get('workdir', '')}/{name}": src for name, src in copy_in.items()}
@@ -295,8 +339,28 @@ class SandboxController:
             self.bot_name, self.bot_version, self.advanced = protocol.check_hello(msg)
         except TimeoutError:
             raise SandboxError(f"it did not start within {lim.start_timeout_s:g} s (it hangs at import?)") from None
+        except _OverBudget as exc:
+            raise SandboxError(f"it did not start: {exc}") from None
         except protocol.ProtocolError as exc:
-            raise SandboxError(f"it did not start: {exc}{self._log_tail()}") from None
+            raise SandboxError(f"it did not start: {exc}{self._why_gone()}") from None
+
+    def _check_cpu(self) -> None:
+        """Raise _OverBudget once the jail's processes together used more than the battle's CPU
+        seconds (read from its cgroup at most every CPU_CHECK_EVERY_S)."""
+        now = time.monotonic()
+        if self._cgroup is None or now < self._next_cpu_check:
+            return
+        self._next_cpu_check = now + CPU_CHECK_EVERY_S
+        used = self._cgroup.cpu_seconds()
+        if used > self.limits.cpu_s:
+            raise _OverBudget(f"used {used:.1f} s of CPU, over the {self.limits.cpu_s} s its processes "
+                              f"may use together in a battle")
+
+    def _why_gone(self) -> str:
+        """Why the process is gone, as a suffix: killed for memory, or its log's last line."""
+        if self._cgroup is not None and self._cgroup.oom_kills():
+            return f" (killed for memory: the jail may hold {self.limits.memory_mb} MiB in all)"
+        return self._log_tail()
 
     def _log_tail(self) -> str:
         time.sleep(0.05)
@@ -310,6 +374,8 @@ class SandboxController:
         p = self.proc
         if p is None:
             return
+        if self._cgroup is not None:
+            self._cgroup.kill()             # every process of the jail, wherever it went
         if p.poll() is None:
             try:
                 os.killpg(p.pid, signal.SIGKILL)
@@ -350,14 +416,21 @@ class SandboxController:
             try:
                 self._chan.send(protocol.dumps({"type": "bye"}), time.monotonic() + 0.5)
                 self.proc.wait(timeout=0.5)
-            except (TimeoutError, protocol.ProtocolError, subprocess.TimeoutExpired, OSError):
+            except (TimeoutError, _OverBudget, protocol.ProtocolError, subprocess.TimeoutExpired, OSError):
                 pass
         self._kill()
+        self._remove_cgroup()
         self._tmp.cleanup()
+
+    def _remove_cgroup(self) -> None:
+        if self._cgroup is not None:
+            self._cgroup.remove()
+            self._cgroup = None
 
     def __del__(self) -> None:
         try:
             self._kill()
+            self._remove_cgroup()
         except Exception:
             pass
 
@@ -365,6 +438,7 @@ class SandboxController:
     def _ask(self, msg: dict, status: RobotStatus) -> Intent:
         deadline = time.monotonic() + self.reply_timeout_s
         try:
+            self._check_cpu()
             self._chan.send(protocol.dumps(msg), deadline)
             reply = protocol.loads(self._chan.receive(deadline))
             if reply.get("type") != "intent":
@@ -372,8 +446,10 @@ class SandboxController:
             intent = protocol.decode_intent(reply, status, self._last)
         except TimeoutError:
             return self._die(f"hung: no answer within {self.reply_timeout_s:g} s")
+        except _OverBudget as exc:
+            return self._die(str(exc))
         except protocol.ProtocolError as exc:
-            return self._die(f"{exc}{self._log_tail()}")
+            return self._die(f"{exc}{self._why_gone()}")
         self._last = intent
         crashed = reply.get("crashed")
         if crashed:
@@ -388,6 +464,8 @@ class SandboxController:
             self._chan.send(protocol.dumps(msg), time.monotonic() + self.reply_timeout_s)
         except TimeoutError:
             self._die(f"hung: not reading its input for {self.reply_timeout_s:g} s")
+        except _OverBudget as exc:
+            self._die(str(exc))
         except protocol.ProtocolError as exc:
             self._die(str(exc))
 
@@ -415,14 +493,13 @@ class SandboxController:
             self._tell({"type": "round_end", "event": protocol.encode_event(event)})
 
 
-SANDBOX_PREFIX = "robozoo-sandbox-"
-
-
 def sweep(owner_pid: int) -> int:
     """After the process ``owner_pid`` died without cleaning up (SIGKILL, a battle timeout): kill
-    what is left of its sandboxes (each jail's whole process group) and delete their folders (logs
-    included). Returns how many sandboxes were swept."""
+    what is left of its sandboxes (every process of each jail's cgroup, and each jail's process
+    group), remove their cgroups and delete their folders (logs included). Returns how many
+    sandbox folders were swept."""
     import shutil
+    sweep_cgroups(f"{SANDBOX_PREFIX}{int(owner_pid)}-")
     swept = 0
     for folder in Path(tempfile.gettempdir()).glob(f"{SANDBOX_PREFIX}{int(owner_pid)}-*"):
         try:

@@ -5,6 +5,11 @@ input and output (the protocol pipe), applies what this machine allows, writes o
 ``{"type": "jail", "applied": [...], "missing": [...], "workdir": ...}`` to standard output, and
 execs ``CMD`` (``{workdir}`` in it is replaced by the working folder).
 
+First, as root or not, it writes its pid into the cgroup the parent made for it
+(``CONFIG["cgroup"]``, see ``cgroup.py``), so every process of the sandbox is in that cgroup:
+memory (anonymous, shared, tmpfs and kernel memory together), processes and CPU capped for the
+whole jail, and the parent can kill it all. It refuses to go on if it cannot.
+
 As root (the full sandbox):
   * new mount, PID, network, IPC and UTS namespaces: the bot sees only a down loopback device
     (no network, no abstract unix sockets of the host), only its own processes, and its own
@@ -34,7 +39,7 @@ As root (the full sandbox):
   * a seccomp filter refusing ``DENIED_SYSCALLS`` with EPERM;
   * killed with its parent (``PR_SET_PDEATHSIG``); when its PID namespace's first process dies,
     the kernel kills every process left in it.
-Without root: the rlimits, seccomp, a temporary working folder (not a jail: other
+Without root: the cgroup, the rlimits, seccomp, a temporary working folder (not a jail: other
 files of the user stay readable and writable), and a network namespace if unprivileged user
 namespaces are allowed.
 """
@@ -313,6 +318,16 @@ def _seccomp(lib) -> bool:
 
 
 # -- the steps of main ----------------------------------------------------------------------------
+def _join_cgroup(spec: dict | None) -> list[str]:
+    """Write this process's pid into each of the parent's cgroup files; what that applies."""
+    if not spec:
+        return []
+    for path in spec["join"]:
+        with open(path, "w") as f:
+            f.write(str(os.getpid()))
+    return list(spec.get("applied", []))
+
+
 def _read_copies(cfg: dict) -> tuple[dict[str, bytes], dict[str, bool]]:
     """The files to copy in, read now (their sources are out of reach once the root is new)."""
     copies, runnable = {}, {}
@@ -405,6 +420,11 @@ def main(argv: list[str]) -> int:
     cmd = argv[sep + 1:]
     applied: list[str] = []
     missing: list[str] = []
+    try:
+        applied += _join_cgroup(cfg.get("cgroup"))
+    except OSError as exc:
+        print(f"jail: cannot enter its cgroup ({exc.strerror}: {exc.filename})", file=sys.stderr)
+        return 111
     try:
         _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
         applied.append("dies-with-parent")
