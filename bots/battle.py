@@ -12,8 +12,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable, Sequence
 
-from robozoo.arena.battle import play_battle, robot_names
-from robozoo.arena.engines import Arena
+from robozoo.arena.battle import robot_names
+from robozoo.arena.engines import Arena, compiled
 from robozoo.arena.results import BattleResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
@@ -89,7 +89,8 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
                 controllers.append(c)
             else:
                 controllers.append(BotDriver(resolve(b), n))
-        return play_battle(controllers, names, [c.advanced for c in controllers], config,
+        # the battle loop as the engine plays it: compiled with the native core, or the Python rules
+        return compiled("battle", engine).play_battle(controllers, names, [c.advanced for c in controllers], config,
                            seed, turn_budget_ms, max_skipped_turns, hang_timeout_s, on_tick,
                            labels=[b if isinstance(b, str) else b.__name__ for b in bots],
                            start_positions=start_positions, engine=engine,
