@@ -4,6 +4,24 @@
 ``arena.raw_env(...)`` the AEC form without PettingZoo's order-enforcing wrapper (arguments:
 ``robozoo.arena.pettingzoo_env``). A whole battle of named bots is ``robozoo.bots.battle.run_battle``; the
 Gymnasium env and bots by name are in ``robozoo.bots.envs`` (the bots layer sits above the arena).
+
+Modules:
+
+* the rules and the tick: ``rules`` (every constant and formula), ``libm`` (the floating-point
+  functions the tick calls), ``geometry`` (hit tests on the 36x36 boxes), ``values`` (the value
+  rules of the input boundary), ``commands`` (a robot's ``Intent`` for one tick), ``events`` (the
+  events, with Robocode's priorities), ``status`` (``RobotStatus``), ``scoring`` (Robocode's score
+  components), ``engine`` (the tick, in the order of ``Battle.runTurn``), ``engines`` (native core
+  or Python rules, ``ROBOZOO_ENGINE``);
+* battles: ``settings`` (the battle defaults and limits), ``controller`` (what plays a robot),
+  ``battle`` (rounds of ticks with the per-tick guard), ``results`` (a battle's results),
+  ``vector`` (many arenas stepped together, the vector env's core);
+* for learners: ``pettingzoo_env`` (the ParallelEnv and AEC env), ``observation`` (the Box(33)
+  observation), ``rewards`` (the envs' rewards), ``validation`` (action checks), ``wrappers``;
+* watching: ``render`` (drawing with OpenCV), ``replay`` (battle recordings), ``replay_html`` (the
+  browser player), ``replay_video`` (GIF and MP4).
+
+The native core (``_native``) is ``engines.COMPILED`` of these, compiled by ``setup.py``.
 """
 from robozoo.arena.commands import Intent
 from robozoo.arena.engines import Arena

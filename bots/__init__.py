@@ -1,4 +1,19 @@
-"""Robot API, events and the bot registry. A plugin starts with ``from robozoo.bots import Robot, AdvancedRobot``."""
+"""Robot API, events and the bot registry. A plugin starts with ``from robozoo.bots import Robot, AdvancedRobot``.
+
+Modules:
+
+* writing a bot: ``api`` (``Robot``, ``AdvancedRobot``: Robocode's API), ``ratecontrol``
+  (``RateControlRobot``), ``actions`` (the DQN's action vocabularies), ``tactics`` (the tactics
+  macros);
+* the built-in bots: ``standard`` (Robocode's sample bots), ``community`` (the paper's learned
+  RoboRumble stand-ins), ``table`` (the one table of built-in bots);
+* playing bots: ``registry`` (built-ins, entry points and file plugins by name), ``driver`` (one bot
+  through a battle), ``battle`` (``run_battle``, a battle of bots by name), ``console`` (a bot's
+  prints and errors), ``hygiene`` (shared state put back after in-process bots), ``protocol`` (the
+  bot protocol over a pipe), ``sandbox`` (the jail untrusted bots play in);
+* for learners: ``envs`` (the PettingZoo and Gymnasium envs against bots by name), ``vector_env``
+  (the batched Gymnasium vector env), ``vector_workers`` (its worker processes).
+"""
 from robozoo.arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent, DeathEvent,
                           HitByBulletEvent, HitRobotEvent, HitWallEvent, RobotDeathEvent, RoundEndedEvent,
                           ScannedRobotEvent, SkippedTurnEvent, WinEvent)
