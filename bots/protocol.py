@@ -43,11 +43,15 @@ disables the bot for the rest of the battle. Standard error is free for logs.
 from __future__ import annotations
 
 import json
+import marshal
 import math
+import numbers
+import struct
+import sys
 from dataclasses import fields
 from typing import Any
 
-from robozoo.arena import events as _ev
+from robozoo.arena import events as _ev, values as _values
 from robozoo.arena.commands import FLAG_FIELDS, NUMBER_FIELDS, Intent
 from robozoo.arena.status import RobotStatus
 
@@ -158,6 +162,106 @@ def decode_intent(d: dict, status: RobotStatus | None, last: Intent | None = Non
             setattr(i, f, _inf_string(v) if f == "distance" else v)
     i.fire_assist_heading = d.get("fire_assist_heading")
     return i
+
+
+# -- the compact wire of robozoo's own Python runner ----------------------------------------------
+# A bot whose hello says ``"wire": "compact-1"`` (robozoo's sandbox runner, ``robozoo.bots.sandbox.runner``)
+# gets every later message in a compact binary form instead of JSON lines, and answers in one:
+#
+# * engine -> bot: a 4-byte little-endian length, then ``marshal`` of ``(KIND, status, events)``:
+#   ``status`` the tuple of ``STATUS_FIELDS``, each event ``(index in EVENT_TYPES, *its fields)`` with
+#   a bullet as the tuple of its fields. The bot trusts the engine, so it may unmarshal what it gets.
+# * bot -> engine: ``INTENT_STRUCT``: the number fields as doubles, the fire-assist heading (NaN:
+#   none), one byte of flags (``FLAG_FIELDS``, then "has a fire-assist heading", then "crashed")
+#   and the length of the crash text that follows (UTF-8, at most ``MAX_CRASH_TEXT`` bytes). The
+#   engine never unmarshals what a bot sends: a fixed struct reads any bytes safely, and every
+#   value is checked at the engine's boundary as for every Intent.
+#
+# It carries exactly what the JSON lines carry (a test plays the same battles both ways) at a
+# fraction of the encoding cost: a tick's status and events are a tuple, not a dict of 21 names.
+COMPACT_WIRE = "compact-1"
+KIND_ROUND, KIND_TICK, KIND_DEATH, KIND_ROUND_END, KIND_BYE = range(5)
+INTENT_STRUCT = struct.Struct("<%ddBH" % (len(NUMBER_FIELDS) + 1))
+MAX_CRASH_TEXT = 300
+_HAS_ASSIST, _CRASHED = 1 << len(FLAG_FIELDS), 1 << (len(FLAG_FIELDS) + 1)
+_LENGTH = struct.Struct("<I")
+_EVENT_INDEX = {cls: i for i, cls in enumerate(_ev.EVENT_TYPES)}
+
+
+def _event_tuple(e: _ev.Event) -> tuple:
+    """``(index in EVENT_TYPES, time, *the other fields)``."""
+    out = [_EVENT_INDEX[type(e)]]
+    for f in _EVENT_FIELDS[type(e)]:
+        v = getattr(e, f)
+        out.append(tuple(getattr(v, b) for b in _BULLET_FIELDS) if isinstance(v, _ev.BulletInfo) else v)
+    return tuple(out)
+
+
+def compact_message(kind: int, status: RobotStatus | None = None, events=(), event: _ev.Event | None = None) -> bytes:
+    """One engine -> bot message on the compact wire (``event``: the round's end)."""
+    body = marshal.dumps((kind, None if status is None else tuple(getattr(status, f) for f in STATUS_FIELDS),
+                          [_event_tuple(e) for e in events] if event is None else [_event_tuple(event)]))
+    return _LENGTH.pack(len(body)) + body
+
+
+def read_compact_message(stream) -> tuple[int, RobotStatus | None, list[_ev.Event]]:
+    """The bot's side: the next message from ``stream`` (a binary file); ``(KIND_BYE, None, [])`` at its end."""
+    head = stream.read(_LENGTH.size)
+    if len(head) < _LENGTH.size:
+        return KIND_BYE, None, []
+    kind, status, events = marshal.loads(stream.read(_LENGTH.unpack(head)[0]))
+    decoded = []
+    for index, when, *values in events:       # an event's time is keyword-only (robozoo.arena.events.Event)
+        cls = _ev.EVENT_TYPES[index]
+        decoded.append(cls(*(_ev.BulletInfo(*v) if isinstance(v, tuple) else v for v in values), time=when))
+    return kind, None if status is None else RobotStatus(*status), decoded
+
+
+def _wire_number(v: object, inf_text: bool = False) -> float:
+    """A command number as the JSON wire would carry it to the engine's boundary: a number as
+    itself (an int past float range as the largest double of its sign, which the boundary clips as
+    it clips the int), ``"inf"`` for the distance, and anything else as NaN (ignored there)."""
+    if type(v) is float:
+        return v
+    if isinstance(v, numbers.Real) and not isinstance(v, bool):
+        try:
+            return float(v)
+        except OverflowError:
+            return sys.float_info.max if v > 0 else -sys.float_info.max
+        except (TypeError, ValueError):
+            return math.nan
+    if inf_text and isinstance(v, str) and v in ("inf", "+inf", "-inf"):
+        return float(v)
+    return math.nan
+
+
+def compact_intent(i: Intent, error: str | None = None) -> bytes:
+    """The bot's answer on the compact wire."""
+    flags = 0
+    for bit, f in enumerate(FLAG_FIELDS):
+        if _values.flag(getattr(i, f)):         # the boundary's reading of the flag the JSON wire would carry
+            flags |= 1 << bit
+    assist = i.fire_assist_heading
+    if assist is not None:
+        flags |= _HAS_ASSIST
+    text = error.encode("utf-8", "replace")[:MAX_CRASH_TEXT] if error else b""
+    if error:
+        flags |= _CRASHED
+    amounts = [_wire_number(getattr(i, f), f == "distance") for f in NUMBER_FIELDS]
+    return INTENT_STRUCT.pack(*amounts, math.nan if assist is None else _wire_number(assist), flags, len(text)) + text
+
+
+def read_compact_intent(head: bytes) -> tuple[Intent, bool, int]:
+    """The engine's reading of the fixed part of a compact answer: the Intent, whether the bot
+    crashed, and the length of the crash text that follows (at most ``MAX_CRASH_TEXT``)."""
+    *amounts, assist, flags, text_len = INTENT_STRUCT.unpack(head)
+    i = Intent()
+    for f, v in zip(NUMBER_FIELDS, amounts):
+        setattr(i, f, v)
+    for bit, f in enumerate(FLAG_FIELDS):
+        setattr(i, f, bool(flags >> bit & 1))
+    i.fire_assist_heading = assist if flags & _HAS_ASSIST else None
+    return i, bool(flags & _CRASHED), min(text_len, MAX_CRASH_TEXT)
 
 
 def hello(name: str, version: str = "1", advanced: bool = False, **extra: Any) -> dict:

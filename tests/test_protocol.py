@@ -104,3 +104,57 @@ def test_the_example_protocol_bot_plays_a_tournament(capsys, tmp_path):
     by = {b["name"]: b for b in doc["bots"]}
     assert set(by) == {"ProtocolBot", "sittingduck", "walls"} and doc["battles_played"] == 3   # its hello name
     assert by["ProtocolBot"]["crashes"] == 0 and by["ProtocolBot"]["firsts"] >= 1
+
+
+# -- the compact wire of robozoo's own runner ----------------------------------------------------------
+def test_the_compact_wire_carries_what_the_json_lines_carry():
+    import io
+
+    from robozoo.arena.commands import sanitize
+    status = RobotStatus(name="me", x=1.5, y=2.25, heading=-0.0, gun_heading=359.9, radar_heading=1e-300,
+                         velocity=-8.0, energy=100.0, gun_heat=3.0, distance_remaining=math.inf,
+                         turn_remaining=5e-324, gun_turn_remaining=-1.0, radar_turn_remaining=45.0, others=3,
+                         time=17, round_num=2, num_rounds=35, battlefield_width=800.0, battlefield_height=600.0,
+                         gun_cooling_rate=0.1, alive=True)
+    bullet = BulletInfo(owner="me", power=3.0, heading=12.5, x=4.0, y=5.0, victim="you", active=False)
+    events = [ScannedRobotEvent(time=17, name="you", bearing=-12.5, distance=99.0, energy=50.0, heading=3.0,
+                                velocity=8.0), BulletHitEvent(time=17, name="you", energy=20.0, bullet=bullet)]
+    kind, back, got = protocol.read_compact_message(io.BytesIO(protocol.compact_message(protocol.KIND_TICK, status,
+                                                                                          events)))
+    assert kind == protocol.KIND_TICK and back == status and got == events
+    assert [type(e) for e in got] == [type(e) for e in events]
+    _, _, (end,) = protocol.read_compact_message(io.BytesIO(protocol.compact_message(
+        protocol.KIND_ROUND_END, event=RoundEndedEvent(time=900, round=1, total_turns=900))))
+    assert end == RoundEndedEvent(time=900, round=1, total_turns=900)
+
+    import numpy as np
+    odd = [dict(distance="inf"), dict(distance="-inf", body_turn="5"), dict(gun_turn=True, radar_turn=10 ** 400),
+           dict(fire_power=np.float64(2.5), max_velocity=-3, scan=1, adjust_gun_for_body=2),
+           dict(max_turn_rate=math.nan, adjust_radar_for_gun=np.bool_(True), fire_assist_heading=33.0),
+           dict(fire_assist_heading="north", adjust_radar_for_body="yes")]
+    for fields in odd:                      # as the engine's boundary reads them after either wire
+        sent = Intent()
+        for k, v in fields.items():
+            setattr(sent, k, v)
+        try:
+            via_json = protocol.decode_intent(json.loads(protocol.dumps(protocol.encode_intent(sent))), None)
+        except TypeError:                   # numpy's bool: JSON cannot carry it, the compact wire can
+            via_json = None
+        wire = protocol.compact_intent(sent)
+        via_compact, crashed, _ = protocol.read_compact_intent(wire)
+        assert not crashed and len(wire) == protocol.INTENT_STRUCT.size
+        if via_json is not None:
+            assert sanitize(via_compact) == sanitize(via_json), fields
+    crash = protocol.compact_intent(Intent(), "ValueError at bot.py:7" + "x" * 1000)
+    _, crashed, n = protocol.read_compact_intent(crash[:protocol.INTENT_STRUCT.size])
+    assert crashed and n == protocol.MAX_CRASH_TEXT == len(crash) - protocol.INTENT_STRUCT.size
+
+
+def test_a_plugin_plays_the_same_battle_on_either_wire(monkeypatch):
+    from robozoo.bots import sandbox
+    bots = [f"{ATTACKS}:Twin", "spinbot"]
+    compact = run_battle(bots, rounds=2, seed=4)
+    plain = sandbox.plugin_command
+    monkeypatch.setattr(sandbox, "plugin_command", lambda spec, check=False: (
+        lambda cmd, files: (cmd + ["--json-wire"], files))(*plain(spec, check)))
+    assert run_battle(bots, rounds=2, seed=4).as_dict() == compact.as_dict()

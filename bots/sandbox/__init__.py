@@ -226,15 +226,9 @@ class _Channel:
             select.select([], [self.out_fd], [], min(left, CPU_CHECK_EVERY_S))
             self.watch()
 
-    def receive(self, deadline: float) -> bytes:
+    def _fill(self, deadline: float) -> None:
+        """Read what the bot has written, waiting for it up to the deadline."""
         while True:
-            nl = self.buf.find(b"\n")
-            if nl >= 0:
-                line = bytes(self.buf[:nl])
-                del self.buf[:nl + 1]
-                return line
-            if len(self.buf) > protocol.MAX_LINE:
-                raise protocol.ProtocolError(f"a line over {protocol.MAX_LINE} bytes (output flood)")
             try:
                 chunk = os.read(self.in_fd, 1 << 16)
             except BlockingIOError:       # nothing yet: wait for it, up to the deadline
@@ -249,6 +243,27 @@ class _Channel:
             if not chunk:
                 raise protocol.ProtocolError("the bot's process exited")
             self.buf += chunk
+            return
+
+    def receive(self, deadline: float) -> bytes:
+        """The next line (JSON lines)."""
+        while True:
+            nl = self.buf.find(b"\n")
+            if nl >= 0:
+                line = bytes(self.buf[:nl])
+                del self.buf[:nl + 1]
+                return line
+            if len(self.buf) > protocol.MAX_LINE:
+                raise protocol.ProtocolError(f"a line over {protocol.MAX_LINE} bytes (output flood)")
+            self._fill(deadline)
+
+    def receive_exactly(self, n: int, deadline: float) -> bytes:
+        """The next ``n`` bytes (the compact wire's answers)."""
+        while len(self.buf) < n:
+            self._fill(deadline)
+        out = bytes(self.buf[:n])
+        del self.buf[:n]
+        return out
 
 
 class SandboxController:
@@ -281,6 +296,7 @@ class SandboxController:
         self._log_path = Path(self._tmp.name) / "stderr.log"
         self.proc: subprocess.Popen | None = None
         self._chan: _Channel | None = None
+        self._compact = False        # the compact wire (robozoo.bots.protocol), when the bot's hello asks for it
         self._cgroup: JailCgroup | None = None
         self._next_cpu_check = 0.0
         if not command:
@@ -337,6 +353,7 @@ class SandboxController:
                     why = why.replace(f"{self.jail.get('workdir', '')}/{name}", src)
                 raise SandboxError(why[:400])
             self.bot_name, self.bot_version, self.advanced = protocol.check_hello(msg)
+            self._compact = msg.get("wire") == protocol.COMPACT_WIRE     # robozoo's own runner
         except TimeoutError:
             raise SandboxError(f"it did not start within {lim.start_timeout_s:g} s (it hangs at import?)") from None
         except _OverBudget as exc:
@@ -414,7 +431,8 @@ class SandboxController:
         """End the battle for this bot: say bye, then make sure the process and its files are gone."""
         if self.proc is not None and self.dead is None and self.proc.poll() is None:
             try:
-                self._chan.send(protocol.dumps({"type": "bye"}), time.monotonic() + 0.5)
+                bye = protocol.compact_message(protocol.KIND_BYE) if self._compact else protocol.dumps({"type": "bye"})
+                self._chan.send(bye, time.monotonic() + 0.5)
                 self.proc.wait(timeout=0.5)
             except (TimeoutError, _OverBudget, protocol.ProtocolError, subprocess.TimeoutExpired, OSError):
                 pass
@@ -435,15 +453,23 @@ class SandboxController:
             pass
 
     # -- the Controller protocol -----------------------------------------------------------------
-    def _ask(self, msg: dict, status: RobotStatus) -> Intent:
+    def _ask(self, msg: dict | bytes, status: RobotStatus) -> Intent:
+        """Send a round start or a tick (a JSON message, or bytes of the compact wire) and read the intent."""
         deadline = time.monotonic() + self.reply_timeout_s
         try:
             self._check_cpu()
-            self._chan.send(protocol.dumps(msg), deadline)
-            reply = protocol.loads(self._chan.receive(deadline))
-            if reply.get("type") != "intent":
-                raise protocol.ProtocolError(f"expected an intent, got {reply.get('type')!r:.40}")
-            intent = protocol.decode_intent(reply, status, self._last)
+            if self._compact:
+                self._chan.send(msg, deadline)
+                intent, crashed, text_len = protocol.read_compact_intent(
+                    self._chan.receive_exactly(protocol.INTENT_STRUCT.size, deadline))
+                reply = {"crashed": (self._chan.receive_exactly(text_len, deadline).decode("utf-8", "replace")
+                                     or "crashed")} if crashed else {}
+            else:
+                self._chan.send(protocol.dumps(msg), deadline)
+                reply = protocol.loads(self._chan.receive(deadline))
+                if reply.get("type") != "intent":
+                    raise protocol.ProtocolError(f"expected an intent, got {reply.get('type')!r:.40}")
+                intent = protocol.decode_intent(reply, status, self._last)
         except TimeoutError:
             return self._die(f"hung: no answer within {self.reply_timeout_s:g} s")
         except _OverBudget as exc:
@@ -459,9 +485,9 @@ class SandboxController:
             return _IDLE
         return intent
 
-    def _tell(self, msg: dict) -> None:
+    def _tell(self, msg: dict | bytes) -> None:
         try:
-            self._chan.send(protocol.dumps(msg), time.monotonic() + self.reply_timeout_s)
+            self._chan.send(msg if self._compact else protocol.dumps(msg), time.monotonic() + self.reply_timeout_s)
         except TimeoutError:
             self._die(f"hung: not reading its input for {self.reply_timeout_s:g} s")
         except _OverBudget as exc:
@@ -475,22 +501,28 @@ class SandboxController:
             return _IDLE
         self.crashed, self.error = False, None
         self._last = None
+        if self._compact:
+            return self._ask(protocol.compact_message(protocol.KIND_ROUND, status), status)
         return self._ask({"type": "round", "status": protocol.encode_status(status)}, status)
 
     def step(self, status: RobotStatus, events: Sequence[Event]) -> Intent:
         if self.crashed:
             return _IDLE
+        if self._compact:
+            return self._ask(protocol.compact_message(protocol.KIND_TICK, status, events), status)
         return self._ask({"type": "tick", "status": protocol.encode_status(status),
                           "events": [protocol.encode_event(e) for e in events]}, status)
 
     def died(self, status: RobotStatus, events: Sequence[Event]) -> None:
         if not self.crashed:
-            self._tell({"type": "death", "status": protocol.encode_status(status),
+            self._tell(protocol.compact_message(protocol.KIND_DEATH, status, events) if self._compact else
+                       {"type": "death", "status": protocol.encode_status(status),
                         "events": [protocol.encode_event(e) for e in events]})
 
     def end_round(self, event: RoundEndedEvent) -> None:
         if self.dead is None:
-            self._tell({"type": "round_end", "event": protocol.encode_event(event)})
+            self._tell(protocol.compact_message(protocol.KIND_ROUND_END, event=event) if self._compact else
+                       {"type": "round_end", "event": protocol.encode_event(event)})
 
 
 def sweep(owner_pid: int) -> int:

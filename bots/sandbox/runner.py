@@ -1,9 +1,11 @@
 """Inside the sandbox: import one plugin bot and play it over the bot protocol.
 
-``python -I -m robozoo.bots.sandbox.runner SPEC [--check]`` (``robozoo.bots.sandbox`` starts it through
-``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class`` or an
+``python -I -m robozoo.bots.sandbox.runner SPEC [--check] [--json-wire]`` (``robozoo.bots.sandbox`` starts it
+through ``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class`` or an
 entry-point name. The plugin is driven by the ordinary ``robozoo.bots.driver.BotDriver`` and every
-message is translated to and from ``robozoo.bots.protocol`` JSON lines. ``--check`` imports the plugin,
+message is translated to and from ``robozoo.bots.protocol``: its hello is a JSON line asking for the
+compact wire, and the battle is then played on it (``--json-wire``: on JSON lines, as an ``exec:``
+bot plays, which the tests compare it with). ``--check`` imports the plugin,
 builds one instance, answers the hello (with ``"error"`` if that failed) and exits: how the
 tournament validates plugins without importing them itself.
 
@@ -36,7 +38,8 @@ def main(argv: list[str]) -> int:
     from robozoo.bots.registry import BotError, bot_name, resolve
 
     check = "--check" in argv
-    args = [a for a in argv if a != "--check"]
+    compact = "--json-wire" not in argv         # the compact wire unless asked for JSON lines (tests compare the two)
+    args = [a for a in argv if a not in ("--check", "--json-wire")]
     if not args:
         return 2
     spec = args[0]
@@ -58,12 +61,15 @@ def main(argv: list[str]) -> int:
             send(protocol.hello(name, error=f"it failed to construct ({describe(exc)})"))
             return 0
     send(protocol.hello(name, version=str(getattr(cls, "version", "1")),
-                        advanced=bool(getattr(cls, "advanced", False)), module=getattr(cls, "__module__", "")))
+                        advanced=bool(getattr(cls, "advanced", False)), module=getattr(cls, "__module__", ""),
+                        **({"wire": protocol.COMPACT_WIRE} if compact else {})))
     if check:
         return 0
     from robozoo.bots.console import StreamConsole
     driver = BotDriver(cls, name)
     driver.console = StreamConsole(sys.stderr)      # tracebacks join the prints in the sandbox log
+    if compact:
+        return _play_compact(driver, proto_in, proto_out)
     status = None
     for line in proto_in:
         try:
@@ -91,6 +97,28 @@ def main(argv: list[str]) -> int:
         send(protocol.encode_intent(intent, (driver.errors[-1] if driver.errors else driver.error)
                                     if driver.crashed else None))
     return 0
+
+
+def _play_compact(driver, proto_in, proto_out) -> int:
+    """The battle on the compact wire (``robozoo.bots.protocol``): what the JSON loop above does, in
+    tuples and one fixed-size answer a tick."""
+    from robozoo.bots import protocol
+    while True:
+        kind, status, events = protocol.read_compact_message(proto_in)
+        if kind == protocol.KIND_BYE:
+            return 0
+        if kind == protocol.KIND_ROUND:
+            intent = driver.start_round(status)
+        elif kind == protocol.KIND_TICK:
+            intent = driver.step(status, events)
+        elif kind == protocol.KIND_DEATH:
+            driver.died(status, events)
+            continue
+        else:
+            driver.end_round(events[0])
+            continue
+        proto_out.write(protocol.compact_intent(intent, (driver.errors[-1] if driver.errors else driver.error)
+                                                if driver.crashed else None))
 
 
 def run(argv: list[str]) -> None:
