@@ -46,6 +46,7 @@ import json
 import marshal
 import math
 import numbers
+import operator
 import struct
 import sys
 from dataclasses import fields
@@ -186,6 +187,7 @@ MAX_CRASH_TEXT = 300
 _HAS_ASSIST, _CRASHED = 1 << len(FLAG_FIELDS), 1 << (len(FLAG_FIELDS) + 1)
 _LENGTH = struct.Struct("<I")
 _EVENT_INDEX = {cls: i for i, cls in enumerate(_ev.EVENT_TYPES)}
+_status_values = operator.attrgetter(*STATUS_FIELDS)     # a status as the tuple of its fields, in order
 
 
 def _event_tuple(e: _ev.Event) -> tuple:
@@ -199,7 +201,7 @@ def _event_tuple(e: _ev.Event) -> tuple:
 
 def compact_message(kind: int, status: RobotStatus | None = None, events=(), event: _ev.Event | None = None) -> bytes:
     """One engine -> bot message on the compact wire (``event``: the round's end)."""
-    body = marshal.dumps((kind, None if status is None else tuple(getattr(status, f) for f in STATUS_FIELDS),
+    body = marshal.dumps((kind, None if status is None else _status_values(status),
                           [_event_tuple(e) for e in events] if event is None else [_event_tuple(event)]))
     return _LENGTH.pack(len(body)) + body
 
