@@ -18,6 +18,7 @@ from robozoo.arena.results import BattleResult
 from robozoo.arena.rules import MAX_SKIPPED_TURNS
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.driver import BotDriver
+from robozoo.bots import wheels
 from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, resolve
 
 
@@ -25,11 +26,15 @@ def sandboxed(spec: str | type, isolate: bool = True, trusted: Sequence[str] = (
     """Whether ``spec`` runs in a sandbox: a plugin, isolation on, and not trusted. Trust goes by
     identity only: ``trusted`` holds exact registry names (a plugin package's entry point) or exact
     file specs (``path/file.py:Class``, compared by resolved path and class), never a class or robot
-    name, so a submitted file cannot borrow a trusted bot's name."""
+    name, so a submitted file cannot borrow a trusted bot's name. A ``wheel:`` bot is never
+    installed here: ``isolate=False`` leaves it sandboxed, and only its exact spec in ``trusted``
+    (the same file, the same ``:NAME``) plays it in-process."""
     if not is_plugin(spec):
         return False
     if isinstance(spec, str) and spec.startswith("exec:"):
         return True        # a protocol program can only run behind the protocol
+    if wheels.is_wheel_spec(spec):
+        return not any(wheels.same(spec, t) for t in trusted)
     if not isolate:
         return False
     return not any(_same_bot(spec, t) for t in trusted)
@@ -39,6 +44,8 @@ def _same_bot(spec: str | type, trusted: str) -> bool:
     if not isinstance(spec, str):
         return False
     spec, trusted = spec.strip(), trusted.strip()
+    if wheels.is_wheel_spec(spec) or wheels.is_wheel_spec(trusted):
+        return wheels.same(spec, trusted)
     if is_file_spec(spec) or is_file_spec(trusted):
         if not (is_file_spec(spec) and is_file_spec(trusted)):
             return False

@@ -2,7 +2,10 @@
 
 ``resolve("corners")``, ``resolve("my_pkg_bot")`` (an entry point) and
 ``resolve("path/to/file.py:MyBot")`` all return a bot class; anything else raises ``BotError``
-with a one-line message that says how to fix it.
+with a one-line message that says how to fix it. ``wheel:PATH.whl[:NAME]`` names a bot of a wheel
+that is not installed here (``robozoo.bots.wheels``): it plays in its sandbox, where
+``load_from_site`` loads it; ``resolve`` loads it in this process only for a bot trusted by that
+exact spec.
 """
 from __future__ import annotations
 
@@ -15,6 +18,7 @@ from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
+from robozoo.bots import wheels
 from robozoo.bots.table import BY_NAME, ROBOCODE_NAMES
 
 ENTRY_POINT_GROUP = "robozoo.bots"
@@ -125,6 +129,8 @@ def bot_name(spec: str | type) -> str:
     (``exec:path/to/bot.py``: the file's stem)."""
     if isinstance(spec, type):
         return spec.__name__.lower()
+    if wheels.is_wheel_spec(spec):
+        return wheels.bot_name(spec)
     if is_file_spec(spec):
         return spec.rsplit(":", 1)[1].lower()
     if spec.strip().startswith("exec:"):
@@ -133,13 +139,13 @@ def bot_name(spec: str | type) -> str:
 
 
 def is_plugin(spec: str | type) -> bool:
-    """Code from outside robozoo: a file plugin, a protocol program (``exec:``) or an entry point of
-    another distribution. These run sandboxed by default (``robozoo.bots.sandbox``); the built-in table
+    """Code from outside robozoo: a file plugin, a protocol program (``exec:``), a wheel's bot
+    (``wheel:``) or an entry point of another distribution. These run sandboxed by default (``robozoo.bots.sandbox``); the built-in table
     and robozoo's own entry points (its learned bots) run in-process. Nothing is imported here."""
     if isinstance(spec, type):
         return False
     spec = spec.strip()
-    if is_file_spec(spec) or spec.startswith("exec:"):
+    if is_file_spec(spec) or spec.startswith("exec:") or wheels.is_wheel_spec(spec):
         return True
     name = canonical(spec).lower()
     if name in BY_NAME:
@@ -178,10 +184,12 @@ def _package_dir(module: str) -> Path | None:
 
 def fingerprint(spec: str) -> str:
     """A short hash of what decides how a bot plays, beyond robozoo's own code: a plugin's code
-    (the file, the ``exec:`` program, or every file of the distribution that provides an entry
-    point) and a learned bot's weights (its package's data files, and the file named by any
+    (the file, the ``exec:`` program, a ``wheel:`` bot's wheel file, or every file of the
+    distribution that provides an entry point) and a learned bot's weights (its package's data files, and the file named by any
     ``ROBOZOO_*CHECKPOINT`` variable). ``""`` for the built-in sample bots. Imports nothing."""
     spec = spec.strip()
+    if wheels.is_wheel_spec(spec):
+        return wheels.fingerprint(spec)
     if is_file_spec(spec):
         return _hash_files([spec.rsplit(":", 1)[0]])
     if spec.startswith("exec:"):
@@ -227,6 +235,12 @@ def resolve(spec: str | type) -> type:
     if isinstance(spec, type):
         return _check(spec, spec.__name__)
     spec = spec.strip()
+    if wheels.is_wheel_spec(spec):        # (only for a bot trusted by this exact spec: see battle.sandboxed)
+        try:
+            inst, name = wheels.prepare(spec)
+        except wheels.WheelError as exc:
+            raise BotError(str(exc)) from None
+        return load_from_site(inst.site, name, first=False)
     if is_file_spec(spec):
         return _check(_load_file(spec), spec)
     name = canonical(spec).lower()
@@ -251,6 +265,25 @@ def resolve(spec: str | type) -> type:
                            f"fix or uninstall the package that provides it") from None
     raise BotError(f"unknown bot '{spec}': {did_you_mean(spec)}`tournament bots` lists every bot "
                    f"(a plugin file is path/to/file.py:ClassName)")
+
+
+def load_from_site(site: str | Path, name: str, first: bool = True) -> type:
+    """The bot ``name`` of the wheel installed in ``site`` (``robozoo.bots.wheels``): the folder
+    joins the import path (first, in the bot's jail; last, in a process that trusts it) and its
+    entry point is loaded. Its ``.pth`` files are not run."""
+    ep = wheels.site_bots(site).get(name.lower())
+    if ep is None:
+        raise BotError(f"the wheel installed in '{site}' has no bot '{name}'")
+    site = str(site)
+    if site not in sys.path:
+        sys.path.insert(0, site) if first else sys.path.append(site)
+    try:
+        return _check(ep.load(), name)
+    except BotError:
+        raise
+    except Exception as exc:
+        raise BotError(f"wheel bot '{name}' failed to import ({type(exc).__name__}: {exc}); "
+                       f"fix the package and build its wheel again") from None
 
 
 def did_you_mean(spec: str) -> str:

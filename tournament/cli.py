@@ -105,7 +105,11 @@ def build_parser() -> Parser:
     r = sub.add_parser("run", help="play a tournament and show its leaderboard",
                        description="Play a tournament (resuming one stopped midway) and show its leaderboard.")
     r.add_argument("--bots", metavar="A,B,C", help="comma-separated bots: registry names (see `tournament bots`), "
-                   "entry-point plugins, or path/to/file.py:ClassName")
+                   "entry-point plugins, path/to/file.py:ClassName, exec:path/to/program (a bot-protocol "
+                   "program), or wheel:path/to/package.whl (the robozoo.bots entry point of a wheel that is "
+                   "not installed here: robozoo installs it into a folder of the bot's own, under runs/wheels/, "
+                   "used only inside the bot's sandbox; wheel:PKG.whl:NAME picks one of several bots; "
+                   "wheel:path/to/source-folder builds the wheel in a sandbox first)")
     r.add_argument("--mode", default=None, help="round-robin (every pair of bots, 1v1; the default), "
                    "melee (all bots in every battle) or series (exactly two bots)")
     r.add_argument("--rounds", type=POSITIVE_INT, default=None, metavar="N", help=f"rounds per battle (default {_settings.DEFAULT.rounds}, RoboRumble's format)")
@@ -155,14 +159,16 @@ def build_parser() -> Parser:
                    "(by default the tables fit the terminal: short headers with a legend, fewer columns)")
     r.add_argument("--record", action="store_true", help="keep every battle's replay in the database "
                    "(`tournament replay` draws them); battles stored without one are played again")
-    r.add_argument("--trusted", metavar="A,B", default="", help="plugins to run in-process, unsandboxed "
-                   "(by spec, robot name or class name): faster, but their code can do anything this "
-                   "process can. Plugins (files, other packages' entry points) run sandboxed by default")
+    r.add_argument("--trusted", metavar="A,B", default="", help="plugins to run in-process, unsandboxed, "
+                   "each named exactly as in --bots (an entry point's registry name, path/to/file.py:ClassName, "
+                   "wheel:path/to/package.whl[:NAME]; never a class or robot name): faster, but their code can "
+                   "do anything this process can. Plugins run sandboxed by default")
     r.add_argument("--plugin-start-timeout", type=POSITIVE, default=20.0, metavar="S",
                    help="seconds a sandboxed plugin may take to import and say hello (default 20); "
                    "one that exits or hangs at import is skipped")
     r.add_argument("--no-isolate", action="store_true", help="run every plugin in-process (as --trusted "
-                   "with all of them; exec: protocol programs always run behind the protocol)")
+                   "with all of them; exec: protocol programs always run behind the protocol, and wheel: bots "
+                   "in their sandbox unless --trusted names their exact wheel: spec)")
 
     b = sub.add_parser("bots", help="list every registered bot", description="List every bot the registry knows.")
     b.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -242,18 +248,21 @@ def build_parser() -> Parser:
 
 # -- run --------------------------------------------------------------------------------------------
 def _resolve_roster(specs: list[str], note, start_timeout: float = 20.0,
-                    hellos: dict | None = None) -> list[str]:
+                    hellos: dict | None = None, isolate: bool = True, trusted: list[str] = ()) -> list[str]:
     """Drop (with one line each) the bots that cannot be imported or constructed.
 
-    Built-in bots are checked here; plugins (files, exec: programs, other packages' entry points)
-    are imported and built only inside a sandbox (``robozoo.bots.sandbox.check``), never in this process,
-    so a plugin that exits, hangs or patches robozoo at import cannot touch the tournament.
+    Built-in bots are checked here; plugins (files, exec: programs, wheel: bots, other packages'
+    entry points) that will play sandboxed are imported and built only inside a sandbox
+    (``robozoo.bots.sandbox.check``), never in this process, so a plugin that exits, hangs or
+    patches robozoo at import cannot touch the tournament. Plugins that will play in-process
+    (``--trusted``, ``--no-isolate``) are checked here, as they will be played.
     """
     from robozoo.bots import sandbox
-    from robozoo.bots.registry import BotError, available, is_plugin, resolve
+    from robozoo.bots.battle import sandboxed
+    from robozoo.bots.registry import BotError, available, resolve
     ok = []
     for spec in specs:
-        if is_plugin(spec):
+        if sandboxed(spec, isolate, trusted):
             try:
                 hello = sandbox.check(spec, sandbox.Limits(start_timeout_s=start_timeout))
                 if hellos is not None:
@@ -351,7 +360,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     hellos: dict = {}
     roster = _resolve_roster(bots, note if a.skip_broken else
                              (lambda line: note(line.replace("skipping bot", "cannot play bot", 1))),
-                             a.plugin_start_timeout, hellos)
+                             a.plugin_start_timeout, hellos, isolate=not a.no_isolate, trusted=trusted)
     if len(roster) < len(bots) and not a.skip_broken:
         raise UsageError(f"{len(bots) - len(roster)} of the bots cannot play (above): fix them, or pass "
                          f"--skip-broken to play the tournament without them")
@@ -361,7 +370,7 @@ def cmd_run(a: argparse.Namespace, argv: list[str]) -> int:
     except ValueError as exc:       # e.g. a battle file's field outside Robocode's limits
         raise UsageError(str(exc)) from None
     try:
-        names = {spec: str(h.get("name") or "") for spec, h in hellos.items() if spec.startswith("exec:")}
+        names = {spec: str(h.get("name") or "") for spec, h in hellos.items() if spec.startswith(("exec:", "wheel:"))}
         t = schedule.schedule(mode, schedule.make_entrants(roster, names=names), settings, seed=a.seed,
                               battles=a.battles)
     except schedule.ScheduleError as exc:

@@ -135,7 +135,10 @@ def derive_seed(seed: int, *parts: object) -> int:
 
 def label_for(spec: str) -> str:
     """The name a bot goes by in tables: a registry name as is, ``path/file.py:Class`` as ``Class``,
-    ``exec:path/to/bot.py`` as ``bot``."""
+    ``exec:path/to/bot.py`` as ``bot``, ``wheel:PATH.whl[:NAME]`` as its bot's name."""
+    from robozoo.bots import wheels
+    if wheels.is_wheel_spec(spec):
+        return wheels.bot_name(spec)
     if spec.startswith("exec:"):
         return Path(spec[5:].strip()).stem or spec
     if ":" in spec:
@@ -192,6 +195,12 @@ def make_entrants(specs: list[str], fingerprints: dict[str, str] | None = None,
 
 def _spec_path(spec: str) -> str:
     """File plugins are passed to workers with an absolute path (workers may start elsewhere)."""
+    from robozoo.bots import wheels
+    if wheels.is_wheel_spec(spec):
+        try:
+            return wheels.canonical(spec)
+        except wheels.WheelError:
+            return spec
     if spec.startswith("exec:"):
         return f"exec:{Path(spec[5:].strip()).resolve()}"
     if ":" in spec:

@@ -18,8 +18,9 @@ bot whose process is gone, hung or broke the protocol stays disabled for the res
 
 Two kinds of sandboxed bots:
 
-* ``plugin_command(spec)``: a file or entry-point plugin written against ``bots.Robot``, played
-  by ``robozoo.bots.sandbox.runner`` (the ordinary ``BotDriver``) inside the sandbox;
+* ``plugin_command(spec)``: a file or entry-point plugin written against ``bots.Robot``, or a
+  ``wheel:`` bot (``robozoo.bots.wheels``: its installed folder bound read-only into the jail),
+  played by ``robozoo.bots.sandbox.runner`` (the ordinary ``BotDriver``) inside the sandbox;
 * ``exec_command(spec)``: ``exec:PATH`` (``exec:path/to/bot.py`` or any executable), a program
   that speaks the protocol itself.
 """
@@ -42,7 +43,7 @@ from robozoo.arena.commands import Intent
 from robozoo.arena.events import Event, RoundEndedEvent
 from robozoo.arena.status import RobotStatus
 from robozoo.arena.settings import HANG_TIMEOUT_S
-from robozoo.bots import protocol
+from robozoo.bots import protocol, wheels
 from robozoo.bots.sandbox.cgroup import CgroupUnavailable, JailCgroup, sweep as sweep_cgroups
 
 JAIL = Path(__file__).resolve().parent / "jail.py"
@@ -82,6 +83,22 @@ DEFAULT_LIMITS = Limits()
 
 class SandboxError(Exception):
     """The sandboxed bot could not be started; the message is one line."""
+
+
+def _no_cgroup(exc: Exception) -> str:
+    return (f"refusing to run a sandboxed bot without a cgroup to cap its memory, processes "
+            f"and CPU: {exc}; {NO_CGROUP_FIX}")
+
+
+def unavailable() -> str | None:
+    """Why this machine refuses every sandboxed bot (the one line each refusal gives), or None where
+    the jail can be had. Makes and removes a cgroup; starts no process."""
+    try:
+        cg = JailCgroup.create(f"{SANDBOX_PREFIX}{os.getpid()}-probe", 64 << 20, 8, None)
+    except CgroupUnavailable as exc:
+        return _no_cgroup(exc)
+    cg.remove()
+    return None
 
 
 class _OverBudget(Exception):
@@ -168,11 +185,22 @@ def _base_env() -> dict[str, str]:
             "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
 
 
+WHEEL_SITE = "site"          # where a wheel bot's installed folder is bound in its working folder
+
+
 def plugin_command(spec: str, check: bool = False) -> tuple[list[str], dict[str, str]]:
-    """(command, files to copy in) that play a ``bots.Robot`` plugin inside the sandbox."""
+    """(command, files to copy in) that play a ``bots.Robot`` plugin inside the sandbox (a folder
+    in the files is bound read-only instead of copied: a ``wheel:`` bot's installed folder)."""
     copy_in: dict[str, str] = {}
     target = spec
-    if ":" in spec and spec.split(":", 1)[0].endswith(".py"):
+    if wheels.is_wheel_spec(spec):
+        try:
+            inst, name = wheels.prepare(spec)
+        except wheels.WheelError as exc:
+            raise SandboxError(str(exc)) from None
+        copy_in[WHEEL_SITE] = str(inst.site)
+        target = f"{wheels.SITE_PREFIX}{{workdir}}/{WHEEL_SITE}:{name}"
+    elif ":" in spec and spec.split(":", 1)[0].endswith(".py"):
         path, cls = spec.rsplit(":", 1)
         src = Path(path).resolve()
         copy_in[src.name] = str(src)
@@ -314,8 +342,7 @@ class SandboxController:
         try:
             self._cgroup = JailCgroup.create(Path(self._tmp.name).name, lim.memory_mb << 20, lim.nproc, lim.cpus)
         except CgroupUnavailable as exc:
-            raise SandboxError(f"refusing to run a sandboxed bot without a cgroup to cap its memory, processes "
-                               f"and CPU: {exc}; {NO_CGROUP_FIX}") from None
+            raise SandboxError(_no_cgroup(exc)) from None
         return {"join": self._cgroup.join_files(), "applied": self._cgroup.applied}
 
     def _start(self, command: list[str], copy_in: dict[str, str], expose: list[str]) -> None:
@@ -607,6 +634,75 @@ def check(spec: str, limits: Limits = DEFAULT_LIMITS) -> dict:
         c.close()
 
 
+BUILD_TIMEOUT_S = 180.0        # time to build a source tree's wheel in its sandbox
+MAX_WHEEL_BYTES = 64 << 20     # (its private /tmp holds the build anyway)
+_BUILD = r"""
+import base64, glob, hashlib, json, os, shutil, subprocess, sys
+def send(msg):
+    data = memoryview((json.dumps(msg) + "\n").encode())
+    while data:
+        data = data[os.write(1, data):]
+src, out = sys.argv[1], os.path.join(os.environ["TMPDIR"], "build")
+shutil.copytree(src, out + "/src", symlinks=True)
+r = subprocess.run([sys.executable, "-I", "-m", "pip", "wheel", "--isolated", "--no-deps", "--no-build-isolation",
+                    "--no-index", "--no-cache-dir", "--disable-pip-version-check", "--quiet", "-w", out + "/dist",
+                    out + "/src"], stdin=subprocess.DEVNULL, capture_output=True, text=True)
+sys.stderr.write(r.stdout + r.stderr)
+found = sorted(glob.glob(out + "/dist/*.whl"))
+if r.returncode != 0 or len(found) != 1:
+    last = [l for l in (r.stderr + r.stdout).splitlines() if l.strip()][-1:] or ["no wheel"]
+    send({"type": "hello", "protocol": 1, "name": "build", "error": "pip wheel failed: " + last[0].strip()[:300]})
+    sys.exit(0)
+data = open(found[0], "rb").read()
+send({"type": "hello", "protocol": 1, "name": "build", "version": "1"})
+for i in range(0, len(data), 1 << 19):
+    send({"type": "chunk", "data": base64.b64encode(data[i:i + (1 << 19)]).decode()})
+send({"type": "end", "name": os.path.basename(found[0]), "sha256": hashlib.sha256(data).hexdigest()})
+"""
+
+
+def build_wheel(src: Path, limits: Limits | None = None) -> tuple[str, bytes]:
+    """Build the wheel of a source tree inside a sandbox (``pip wheel --no-deps
+    --no-build-isolation --no-index``: its ``setup.py`` and build backend are the bot's code, so
+    they run jailed, with no network); returns (the wheel's file name, its bytes). The folder is
+    bound read-only and copied inside the jail before the build. SandboxError (one line) if it
+    cannot be built."""
+    import base64
+    import hashlib
+    from dataclasses import replace
+    lim = limits or replace(DEFAULT_LIMITS, start_timeout_s=BUILD_TIMEOUT_S)
+    c = SandboxController([sys.executable, "-I", "-c", _BUILD, "{workdir}/src"], "build", {"src": str(src)},
+                          lim.start_timeout_s, lim)
+    try:
+        if c.dead is not None:
+            raise SandboxError(c.dead)
+        deadline = time.monotonic() + lim.start_timeout_s
+        data = bytearray()
+        while True:
+            msg = protocol.loads(c._chan.receive(deadline))
+            if msg["type"] == "chunk":
+                data += base64.b64decode(str(msg.get("data", "")), validate=True)
+                if len(data) > MAX_WHEEL_BYTES:
+                    raise SandboxError(f"its wheel is over {MAX_WHEEL_BYTES >> 20} MiB")
+                continue
+            if msg["type"] != "end":
+                raise protocol.ProtocolError(f"unexpected {msg['type']!r:.40} message")
+            name = str(msg.get("name", ""))
+            if not name.endswith(".whl") or "/" in name or name.startswith(".") or not name.isprintable():
+                raise protocol.ProtocolError("the built wheel has no usable file name")
+            if hashlib.sha256(data).hexdigest() != msg.get("sha256"):
+                raise protocol.ProtocolError("the built wheel arrived damaged")
+            return name, bytes(data)
+    except TimeoutError:
+        raise SandboxError(f"the build did not finish within {lim.start_timeout_s:g} s") from None
+    except (_OverBudget, ValueError) as exc:
+        raise SandboxError(f"the build failed: {exc}") from None
+    except protocol.ProtocolError as exc:
+        raise SandboxError(f"the build failed: {exc}{c._why_gone()}") from None
+    finally:
+        c.close()
+
+
 def describe_jail(report: dict) -> str:
     """One line: what the sandbox enforces on this machine, and what it could not."""
     applied = [a for a in report.get("applied", []) if not a.startswith("exposed:")]
@@ -617,4 +713,4 @@ def describe_jail(report: dict) -> str:
 
 
 __all__ = ["SandboxController", "Limits", "DEFAULT_LIMITS", "SandboxError", "controller_for", "check",
-           "is_exec_spec", "describe_jail"]
+           "is_exec_spec", "describe_jail", "build_wheel", "unavailable"]

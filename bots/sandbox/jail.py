@@ -29,7 +29,8 @@ As root (the full sandbox):
         ``std*`` links, and a private ``/dev/shm`` (1 MiB, 64 files);
       - a fresh ``/proc`` (its PID namespace's processes only), no ``/sys``;
       - a private ``/tmp`` capped in bytes (``disk_mb``) and files (``TMP_INODES``), holding its
-        working folder ``/tmp/sandbox``, where the bot's files are copied in;
+        working folder ``/tmp/sandbox``, where the bot's files are copied in (and a folder of
+        ``CONFIG["copy_in"]``, a wheel bot's installed package, is bound read-only);
     so no checkout, ``runs/``, home, ``/var``, ``/run``, other bot or host socket file is there;
   * in its IPC namespace, System V IPC capped (``IPC_LIMITS``);
   * a fresh uid/gid of its own (``UID_BASE`` + the jail's pid: no two live sandboxes share one)
@@ -204,7 +205,15 @@ def _add_exposed(new: str, paths: list[str]) -> tuple[list[str], list[str]]:
     return bound, failed
 
 
-def _build_root(new: str, cfg: dict, uid: int) -> tuple[list[str], list[str]]:
+def _add_workdir(new: str, folders: dict[str, str]) -> None:
+    """The working folder in the private /tmp, with each of ``folders`` (name -> host folder)
+    bound read-only in it."""
+    os.mkdir(new + WORKDIR, 0o700)
+    for name, src in folders.items():
+        _bind(src, f"{new}{WORKDIR}/{name}")
+
+
+def _build_root(new: str, cfg: dict, uid: int, folders: dict[str, str]) -> tuple[list[str], list[str]]:
     """A tmpfs at ``new`` holding only what the bot needs (the module docstring); (bound, failed)."""
     os.umask(0o022)
     _mount("tmpfs", new, "tmpfs", MS_NOSUID | MS_NODEV, ROOT_TMPFS)
@@ -214,6 +223,7 @@ def _build_root(new: str, cfg: dict, uid: int) -> tuple[list[str], list[str]]:
     os.mkdir(new + "/proc", 0o555)
     _mount("proc", new + "/proc", "proc", MS_NOSUID | MS_NODEV | MS_NOEXEC)
     _add_tmp(new, cfg.get("disk_mb", 64))
+    _add_workdir(new, folders)
     return _add_exposed(new, cfg.get("expose", []))
 
 
@@ -328,14 +338,18 @@ def _join_cgroup(spec: dict | None) -> list[str]:
     return list(spec.get("applied", []))
 
 
-def _read_copies(cfg: dict) -> tuple[dict[str, bytes], dict[str, bool]]:
-    """The files to copy in, read now (their sources are out of reach once the root is new)."""
-    copies, runnable = {}, {}
+def _read_copies(cfg: dict) -> tuple[dict[str, bytes], dict[str, bool], dict[str, str]]:
+    """The files to copy in, read now (their sources are out of reach once the root is new), and
+    the folders to bind read-only instead (name -> folder)."""
+    copies, runnable, folders = {}, {}, {}
     for name, src in cfg.get("copy_in", {}).items():
+        if os.path.isdir(src):
+            folders[name] = os.path.abspath(src)
+            continue
         with open(src, "rb") as f:
             copies[name] = f.read()
         runnable[name] = name.endswith((".sh", ".bin")) or os.access(src, os.X_OK)
-    return copies, runnable
+    return copies, runnable, folders
 
 
 def _wait_for(pid: int) -> int:
@@ -352,10 +366,10 @@ def _wait_for(pid: int) -> int:
             continue
 
 
-def _jail_as_root(cfg: dict, uid: int, applied: list[str], missing: list[str]) -> str:
+def _jail_as_root(cfg: dict, uid: int, folders: dict[str, str], applied: list[str], missing: list[str]) -> str:
     """Inside the new namespaces: the new root, IPC limits, hostname; returns the working folder."""
     _mount("none", "/", None, MS_REC | MS_PRIVATE)
-    bound, failed = _build_root(cfg["root_dir"], cfg, uid)
+    bound, failed = _build_root(cfg["root_dir"], cfg, uid, folders)
     _enter_root(cfg["root_dir"])
     applied.append("new-root")
     (applied if _limit_ipc() else missing).append("ipc-limits")
@@ -365,7 +379,6 @@ def _jail_as_root(cfg: dict, uid: int, applied: list[str], missing: list[str]) -
         applied.append("exposed:" + ",".join(bound))
     if failed:
         missing.append("exposed:" + ",".join(failed))
-    os.mkdir(WORKDIR, 0o700)
     _seal_root()
     applied.append("private-tmp")
     return WORKDIR
@@ -430,7 +443,7 @@ def main(argv: list[str]) -> int:
         applied.append("dies-with-parent")
     except OSError:
         missing.append("dies-with-parent")
-    copies, runnable = _read_copies(cfg)
+    copies, runnable, folders = _read_copies(cfg)
     seccomp_lib = _seccomp_library()
     root = os.geteuid() == 0 and not cfg.get("no_root_features")
     workdir = cfg.get("fallback_dir") or os.getcwd()
@@ -451,7 +464,7 @@ def main(argv: list[str]) -> int:
                 return _wait_for(pid)
             uid = UID_BASE + jail_pid
             try:
-                workdir = _jail_as_root(cfg, uid, applied, missing)
+                workdir = _jail_as_root(cfg, uid, folders, applied, missing)
             except OSError as exc:
                 print(f"jail: {exc}", file=sys.stderr)
                 return 111
@@ -465,6 +478,9 @@ def main(argv: list[str]) -> int:
         missing.append("own-uid (not root)" if not root else "own-uid")
         missing.append("write-protection (not root)" if not root else "write-protection")
     _write_copies(workdir, copies, runnable)
+    if uid is None:
+        for name, src in folders.items():       # (no jail root: the folder is linked, not bound)
+            os.symlink(src, os.path.join(workdir, name))
     lim = cfg.get("limits", {})
     _set_rlimits(lim, applied, missing)
     if uid is not None:

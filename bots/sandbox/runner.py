@@ -1,8 +1,9 @@
 """Inside the sandbox: import one plugin bot and play it over the bot protocol.
 
 ``python -I -m robozoo.bots.sandbox.runner SPEC [--check] [--json-wire]`` (``robozoo.bots.sandbox`` starts it
-through ``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class`` or an
-entry-point name. The plugin is driven by the ordinary ``robozoo.bots.driver.BotDriver`` and every
+through ``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class``, an
+entry-point name, or ``wheel-site:FOLDER:NAME`` (a wheel bot: the entry point ``NAME`` of the
+package installed in ``FOLDER``, its folder bound read-only in the jail, ``robozoo.bots.wheels``). The plugin is driven by the ordinary ``robozoo.bots.driver.BotDriver`` and every
 message is translated to and from ``robozoo.bots.protocol``: its hello is a JSON line asking for the
 compact wire, and the battle is then played on it (``--json-wire``: on JSON lines, as an ``exec:``
 bot plays, which the tests compare it with). ``--check`` imports the plugin,
@@ -35,7 +36,8 @@ def main(argv: list[str]) -> int:
     proto_in, proto_out = _take_protocol_fds()
     from robozoo.bots import protocol
     from robozoo.bots.driver import BotDriver, describe
-    from robozoo.bots.registry import BotError, bot_name, resolve
+    from robozoo.bots import wheels
+    from robozoo.bots.registry import BotError, bot_name, load_from_site, resolve
 
     check = "--check" in argv
     compact = "--json-wire" not in argv         # the compact wire unless asked for JSON lines (tests compare the two)
@@ -47,9 +49,13 @@ def main(argv: list[str]) -> int:
     def send(msg: dict) -> None:
         proto_out.write(protocol.dumps(msg))
 
-    name = bot_name(spec)
+    site = None
+    if spec.startswith(wheels.SITE_PREFIX):
+        site, name = spec[len(wheels.SITE_PREFIX):].rsplit(":", 1)
+    else:
+        name = bot_name(spec)
     try:
-        cls = resolve(spec)
+        cls = load_from_site(site, name) if site else resolve(spec)
     except BaseException as exc:   # SystemExit or KeyboardInterrupt at import is a failure too
         why = str(exc) if isinstance(exc, BotError) else f"failed to import ({describe(exc)})"
         send(protocol.hello(name, error=why))
