@@ -1,11 +1,14 @@
-"""Test-run order only: the longest tests start first.
+"""Test-run order (the longest tests start first) and warm tournament workers.
 
 The suite runs on pytest-xdist (``addopts`` in pyproject.toml, ``--dist worksteal``). A worker that
 finishes its share takes waiting tests from the other, so the run ends when the last long test
 ends; started first, the long ones overlap with the many short ones instead of trailing them.
-Nothing here changes what any test does.
+It also lets the in-process tournaments of one test process take the idle workers an earlier one
+left (``_warm_tournament_workers``); the results are the same either way.
 """
 from __future__ import annotations
+
+import pytest
 
 # each takes 4 s or more on one core (measured with --durations); a stable sort keeps the rest in order
 LONG_FIRST = (
@@ -28,3 +31,12 @@ def pytest_collection_modifyitems(config, items):
         path = item.nodeid.split("/")[-1].split("[")[0]
         return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
     items.sort(key=rank)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _warm_tournament_workers():
+    """The in-process tournaments of a test process share their idle local workers
+    (``robozoo.tournament.runner.warm_workers``): each start costs about half a second of imports."""
+    from robozoo.tournament import runner
+    with runner.warm_workers():
+        yield

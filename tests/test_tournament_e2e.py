@@ -241,6 +241,33 @@ def test_a_dead_worker_has_its_battle_rerun(capsys, tmp_path, faulty, monkeypatc
     assert {b["name"]: b for b in doc["bots"]}["Killer"]["battles"] == 2
 
 
+def test_warm_workers_serve_the_next_run_only_when_clean_and_started_alike(capsys, tmp_path, faulty, monkeypatch):
+    """runner.warm_workers (the suite runs inside one): a finished run's idle worker plays the next
+    run started the same way; a changed environment starts a new one; a worker that played a
+    plugin in its own process is not kept; outside the block no worker outlives its run."""
+    import multiprocessing
+    from robozoo.tournament import runner
+    monkeypatch.setattr(runner, "_WARM", None)          # a block of this test's own
+    args = ["run", "--rounds", 1, "--workers", 1, "--out", "", "--quiet"]
+    idle = lambda: [w.proc.pid for _, w in runner._WARM]
+    with runner.warm_workers():
+        run_cli(capsys, *args, "--bots", "corners,walls", "--db", tmp_path / "a.sqlite")
+        (first,) = idle()
+        run_cli(capsys, *args, "--bots", "spinbot,walls", "--db", tmp_path / "b.sqlite")
+        assert idle() == [first]                       # the same process played the second run
+        monkeypatch.setenv("ROBOZOO_TEST_WARM", "1")
+        run_cli(capsys, *args, "--bots", "spinbot,walls", "--db", tmp_path / "c.sqlite")
+        first_, second = idle()
+        assert first_ == first and second != first
+        run_cli(capsys, *args, "--bots", f"spinbot,{faulty}:Crasher", "--trusted", f"{faulty}:Crasher",
+                "--db", tmp_path / "d.sqlite")
+        assert idle() == [first]                       # it took the second worker and let it go
+    alive = {p.pid for p in multiprocessing.active_children()}
+    assert first not in alive and second not in alive  # the block's end stopped them
+    run_cli(capsys, *args, "--bots", "corners,walls", "--db", tmp_path / "e.sqlite")
+    assert {p.pid for p in multiprocessing.active_children()} <= alive     # outside it no worker stays
+
+
 def test_broken_plugins_are_reported_in_one_line_and_the_rest_play(capsys, tmp_path, faulty):
     broken = tmp_path / "broken.py"
     broken.write_text("import nonexistent_module_xyz\n")

@@ -5,9 +5,18 @@ backend keeps its own small pool of worker processes so that it knows which batt
 holds: a worker that dies (a crash of the interpreter, ``os._exit``, the OOM killer) or overruns
 ``battle_timeout`` is replaced; a battle whose worker died is re-run, up to ``max_attempts`` tries
 in all, while one that overran the timeout is recorded as failed at once (a hang repeats).
+
+Starting a worker costs about half a second of imports. A program that runs many tournaments in
+one process (a notebook, a test suite) can keep the idle workers between them: inside
+``with warm_workers():`` a finished run leaves its workers waiting for the next run, which takes
+them instead of starting its own. Only a worker that ran nothing but robozoo's own bots and
+sandboxed plugins is kept (code played in-process could leave state that ``robozoo.bots.hygiene``
+does not cover), and only a run that would start it the same way (the same environment variables,
+working folder, import path and arguments) takes it; results are the same either way.
 """
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
 import os
 import signal
@@ -193,9 +202,15 @@ class _Worker:
         child.close()
         self.spec: BattleSpec | None = None
         self.started = 0.0
+        self.in_process_plugins = False     # it played code from outside robozoo in its own process
 
     def give(self, spec: BattleSpec, battle_kwargs: dict) -> None:
         self.spec, self.started = spec, time.perf_counter()
+        if not self.in_process_plugins:
+            from robozoo.bots.battle import sandboxed
+            from robozoo.bots.registry import is_plugin
+            isolate, trusted = battle_kwargs.get("isolate", True), battle_kwargs.get("trusted", ())
+            self.in_process_plugins = any(is_plugin(b) and not sandboxed(b, isolate, trusted) for b in spec.bots)
         self.conn.send((spec.as_dict(), battle_kwargs))
 
     def stop(self) -> None:
@@ -217,6 +232,48 @@ class _Worker:
         sweep(self.proc.pid)          # its sandboxes' processes and files (logs) go with it
 
 
+# the idle workers kept by ``warm_workers`` (None outside it), each with the key it was started under
+_WARM: list[tuple[tuple, _Worker]] | None = None
+_WARM_MAX = max(2, os.cpu_count() or 1)
+
+
+def _start_key() -> tuple:
+    """What a spawned worker takes from this process when it starts."""
+    main = sys.modules.get("__main__")
+    return (os.getcwd(), tuple(sys.path), tuple(sorted(os.environ.items())), tuple(sys.argv),
+            getattr(main, "__file__", None))
+
+
+@contextlib.contextmanager
+def warm_workers():
+    """Keep the local runner's idle workers between the runs inside the block (see the module's
+    docstring); they are stopped when the outermost block ends."""
+    global _WARM
+    outer = _WARM is not None
+    if not outer:
+        _WARM = []
+    try:
+        yield
+    finally:
+        if not outer:
+            idle, _WARM = _WARM, None
+            for _, w in idle:
+                w.stop()
+
+
+def _take_worker(ctx, key: tuple) -> _Worker:
+    """An idle worker started under ``key`` (``warm_workers``), else a new one."""
+    if _WARM:
+        for i, (k, w) in enumerate(_WARM):
+            if k == key:
+                del _WARM[i]
+                if w.proc.is_alive():
+                    return w
+                w.stop()
+                break
+    return _Worker(ctx)
+
+
 class LocalRunner:
     """A pool of ``workers`` processes (spawned), one battle each at a time."""
 
@@ -232,8 +289,10 @@ class LocalRunner:
         if not queue:
             return
         ctx = mp.get_context("spawn")
+        key = _start_key()
         attempts: dict[int, int] = {}
-        pool = [_Worker(ctx) for _ in range(min(self.workers, len(queue)))]
+        pool = [_take_worker(ctx, key) for _ in range(min(self.workers, len(queue)))]
+        finished = False
         try:
             while queue or any(w.spec is not None for w in pool):
                 for w in pool:
@@ -287,10 +346,15 @@ class LocalRunner:
                     else:
                         on_outcome(Outcome(spec, None, attempts[spec.index], wall,
                                            f"gave up after {attempts[spec.index]} tries: {why}"))
+            finished = True
         finally:
             for w in pool:
                 if w.spec is not None:
                     w.kill()
+                elif finished and _WARM is not None and not w.in_process_plugins and w.proc.is_alive():
+                    _WARM.append((key, w))
+                    while len(_WARM) > _WARM_MAX:        # the oldest goes
+                        _WARM.pop(0)[1].stop()
                 else:
                     w.stop()
 
