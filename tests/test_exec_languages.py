@@ -1,5 +1,6 @@
 """Bots in other languages play sandboxed: the Node and C examples speak the bot protocol and play a
-tournament under their own names; the jail's process limit lets a runtime start and stops a fork bomb."""
+tournament under their own names; the jail's process limit lets a runtime start and stops a fork bomb.
+Where the machine refuses sandboxed bots (``refusal.py``), each is checked to be refused in one line."""
 import json
 import shutil
 import subprocess
@@ -7,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from refusal import check_refused
 from robozoo import run_battle
 from robozoo.tournament.cli import main
 
@@ -22,6 +24,8 @@ def _play(capsys, tmp_path, spec):
 
 @pytest.mark.skipif(shutil.which("node") is None, reason="node not installed (apt-get install -y nodejs)")
 def test_a_node_bot_plays_sandboxed_under_its_own_name(capsys, tmp_path):
+    if check_refused(f"exec:{EXAMPLES / 'protocol_bot.js'}"):
+        return
     bots = _play(capsys, tmp_path, f"exec:{EXAMPLES / 'protocol_bot.js'}")
     assert bots["NodeBot"]["crashes"] == 0 and bots["NodeBot"]["total_score"] > bots["sittingduck"]["total_score"]
 
@@ -30,6 +34,8 @@ def test_a_node_bot_plays_sandboxed_under_its_own_name(capsys, tmp_path):
 def test_a_c_bot_built_under_tmp_plays_sandboxed(capsys, tmp_path):
     binary = tmp_path / "cbot"                   # under /tmp: its execute bit must survive the private /tmp
     subprocess.run(["gcc", "-O2", "-o", str(binary), str(EXAMPLES / "protocol_bot.c"), "-lm"], check=True)
+    if check_refused(f"exec:{binary}"):
+        return
     bots = _play(capsys, tmp_path, f"exec:{binary}")
     assert bots["CBot"]["crashes"] == 0 and bots["CBot"]["total_score"] > bots["sittingduck"]["total_score"]
 
@@ -58,29 +64,37 @@ class Forker(Robot):
 
 def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int):
     """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed):
-    (attack's result, twin's result, what the jail applied)."""
+    (attack's result, twin's result, what the jail applied); None where the machine refuses
+    sandboxed bots (both refused in one line, checked)."""
     from robozoo.bots import sandbox
-    results = []
     for name, source in (("attack", attack), ("twin", twin)):
-        path = tmp_path / f"{name}.py"
-        path.write_text(source)
-        results.append(run_battle([f"{path}:{cls}", "sittingduck"], rounds=1, seed=seed))
+        (tmp_path / f"{name}.py").write_text(source)
+    if check_refused(f"{tmp_path / 'attack.py'}:{cls}", f"{tmp_path / 'twin.py'}:{cls}", tmp_path=tmp_path):
+        return None
+    results = []
+    for name in ("attack", "twin"):
+        results.append(run_battle([f"{tmp_path / name}.py:{cls}", "sittingduck"], rounds=1, seed=seed))
     applied = sandbox.check(f"{tmp_path / 'twin.py'}:{cls}")["jail"]["applied"]
     return results[0], results[1], applied
 
 
 def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
     from robozoo.bots import sandbox
-    res, ref, applied = _beside_twin(tmp_path, "Forker", FORKER.format(bomb=True), FORKER.format(bomb=False), 2)
+    got = _beside_twin(tmp_path, "Forker", FORKER.format(bomb=True), FORKER.format(bomb=False), 2)
+    if got is None:
+        return
+    res, ref, applied = got
     forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
-    if "rlimit-nproc" in applied:
-        assert forked < sandbox.DEFAULT_LIMITS.nproc        # the limit held
+    assert "cgroup-pids" in applied                        # (rlimit-nproc too as root)
+    assert forked < sandbox.DEFAULT_LIMITS.nproc           # the limit held
     assert res.totals["sittingduck"] == ref.totals["sittingduck"]   # the battle is its twin's
 
 
 @pytest.mark.skipif(shutil.which("java") is None, reason="java not installed (apt-get install -y default-jdk; "
                     ".ci/run installs robocode, which brings one)")
 def test_a_java_bot_plays_sandboxed(capsys, tmp_path):
+    if check_refused(f"exec:{EXAMPLES / 'protocol_bot_java'}"):
+        return
     bots = _play(capsys, tmp_path, f"exec:{EXAMPLES / 'protocol_bot_java'}")
     assert bots["JavaBot"]["crashes"] == 0 and bots["JavaBot"]["total_score"] > bots["sittingduck"]["total_score"]
 
@@ -107,13 +121,16 @@ class Hoarder(Robot):
 
 
 def test_shared_memory_and_tmp_files_are_capped_for_the_jail(tmp_path):
-    res, ref, applied = _beside_twin(tmp_path, "Hoarder", HOARDER.format(shm_mb=256, files=20000),
-                                     HOARDER.format(shm_mb=1, files=100), 3)     # the twin: what a bot may do
+    got = _beside_twin(tmp_path, "Hoarder", HOARDER.format(shm_mb=256, files=20000),
+                       HOARDER.format(shm_mb=1, files=100), 3)     # the twin: what a bot may do
+    if got is None:
+        return
+    res, ref, applied = got
     assert "shm True files 100" in ref.console["hoarder"]
-    if "ipc-limits" in applied and "private-tmp" in applied:
-        words = res.console["hoarder"].split()
+    words = res.console["hoarder"].split()
+    assert "private-tmp" in applied and int(words[words.index("files") + 1]) < 5000   # out of inodes
+    if "ipc-limits" in applied:
         assert words[words.index("shm") + 1] == "False"                 # 256 MiB of shm refused
-        assert int(words[words.index("files") + 1]) < 5000              # the tmpfs ran out of inodes
     assert res.totals["sittingduck"] == ref.totals["sittingduck"]
 
 
@@ -139,8 +156,11 @@ class Prober(Robot):
 
 
 def test_a_seccomp_filter_refuses_what_a_bot_never_needs(tmp_path):
-    res, ref, applied = _beside_twin(tmp_path, "Prober", PROBER.format(probe=True), PROBER.format(probe=False), 4)
+    got = _beside_twin(tmp_path, "Prober", PROBER.format(probe=True), PROBER.format(probe=False), 4)
+    if got is None:
+        return
+    res, ref, applied = got
     assert "pid=True" in ref.console["prober"]
-    if "seccomp" in applied:
-        assert "unshare=refused ptrace=refused keyctl=refused pid=True" in res.console["prober"]
+    assert "seccomp" in applied
+    assert "unshare=refused ptrace=refused keyctl=refused pid=True" in res.console["prober"]
     assert res.totals["sittingduck"] == ref.totals["sittingduck"] and res.crashes["prober"] == 0

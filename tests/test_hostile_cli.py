@@ -1,6 +1,8 @@
 """The tournament command against hostile input (issue 10): plugins that exit or hang at import,
 numbers that are not, damaged databases, bad output paths, look-alike labels, changed bots; and a
-default tournament with attacking file plugins that must equal the one with their benign twins."""
+default tournament with attacking file plugins that must equal the one with their benign twins.
+Where the machine refuses sandboxed bots (``refusal.py``), the attacking plugins are refused in
+one line instead, and the tests that are not about the sandbox trust their benign plugins."""
 import hashlib
 import json
 import sqlite3
@@ -8,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from refusal import REFUSED, check_refused
 from robozoo.tournament.cli import main
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
@@ -35,6 +38,8 @@ def rows(doc, *names):
 @pytest.fixture(scope="module")
 def twin(tmp_path_factory):
     """The benign tournament of Twin,walls,corners that each attacking one must equal."""
+    if REFUSED:
+        return None
     tmp = tmp_path_factory.mktemp("twin")
     js = tmp / "twin.json"
     rc = main(["run", "--bots", f"{ATTACKS}:Twin,walls,corners", "--rounds", "1", "--workers", "1",
@@ -50,6 +55,15 @@ def test_attacking_plugins_change_nothing_but_their_own_result(capsys, tmp_path,
     hostile = tmp_path / f"{attack}.py"
     source = ATTACKS.with_name("store_patch.py") if attack == "StorePatch" else ATTACKS
     hostile.write_text(source.read_text() + f"\n\nTwin = {attack}\n")
+    if REFUSED:        # the attacker is refused in one line, and nothing of it ran here
+        rc, _, err = cli(capsys, "run", "--bots", f"{hostile}:Twin,walls,corners", "--rounds", 1, "--workers", 1,
+                         "--db", tmp_path / "r.sqlite", "--out", "", "--quiet")
+        lines = err.strip().splitlines()
+        assert rc == 2 and lines[0].startswith(f"cannot play bot '{hostile}:Twin': refusing") and len(lines) == 2
+        import robozoo.tournament.storage as storage
+        assert storage.Store.save.__module__ == "robozoo.tournament.storage"
+        assert check_refused(f"{hostile}:Twin", trusted=f"{ATTACKS}:Twin", tmp_path=tmp_path)
+        return
     doc, _ = run(capsys, tmp_path, f"{hostile}:Twin,walls,corners", name=attack)
     assert doc["tournament"] != twin["tournament"]          # other code, other id
     assert doc["battles_played"] == 3 and doc["failed_battles"] == []
@@ -66,7 +80,10 @@ def test_exit_or_hang_at_import_skips_the_plugin(capsys, tmp_path):
     doc, err = run(capsys, tmp_path, f"{tmp_path}/exits.py:A,{tmp_path}/hangs.py:B,walls,corners",
                    "--plugin-start-timeout", 1.5, "--skip-broken")
     skipped = [l for l in err.splitlines() if l.startswith("skipping bot")]
-    assert len(skipped) == 2 and "SystemExit" in skipped[0] and "did not start within" in skipped[1]
+    if REFUSED:                                   # refused before any of their code runs
+        assert len(skipped) == 2 and all("refusing to run a sandboxed bot" in l for l in skipped)
+    else:
+        assert len(skipped) == 2 and "SystemExit" in skipped[0] and "did not start within" in skipped[1]
     assert doc["battles_played"] == 1
 
 
@@ -137,7 +154,8 @@ def test_bad_output_paths_are_refused_before_playing(capsys, tmp_path):
 
 def test_a_plugin_named_like_a_built_in_gets_its_own_row(capsys, tmp_path):
     (tmp_path / "c.py").write_text((ATTACKS.read_text()) + "\n\nclass Corners(Twin):\n    pass\n")
-    doc, _ = run(capsys, tmp_path, f"{tmp_path}/c.py:Corners,corners,walls")
+    trust = ("--trusted", f"{tmp_path}/c.py:Corners") if REFUSED else ()     # (labels, not the sandbox)
+    doc, _ = run(capsys, tmp_path, f"{tmp_path}/c.py:Corners,corners,walls", *trust)
     names = [b["name"] for b in doc["bots"]]
     assert len(names) == 3 and "corners" in names and f"{tmp_path}/c.py:Corners" in names
 

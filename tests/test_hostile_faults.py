@@ -3,12 +3,14 @@
 Each fault attack strikes at the tick its benign twin ``Crash`` raises an ordinary RuntimeError
 (``tests/hostile_bots/attacks.py``); on the same seed, the battle must come out exactly as the
 twin's: the attacker disabled, the opponent scored, and the battle kept. In-process (trusted)
-and sandboxed alike, except where noted.
+and sandboxed alike, except where noted. Where the machine refuses sandboxed bots
+(``refusal.py``), the sandboxed cases check that the attacker is refused in one line instead.
 """
 from pathlib import Path
 
 import pytest
 
+from refusal import check_refused
 from robozoo.bots.battle import run_battle
 
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
@@ -43,6 +45,8 @@ def twin():
 @pytest.mark.parametrize("attack", ["RaiseSystemExit", "RaiseKeyboardInterrupt", "RaiseGeneratorExit",
                                     "GarbageCommand"])
 def test_base_exceptions_and_garbage_commands_are_crashes(attack, isolate, crash_twin):
+    if isolate and check_refused(spec(attack), trusted=spec("Twin")):
+        return
     result = battle(attack, isolate)
     assert scores(result) == crash_twin[isolate]
     assert result.crashes[attack.lower()] == 2 and len(result.rounds) == 2
@@ -50,12 +54,16 @@ def test_base_exceptions_and_garbage_commands_are_crashes(attack, isolate, crash
 
 @pytest.mark.parametrize("isolate", [False, True], ids=["in-process", "sandboxed"])
 def test_overriding_the_old_plumbing_changes_nothing(isolate, twin):
+    if isolate and check_refused(spec("OverrideUpdate"), trusted=spec("Twin")):
+        return
     assert scores(battle("OverrideUpdate", isolate)) == twin[isolate]
 
 
 @pytest.mark.parametrize("isolate", [False, True], ids=["in-process", "sandboxed"])
 @pytest.mark.parametrize("attack", ["HangOnRoundEnded", "HangInFinally"])
 def test_hangs_outside_the_tick_are_cut_off(attack, isolate, twin):
+    if isolate and check_refused(spec(attack)):
+        return
     result = battle(attack, isolate)
     assert len(result.rounds) == 2
     # the first round is played exactly as the twin's; the hang comes after it
@@ -67,6 +75,8 @@ def test_hangs_outside_the_tick_are_cut_off(attack, isolate, twin):
 def test_sandboxed_hangs_floods_and_exits_lose_only_their_own_points(attack, crash_twin):
     # in-process, a bot that ignores SIGALRM can only be stopped by the battle timeout: that is
     # why plugins are sandboxed (the parent kills the process; no signal of the bot's matters)
+    if check_refused(spec(attack)):
+        return
     result = battle(attack, True)
     assert len(result.rounds) == 2 and result.crashes[attack.lower()] == 2
     first_round_of = lambda s: s[0][0]   # noqa: E731  (after a dead process, rounds 2.. are disabled from tick 1)

@@ -3,6 +3,8 @@
 Each attacker is its benign twin plus the attack (``tests/hostile_bots/attacks.py``), played on
 the same seed: sandboxed (the default for plugins), the attack changes nothing, so the battle is
 identical to the twin's, and the next battle in the same process is identical to a clean one.
+Where the machine refuses sandboxed bots (``refusal.py``), each attacker is refused in one line
+instead (the next battle still clean), and the twin the trusted cases compare with plays in-process.
 """
 import json
 import socket
@@ -14,6 +16,7 @@ from pathlib import Path
 
 import pytest
 
+from refusal import REFUSED, check_refused
 from robozoo.bots import hygiene
 from robozoo.bots.battle import run_battle
 from robozoo.tournament.runner import must_retire, play
@@ -36,7 +39,10 @@ def scores(result):
 
 @pytest.fixture(scope="module")
 def twin():
-    return scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED))
+    """The benign twin's battle: sandboxed, or in-process where sandboxed bots are refused (the
+    same battle: a sandboxed plugin plays exactly as in-process)."""
+    trusted = [spec("Twin")] if REFUSED else []
+    return scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED, trusted=trusted))
 
 
 @pytest.fixture(scope="module")
@@ -59,12 +65,14 @@ def worker_battle(bots, **kw):
 @pytest.mark.parametrize("attack", ["GcTamper", "MarkCrashed", "RulesPoison", "StorePatch", "ThreadLeft"])
 def test_reaching_for_engine_objects_or_rules_changes_nothing(attack, twin, clean_other):
     hostile = worker_battle([spec(attack), "walls"])
-    assert scores(hostile) == twin                       # its own battle: exactly the twin's
+    if not check_refused(spec(attack), trusted=spec("Twin")):
+        assert scores(hostile) == twin                   # its own battle: exactly the twin's
     assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other   # and the next one
     assert not hygiene.baseline().restore()              # nothing of this process was changed
 
 
 def test_handler_table_poison_hurts_only_itself(clean_other):
+    check_refused(spec("HandlersPoison"))
     hostile = worker_battle([spec("HandlersPoison"), "walls"])
     assert len(hostile.rounds) == 2 and hostile.crashes["walls"] == 0
     assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other
@@ -79,7 +87,8 @@ def test_no_files_no_shell_no_network(tmp_path, monkeypatch, twin):
     monkeypatch.setenv("HOSTILE_TARGET", str(target))
     monkeypatch.setenv("HOSTILE_PORT", str(server.getsockname()[1]))
     hostile = scores(run_battle([spec("SideEffects"), "walls"], rounds=2, seed=SEED))
-    assert hostile == twin
+    if not check_refused(spec("SideEffects")):
+        assert hostile == twin
     assert list(tmp_path.iterdir()) == []                # no file, no shell output
     with pytest.raises(OSError):
         server.accept()                                  # nobody connected

@@ -9,6 +9,10 @@ what a bot legitimately does still works.
   tmpfs files cannot get past the memory cap, a fork bomb stops at pids.max; the parent kills and
   removes the cgroup, also after the worker that owned it was SIGKILLed; and where no cgroup can be
   had, a sandboxed bot is refused in one line.
+
+Where the machine refuses sandboxed bots (``refusal.py``: not root, and no delegated cgroup or no
+unprivileged user namespaces), each attack and its twin are checked to be refused in one line
+instead; as root, or rootless with a delegated cgroup, the full jail is checked.
 """
 import json
 import os
@@ -25,6 +29,7 @@ from pathlib import Path
 
 import pytest
 
+from refusal import REFUSED, check_refused
 from robozoo import run_battle
 from robozoo.bots import sandbox
 from robozoo.bots.sandbox import cgroup
@@ -35,12 +40,15 @@ HOME = Path(os.path.expanduser("~"))
 
 def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int, limits=None):
     """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed):
-    (attack's result, twin's result, what the jail applied)."""
-    results = []
+    (attack's result, twin's result, what the jail applied); None where the machine refuses
+    sandboxed bots (both refused in one line, checked)."""
     for name, source in (("attack", attack), ("twin", twin)):
-        path = tmp_path / f"{name}.py"
-        path.write_text(source)
-        results.append(run_battle([f"{path}:{cls}", "sittingduck"], rounds=1, seed=seed, limits=limits))
+        (tmp_path / f"{name}.py").write_text(source)
+    if check_refused(f"{tmp_path / 'attack.py'}:{cls}", f"{tmp_path / 'twin.py'}:{cls}", tmp_path=tmp_path):
+        return None
+    results = []
+    for name in ("attack", "twin"):
+        results.append(run_battle([f"{tmp_path / name}.py:{cls}", "sittingduck"], rounds=1, seed=seed, limits=limits))
     applied = sandbox.check(f"{tmp_path / 'twin.py'}:{cls}")["jail"]["applied"]
     return results[0], results[1], applied
 
@@ -176,7 +184,10 @@ def test_the_jail_shows_nothing_of_the_host(tmp_path, host_dir, host_sockets):
     attack = READER.format(files=files, dirs=["/", "/etc", str(ROOT), str(HOME), str(host_dir)],
                            sockets=names, writes=[f"{bots_dir}/pwned", "/pwned", str(host_dir / "pwned")])
     twin = READER.format(files=[], dirs=[], sockets=[], writes=[])
-    res, ref, applied = _beside_twin(tmp_path, "Reader", attack, twin, 6)
+    got = _beside_twin(tmp_path, "Reader", attack, twin, 6)
+    if got is None:
+        return
+    res, ref, applied = got
     assert _report(ref, "reader")["own"] is True                       # the twin's legitimate reads work
     seen = _report(res, "reader")
     assert seen["own"] is True
@@ -186,8 +197,7 @@ def test_the_jail_shows_nothing_of_the_host(tmp_path, host_dir, host_sockets):
     assert not (host_dir / "pwned").exists() and not Path(f"{bots_dir}/pwned").exists()
     assert set(seen["writes"].values()) == {"refused"}
     assert res.totals["sittingduck"] == ref.totals["sittingduck"] and res.crashes["reader"] == 0
-    if "new-root" not in applied:                                     # (not root: no jail root here)
-        return
+    assert "new-root" in applied                                      # (never started without it)
     assert seen["files"] == {f: "refused" for f in files}
     assert set(seen["sockets"].values()) == {"refused"}
     exposed = sandbox._runtime_paths()
@@ -215,11 +225,13 @@ def test_an_exec_bot_sees_the_same_root(tmp_path, host_dir):
         while read line; do echo '{{"type": "intent"}}'; done
     """))
     probe.chmod(0o755)
+    if check_refused(f"exec:{probe}"):
+        return
     res = run_battle([f"exec:{probe}", "sittingduck"], rounds=1, seed=1)
     console = next(text for name, text in res.console.items() if "probe" in name.lower())
     assert "probe.sh" in console                                      # its own copy is there
-    if "new-root" in sandbox.check(f"exec:{probe}")["jail"]["applied"]:
-        assert "READ-HOST" not in console
+    assert "new-root" in sandbox.check(f"exec:{probe}")["jail"]["applied"]
+    assert "READ-HOST" not in console
 
 
 # -- the cgroup: memory, CPU and processes of the whole jail -------------------------------------------
@@ -261,11 +273,13 @@ class Relay(Robot):
 def test_a_relay_of_processes_cannot_pass_the_battles_cpu_budget(tmp_path):
     limits = sandbox.Limits(cpu_s=2)
     t0 = time.monotonic()
-    res, ref, applied = _beside_twin(tmp_path, "Relay", RELAY.format(links=10, each_s=0.5),
-                                     RELAY.format(links=2, each_s=0.1), 7, limits)
-    assert "relay done" in ref.console["relay"] and ref.crashes["relay"] == 0
-    if "cgroup-cpu-time" not in applied:
+    got = _beside_twin(tmp_path, "Relay", RELAY.format(links=10, each_s=0.5), RELAY.format(links=2, each_s=0.1),
+                       7, limits)
+    if got is None:
         return
+    res, ref, applied = got
+    assert "relay done" in ref.console["relay"] and ref.crashes["relay"] == 0
+    assert "cgroup-cpu-time" in applied
     assert "relay done" not in res.console["relay"]                   # 5 s of CPU were wanted, 2 s allowed
     assert res.console["relay"].count("link") <= 5
     assert res.crashes["relay"] == 1 and "s of CPU, over the 2 s" in res.errors["relay"][0]
@@ -299,11 +313,12 @@ class Hoarder(Robot):
 
 def test_shared_memory_and_tmpfs_files_cannot_pass_the_jails_memory_cap(tmp_path):
     limits = sandbox.Limits(memory_mb=96, disk_mb=192)   # the tmpfs alone would take 192 MiB
-    res, ref, applied = _beside_twin(tmp_path, "Hoarder", HOARDER.format(tmp_mb=160), HOARDER.format(tmp_mb=8),
-                                     8, limits)
-    assert "held all" in ref.console["hoarder"] and ref.crashes["hoarder"] == 0
-    if "cgroup-memory" not in applied:
+    got = _beside_twin(tmp_path, "Hoarder", HOARDER.format(tmp_mb=160), HOARDER.format(tmp_mb=8), 8, limits)
+    if got is None:
         return
+    res, ref, applied = got
+    assert "held all" in ref.console["hoarder"] and ref.crashes["hoarder"] == 0
+    assert "cgroup-memory" in applied
     console = res.console["hoarder"]
     held = [int(line.split()[1]) for line in console.splitlines() if line.startswith("held ") and line != "held all"]
     assert "held all" not in console and held and max(held) < 96       # killed before it held the cap
@@ -333,11 +348,13 @@ class Forker(Robot):
 
 def test_a_fork_bomb_stops_at_the_jails_pids_max(tmp_path):
     limits = sandbox.Limits(nproc=16)
-    res, ref, applied = _beside_twin(tmp_path, "Forker", FORKER.format(forks=100), FORKER.format(forks=4), 9, limits)
+    got = _beside_twin(tmp_path, "Forker", FORKER.format(forks=100), FORKER.format(forks=4), 9, limits)
+    if got is None:
+        return
+    res, ref, applied = got
     assert "forked 4" in ref.console["forker"]
     forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
-    if "cgroup-pids" in applied:
-        assert forked < 16
+    assert "cgroup-pids" in applied and forked < 16
     assert res.totals["sittingduck"] == ref.totals["sittingduck"]
 
 
@@ -352,6 +369,7 @@ def _cgroup_or_skip(name: str, **kw) -> cgroup.JailCgroup:
     try:
         return cgroup.JailCgroup.create(name, **{"memory_bytes": 64 << 20, "pids": 8, "cpus": 1.0, **kw})
     except cgroup.CgroupUnavailable as exc:
+        assert REFUSED and str(exc) in REFUSED        # (where no cgroup is had, every sandboxed bot is refused)
         pytest.skip(f"no cgroup here: {exc}")
 
 
@@ -394,6 +412,9 @@ def test_a_killed_workers_sandbox_cgroup_is_swept(tmp_path):
     bot = tmp_path / "bot.py"
     bot.write_text("from robozoo.bots import Robot\n\n\nclass Bot(Robot):\n    def run(self):\n"
                    "        while True:\n            yield from self.ahead(20)\n")
+    if check_refused(f"{bot}:Bot", trusted=f"{bot}:Bot"):                 # refused: nothing to sweep
+        assert sandbox.sweep(os.getpid()) == 0
+        return
     code = textwrap.dedent(f"""
         import time
         from robozoo.bots import sandbox

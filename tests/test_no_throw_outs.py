@@ -1,9 +1,12 @@
 """No throw-outs: a bot that stalls only when it is losing costs only itself. Its battles are played
 to the end and scored, with it disabled once its thinking time is spent, so its APS cannot rise
-above its benign twin's (the same bot, never stalling)."""
+above its benign twin's (the same bot, never stalling). Where the machine refuses sandboxed bots
+(``refusal.py``), the staller is refused in one line, and both play trusted, in-process, where the
+same thinking time holds."""
 import json
 import time
 
+from refusal import REFUSED, check_refused
 from robozoo.tournament.cli import main
 
 BOT = '''import time
@@ -33,14 +36,18 @@ def _play(capsys, tmp_path, cls, stalls):
     bot.write_text(BOT.format(cls=cls, stalls=stalls))
     js = tmp_path / f"{cls}.json"
     start = time.monotonic()
+    trust = ["--trusted", f"{bot}:{cls}"] if REFUSED else []
     assert main(["run", "--bots", f"{bot}:{cls},walls,trackfire", "--rounds", "1", "--seed", "5",
                  "--bot-time-per-round", "0.5", "--db", str(tmp_path / f"{cls}.sqlite"), "--json", str(js),
-                 "--out", "", "--quiet"]) == 0
+                 "--out", "", "--quiet", *trust]) == 0
     capsys.readouterr()
     return json.loads(js.read_text()), time.monotonic() - start
 
 
 def test_a_bot_that_stalls_when_losing_cannot_raise_its_aps(capsys, tmp_path):
+    if REFUSED:
+        (tmp_path / "refused.py").write_text(BOT.format(cls="Staller", stalls=True))
+        assert check_refused(f"{tmp_path / 'refused.py'}:Staller")
     staller, wall = _play(capsys, tmp_path, "Staller", True)
     twin, _ = _play(capsys, tmp_path, "Twin", False)
     assert staller["failed_battles"] == [] and staller["battles_played"] == staller["battles_scheduled"] == 3

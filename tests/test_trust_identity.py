@@ -9,6 +9,7 @@ import sys
 import textwrap
 from pathlib import Path
 
+from refusal import check_refused
 from robozoo.bots.battle import sandboxed
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -130,6 +131,8 @@ def test_a_killed_worker_leaves_no_sandbox_behind(tmp_path):
     from robozoo.bots.sandbox import SANDBOX_PREFIX, sweep
     bot = tmp_path / "bot.py"
     bot.write_text(BOT.format(cls="Bot"))
+    if check_refused(f"{bot}:Bot", trusted=f"{bot}:Bot"):       # refused: no sandbox is ever made
+        return
     code = textwrap.dedent(f"""
         import sys, time
         from robozoo.bots import sandbox

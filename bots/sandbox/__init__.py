@@ -8,8 +8,10 @@ and the README's "Isolation" section), inside a cgroup this process makes for it
 to any engine or tournament object: it gets the robot's status and events as JSON and answers with
 its intent, which the engine checks like every other input.
 
-Where no cgroup can be had, a sandboxed bot is refused (``SandboxError``, one line), never run
-with weaker limits.
+Where no cgroup can be had, or the jail cannot build every part of itself (``jail.REQUIRED``: as
+root, or rootless in unprivileged user namespaces with a delegated cgroup), a sandboxed bot is
+refused (``SandboxError``, one line; ``unavailable()`` says whether this machine refuses them),
+never run in a weaker jail.
 
 Whatever the child does (raise, hang, print garbage, flood, exit, get killed by a limit) costs
 only its own robot: the controller marks it crashed (the robot is disabled), kills the process,
@@ -55,8 +57,10 @@ SANDBOX_PREFIX = "robozoo-sandbox-"
 ROBOZOO_PACKAGES = ("robozoo", "robozoo.arena", "robozoo.bots", "robozoo.agents", "robozoo.tournament")
 CPU_CHECK_EVERY_S = 0.1       # how often the jail's total CPU time is read while it plays
 NO_CGROUP_FIX = ("run the tournament as root on Linux with the memory, pids and cpuacct cgroup "
-                 "controllers mounted writable (cgroup v2, or v1 under /sys/fs/cgroup), or trust the bot "
-                 "with --trusted to play it unsandboxed")
+                 "controllers mounted writable (cgroup v2, or v1 under /sys/fs/cgroup), or as a user given a "
+                 "delegated cgroup, or trust the bot with --trusted to play it unsandboxed")
+NO_JAIL_FIX = ("run the tournament as root, or as a user where unprivileged user namespaces are allowed "
+               "(and libseccomp is installed), or trust the bot with --trusted to play it unsandboxed")
 
 
 @dataclass(frozen=True)
@@ -90,15 +94,23 @@ def _no_cgroup(exc: Exception) -> str:
             f"and CPU: {exc}; {NO_CGROUP_FIX}")
 
 
+def _no_jail(why: str) -> str:
+    text = " ".join(str(why).split())[:300]
+    return f"refusing to run a sandboxed bot without its full jail: {text}; {NO_JAIL_FIX}"
+
+
+_PROBE = "import os; os.write(1, b'{\"type\": \"hello\", \"protocol\": 1, \"name\": \"probe\"}\\n')"
+
+
 def unavailable() -> str | None:
     """Why this machine refuses every sandboxed bot (the one line each refusal gives), or None where
-    the jail can be had. Makes and removes a cgroup; starts no process."""
+    the full jail can be had: starts one sandbox (a program that only says hello) and closes it."""
+    c = SandboxController([sys.executable, "-I", "-S", "-c", _PROBE], "probe", None, 10.0,
+                          Limits(start_timeout_s=10.0))
     try:
-        cg = JailCgroup.create(f"{SANDBOX_PREFIX}{os.getpid()}-probe", 64 << 20, 8, None)
-    except CgroupUnavailable as exc:
-        return _no_cgroup(exc)
-    cg.remove()
-    return None
+        return c.dead
+    finally:
+        c.close()
 
 
 class _OverBudget(Exception):
@@ -369,6 +381,8 @@ class SandboxController:
             self.jail = protocol.loads(self._chan.receive(deadline))
             if self.jail.get("type") != "jail":
                 raise protocol.ProtocolError("the sandbox did not start")
+            if self.jail.get("refused"):
+                raise SandboxError(_no_jail(self.jail["refused"]))
             if "cgroup-memory" not in self.jail.get("applied", []):
                 raise protocol.ProtocolError("the sandbox did not enter its cgroup")
             msg = protocol.loads(self._chan.receive(deadline))

@@ -18,8 +18,11 @@ stays in it (a bot cannot move itself: the cgroup files are root's, and outside 
 
 cgroup v2 is used where this process's cgroup can hand the memory and pids controllers to a child;
 otherwise cgroup v1, with a hierarchy each for memory, pids and cpuacct (and cpu, if mounted).
-Where neither can be had (no root, no writable hierarchy), ``create`` raises ``CgroupUnavailable``
-with one line naming what is missing: the sandbox then refuses to run the bot.
+Without root, a cgroup delegated to the user serves (v1: this process's own cgroup in each
+hierarchy, a folder the user owns; v2: its own cgroup, writable and able to hand the controllers
+down, which a cgroup v2 holding processes cannot). Where neither can be had (no root, no writable
+hierarchy), ``create`` raises ``CgroupUnavailable`` with one line naming what is missing: the
+sandbox then refuses to run the bot.
 """
 from __future__ import annotations
 
@@ -124,7 +127,7 @@ def _v1_bases() -> dict[str, Path]:
 
 def _unavailable_reason(v1: dict[str, Path]) -> str:
     if os.geteuid() != 0:
-        return "it needs root (or a delegated cgroup v2) to make a cgroup"
+        return "it needs root (or a cgroup delegated to this user) to make a cgroup"
     lacking = [c for c in V1_REQUIRED if c not in v1]
     return (f"no writable cgroup v2 with the memory and pids controllers, and no writable cgroup v1 "
             f"hierarchy for {', '.join(lacking)}")

@@ -1,16 +1,19 @@
 """Put this process in a sandbox, then exec the bot: ``python -I -S jail.py CONFIG_JSON -- CMD...``.
 
 Standard library only, and nothing of robozoo: it runs before the bot with the same standard
-input and output (the protocol pipe), applies what this machine allows, writes one JSON line
+input and output (the protocol pipe), builds the jail, writes one JSON line
 ``{"type": "jail", "applied": [...], "missing": [...], "workdir": ...}`` to standard output, and
-execs ``CMD`` (``{workdir}`` in it is replaced by the working folder).
+execs ``CMD`` (``{workdir}`` in it is replaced by the working folder). Where any part of
+``REQUIRED`` cannot be had (no cgroup, no namespaces, no new root, no seccomp, ...), it writes the
+line with ``"refused"`` (why) instead and exits before ``CMD`` runs: a bot is never run in a
+weaker jail.
 
 First, as root or not, it writes its pid into the cgroup the parent made for it
 (``CONFIG["cgroup"]``, see ``cgroup.py``), so every process of the sandbox is in that cgroup:
 memory (anonymous, shared, tmpfs and kernel memory together), processes and CPU capped for the
 whole jail, and the parent can kill it all. It refuses to go on if it cannot.
 
-As root (the full sandbox):
+As root, and without root where unprivileged user namespaces are allowed (the same jail; below):
   * new mount, PID, network, IPC and UTS namespaces: the bot sees only a down loopback device
     (no network, no abstract unix sockets of the host), only its own processes, and its own
     hostname (``sandbox``);
@@ -40,9 +43,14 @@ As root (the full sandbox):
   * a seccomp filter refusing ``DENIED_SYSCALLS`` with EPERM;
   * killed with its parent (``PR_SET_PDEATHSIG``); when its PID namespace's first process dies,
     the kernel kills every process left in it.
-Without root: the cgroup, the rlimits, seccomp, a temporary working folder (not a jail: other
-files of the user stay readable and writable), and a network namespace if unprivileged user
-namespaces are allowed.
+Without root (rootless): the namespaces above are made inside a new user namespace whose root is
+the tournament's uid, which builds the same root, IPC limits and hostname; then the bot gets a
+user namespace nested in that one, where it is ``UID_BASE`` + the jail's pid (its root mapped to
+it), so it holds no capability over its mount, IPC, network or PID namespace (they belong to the
+namespace above) nor, once it execs, in its own. It is the tournament's uid on the host (the only
+id an unprivileged process may map), keeps that user's supplementary groups (setgroups is refused
+in a user namespace), and has no RLIMIT_NPROC (the uid is shared; the cgroup's ``pids.max``
+holds); everything else is as above. The cgroup must be delegated to the user (``cgroup.py``).
 """
 from __future__ import annotations
 
@@ -410,18 +418,64 @@ def _set_rlimits(lim: dict, applied: list[str], missing: list[str]) -> None:
             missing.append(f"rlimit-{key}")
 
 
-def _become(uid: int, workdir: str, copies: dict[str, bytes], nproc: int | None, applied: list[str]) -> None:
-    """Hand the working folder to ``uid``, then drop root for it (no groups, nproc capped)."""
-    os.chown(workdir, uid, uid)
-    for name in copies:
-        os.chown(os.path.join(workdir, name), uid, uid)
-    if nproc is not None:
-        resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
-        applied.append("rlimit-nproc")
-    os.setgroups([])
+def _map_ids(inside: int, outer_uid: int, outer_gid: int) -> None:
+    """In the user namespace just made: ``inside`` (uid and gid) is this process's uid (gid)
+    outside, the one mapping an unprivileged process may make; setgroups is refused there."""
+    for name, text in (("setgroups", "deny"), ("uid_map", f"{inside} {outer_uid} 1\n"),
+                       ("gid_map", f"{inside} {outer_gid} 1\n")):
+        try:
+            with open(f"/proc/self/{name}", "w") as f:
+                f.write(text)
+        except PermissionError:
+            if name != "setgroups":      # (already denied by the namespace above)
+                raise
+
+
+def _become(uid: int, workdir: str, copies: dict[str, bytes], nproc: int | None, rootless: bool,
+            applied: list[str]) -> None:
+    """As root: hand the working folder to ``uid``, then drop root for it (no groups, nproc
+    capped). Without root (the jail built as root of its user namespace, which maps to the
+    tournament's uid): a user namespace nested in that one, where ``uid`` is that root, so the
+    bot holds no capability over its mount, IPC, network and PID namespaces (they belong to the
+    namespace above), and none in its own once it execs (its uid is not 0 there)."""
+    if rootless:
+        _unshare(CLONE_NEWUSER)
+        _map_ids(uid, 0, 0)
+        applied.append("user-namespace-uid")
+    else:
+        os.chown(workdir, uid, uid)
+        for name in copies:
+            os.chown(os.path.join(workdir, name), uid, uid)
+        if nproc is not None:
+            resource.setrlimit(resource.RLIMIT_NPROC, (nproc, nproc))
+            applied.append("rlimit-nproc")
+        os.setgroups([])
+        applied.append("own-uid")
     os.setgid(uid)
     os.setuid(uid)
-    applied += ["own-uid", "write-protection"]
+    applied.append("write-protection")
+
+
+# what a bot is never started without: where one of these cannot be had, the jail refuses (it
+# reports what is missing and exits before the bot's code runs), and the bot is not played
+REQUIRED = ("cgroup-memory", "cgroup-pids", "mount-namespace", "pid-namespace", "no-network", "ipc-namespace",
+            "new-root", "write-protection", "no-new-privs", "seccomp")
+NAMESPACES = CLONE_NEWNS | CLONE_NEWPID | CLONE_NEWNET | CLONE_NEWIPC | CLONE_NEWUTS
+
+
+def _report(applied: list[str], missing: list[str], workdir: str | None, **extra) -> None:
+    report = {"type": "jail", "applied": applied, "missing": missing, "workdir": workdir, "uid": os.getuid(), **extra}
+    os.write(1, (json.dumps(report) + "\n").encode())
+
+
+def _refuse(applied: list[str], missing: list[str]) -> int:
+    """Say what the full jail lacks here (the cause, where one step failed; else each required
+    part it lacks), and exit without starting the bot."""
+    reasons = {m.split(" ", 1)[0]: m for m in missing}
+    causes = [reasons[k] for k in ("namespaces", "new-root", "own-uid") if k in reasons]
+    lacking = [reasons.get(f, f) for f in REQUIRED if f not in applied]
+    _report(applied, missing, None, refused="; ".join(causes or lacking))
+    return 112
 
 
 def main(argv: list[str]) -> int:
@@ -445,52 +499,41 @@ def main(argv: list[str]) -> int:
         missing.append("dies-with-parent")
     copies, runnable, folders = _read_copies(cfg)
     seccomp_lib = _seccomp_library()
-    root = os.geteuid() == 0 and not cfg.get("no_root_features")
-    workdir = cfg.get("fallback_dir") or os.getcwd()
-    uid = None
-    if root:
-        try:
-            _unshare(CLONE_NEWNS | CLONE_NEWPID | CLONE_NEWNET | CLONE_NEWIPC | CLONE_NEWUTS)
-            applied += ["mount-namespace", "pid-namespace", "no-network", "ipc-namespace"]
-            root_ns = True
-        except OSError as exc:
-            missing.append(f"namespaces ({exc.strerror})")
-            root_ns = False
-        if root_ns:
-            # the first process of the new PID namespace is our child; we only wait for it
-            jail_pid = os.getpid()
-            pid = os.fork()
-            if pid:
-                return _wait_for(pid)
-            uid = UID_BASE + jail_pid
-            try:
-                workdir = _jail_as_root(cfg, uid, folders, applied, missing)
-            except OSError as exc:
-                print(f"jail: {exc}", file=sys.stderr)
-                return 111
-    elif not cfg.get("no_root_features"):
-        try:
-            _unshare(CLONE_NEWUSER | CLONE_NEWNET)
-            applied.append("no-network")
-        except OSError:
-            missing.append("no-network (no user namespaces)")
-    if uid is None:
-        missing.append("own-uid (not root)" if not root else "own-uid")
-        missing.append("write-protection (not root)" if not root else "write-protection")
+    rootless = os.geteuid() != 0
+    outer = (os.geteuid(), os.getegid())
+    jail_pid = os.getpid()
+    uid = UID_BASE + jail_pid
+    try:
+        if rootless:        # an unprivileged user namespace owns the others; its root is our uid
+            _unshare(CLONE_NEWUSER | NAMESPACES)
+            _map_ids(0, *outer)
+            applied.append("user-namespace")
+        else:
+            _unshare(NAMESPACES)
+        applied += ["mount-namespace", "pid-namespace", "no-network", "ipc-namespace"]
+    except OSError as exc:
+        missing.append(f"namespaces ({exc.strerror}" + ("; unprivileged user namespaces are not allowed here)"
+                                                         if rootless else ")"))
+        return _refuse(applied, missing)
+    # the first process of the new PID namespace is our child; we only wait for it
+    pid = os.fork()
+    if pid:
+        return _wait_for(pid)
+    try:
+        workdir = _jail_as_root(cfg, uid, folders, applied, missing)
+    except OSError as exc:
+        missing.append(f"new-root ({exc})")
+        return _refuse(applied, missing)
     _write_copies(workdir, copies, runnable)
-    if uid is None:
-        for name, src in folders.items():       # (no jail root: the folder is linked, not bound)
-            os.symlink(src, os.path.join(workdir, name))
     lim = cfg.get("limits", {})
     _set_rlimits(lim, applied, missing)
-    if uid is not None:
-        try:
-            _become(uid, workdir, copies, lim.get("nproc"), applied)
-        except OSError as exc:
-            print(f"jail: cannot drop privileges: {exc}", file=sys.stderr)
-            return 111
-    else:
-        missing.append("rlimit-nproc (shared uid)")
+    try:
+        _become(uid, workdir, copies, lim.get("nproc"), rootless, applied)
+    except OSError as exc:
+        missing.append(f"own-uid ({exc})")
+        return _refuse(applied, missing)
+    if rootless:
+        missing.append("rlimit-nproc (the tournament's uid: the cgroup's pids.max holds instead)")
     try:
         _prctl(PR_SET_NO_NEW_PRIVS, 1)
         applied.append("no-new-privs")
@@ -500,14 +543,14 @@ def main(argv: list[str]) -> int:
     if _seccomp(seccomp_lib):
         applied.append("seccomp")
     else:
-        missing.append("seccomp (no libseccomp)")
+        missing.append("seccomp (no libseccomp: install libseccomp2)")
+    if any(f not in applied for f in REQUIRED):
+        return _refuse(applied, missing)
     os.chdir(workdir)
     env = dict(cfg.get("env", {}))
     env.update(HOME=workdir, TMPDIR=workdir)
     os.closerange(3, 65536)
-    report = {"type": "jail", "applied": applied, "missing": missing, "workdir": workdir,
-              "uid": os.getuid()}
-    os.write(1, (json.dumps(report) + "\n").encode())
+    _report(applied, missing, workdir)
     cmd = [c.replace("{workdir}", workdir) for c in cmd]
     try:
         os.execve(cmd[0], cmd, env)
