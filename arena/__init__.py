@@ -19,7 +19,9 @@ Modules:
 * for learners: ``pettingzoo_env`` (the ParallelEnv and AEC env), ``observation`` (the Box(33)
   observation), ``rewards`` (the envs' rewards), ``validation`` (action checks), ``wrappers``;
 * watching: ``render`` (drawing with OpenCV), ``replay`` (battle recordings), ``replay_html`` (the
-  browser player), ``replay_video`` (GIF and MP4).
+  browser player), ``replay_video`` (GIF and MP4);
+* ``lazy`` (code run when a module is first imported: NumPy's scalar types for ``values``, the
+  Gymnasium ids, without importing either before something else does).
 
 The native core (``_native``) is ``engines.COMPILED`` of these, compiled by ``setup.py``.
 """

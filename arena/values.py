@@ -6,18 +6,24 @@ from __future__ import annotations
 
 import math
 
+from robozoo.arena.lazy import when_imported
+
 _inf = math.inf
 
 # Exact types whose float() cannot run user code. Subclasses are ignored on purpose.
 _NUMBER_TYPES: set[type] = {float, int}
 _FLAG_TYPES: set[type] = {bool}
-try:  # numpy scalars (actions of the env, bots that compute with numpy)
-    import numpy as _np
-    _NUMBER_TYPES.update({_np.float64, _np.float32, _np.float16, _np.longdouble, _np.int8, _np.int16,
-                          _np.int32, _np.int64, _np.uint8, _np.uint16, _np.uint32, _np.uint64})
-    _FLAG_TYPES.add(_np.bool_)
-except ImportError:  # pragma: no cover
-    pass
+
+
+def _numpy_scalars(np) -> None:
+    """NumPy's scalars (actions of the env, bots that compute with NumPy), added when NumPy is
+    imported: a NumPy scalar exists only then, and a process without NumPy never imports it."""
+    _NUMBER_TYPES.update({np.float64, np.float32, np.float16, np.longdouble, np.int8, np.int16,
+                          np.int32, np.int64, np.uint8, np.uint16, np.uint32, np.uint64})
+    _FLAG_TYPES.add(np.bool_)
+
+
+when_imported("numpy", _numpy_scalars)
 
 
 def number(value: object, default: float, low: float, high: float, allow_inf: bool = False) -> float:

@@ -12,7 +12,9 @@ The common entry points, with bots resolved by name (``"walls"``, ``"sample.Wall
 Importing robozoo registers the Gymnasium id ``robozoo/Arena-v0`` and the learnable presets
 ``robozoo/Duck-v0``, ``Walls-v0`` and ``Melee-v0`` (``PRESETS``), each for ``gymnasium.make`` and, with
 ``vectorization_mode="vector_entry_point"``, ``gymnasium.make_vec``; ``gymnasium.make(
-"robozoo:robozoo/Arena-v0")`` imports it for you. The rooms are ``robozoo.arena`` (the rules and
+"robozoo:robozoo/Arena-v0")`` imports it for you. The ids are registered at once when Gymnasium is
+imported already, else the moment it is first imported (``robozoo.arena.lazy``): a process that
+never uses Gymnasium (a tournament's, a sandboxed bot's) does not import it. The rooms are ``robozoo.arena`` (the rules and
 the tick), ``robozoo.bots`` (the bot API, the registry and the shipped bots; a bot author writes
 ``from robozoo.bots import Robot``), ``robozoo.agents`` (learning) and ``robozoo.tournament``.
 """
@@ -31,7 +33,8 @@ PRESETS = {
 
 
 def register_envs() -> None:
-    """Register robozoo's Gymnasium ids (done on ``import robozoo``; the env loads on first use)."""
+    """Register robozoo's Gymnasium ids (done on ``import robozoo``, or when Gymnasium is first
+    imported after it; the env loads on first use)."""
     from gymnasium.envs.registration import register, registry
     for env_id, kwargs in {ENV_ID: {}, **PRESETS}.items():
         if env_id not in registry:
@@ -78,6 +81,8 @@ def sb3_vec_env(venv):
     return wrap(venv)
 
 
-register_envs()
+from robozoo.arena.lazy import when_imported  # noqa: E402
+
+when_imported("gymnasium.envs.registration", lambda _: register_envs())
 
 __all__ = ["ENV_ID", "PRESETS", "register_envs", "run_battle", "parallel_env", "env", "make_vec", "black_death", "sb3_vec_env"]
