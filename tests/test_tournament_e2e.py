@@ -13,7 +13,6 @@ import time
 from pathlib import Path
 
 import pytest
-from scipy import stats as sps
 
 from robozoo.tournament.cli import main
 
@@ -321,6 +320,7 @@ def test_example_plugin_package_installs_and_plays(tmp_path):
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_ttest_protocol_matches_scipy(capsys, tmp_path):
+    from scipy import stats as sps
     js = tmp_path / "tt.json"
     out, _ = run_cli(capsys, "ttest", "--bot", "spinbot", "--opponents", "walls,sittingduck", "--battles", "2,3,4",
                      "--rounds", 1, "--workers", 2, "--db", tmp_path / "t.sqlite", "--json", js, "--quiet")

@@ -5,7 +5,6 @@ import sqlite3
 
 import numpy as np
 import pytest
-from scipy import stats as sps
 
 from robozoo.arena.results import BattleResult, RoundResult
 from robozoo.arena.scoring import Score
@@ -195,6 +194,7 @@ def test_store_reports_a_bad_file_in_one_line(tmp_path):
 
 # -- statistics -------------------------------------------------------------------------------
 def test_welch_ttest_matches_scipy():
+    from scipy import stats as sps
     a = [50.0, 52.0, 47.6, 49.9]
     b = [70.0, 90.0, 94.2, 96.4]
     w = stats.welch_ttest(a, b)

@@ -11,7 +11,6 @@ from dataclasses import asdict, dataclass
 from typing import Sequence
 
 import numpy as np
-from scipy import stats
 
 
 @dataclass
@@ -40,6 +39,7 @@ def welch_ttest(a: Sequence[float], b: Sequence[float], alpha: float = 0.05) -> 
     b = np.asarray(b, dtype=float)
     if len(a) < 2 or len(b) < 2:
         raise ValueError("the t-test needs at least two values per sample (give --battles at least two counts)")
+    from scipy import stats           # on use: scipy.stats takes about a second to import
     with warnings.catch_warnings():   # constant samples (e.g. always 100 %) give nan, said in the table
         warnings.simplefilter("ignore", RuntimeWarning)
         res = stats.ttest_ind(a, b, equal_var=False)
@@ -60,5 +60,6 @@ def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
     if len(v) < 2:
         m = float(v.mean()) if len(v) else 0.0
         return m, m
+    from scipy import stats
     half = stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / np.sqrt(len(v))
     return float(v.mean() - half), float(v.mean() + half)
