@@ -5,9 +5,11 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-PACKAGES = sorted(p.parent for p in ROOT.glob("*/**/__init__.py")
-                  if not any(part.startswith(".") or part in ("build", "tests", "examples", "runs") for part in
-                             p.relative_to(ROOT).parts))
+_SKIP = ("build", "tests", "examples", "runs")
+PACKAGES = sorted(p.parent for top in ROOT.iterdir()       # the top level first: .venv is not walked
+                  if top.is_dir() and not top.name.startswith(".") and top.name not in _SKIP
+                  for p in top.glob("**/__init__.py")
+                  if not any(part.startswith(".") or part in _SKIP for part in p.relative_to(ROOT).parts))
 
 
 @pytest.mark.parametrize("package", PACKAGES, ids=lambda p: str(p.relative_to(ROOT)))
