@@ -236,11 +236,13 @@ def test_a_short_real_engine_battle(workdir, tmp_path, capsys):
 
 def test_a_robot_jar_and_a_class_folder_play_through_the_bridge(circler, workdir, tmp_path, capsys):
     """A robot that is no sample, compiled here, plays a bridged robozoo bot in the real engine:
-    from its jar (named by the jar's properties, with its version) and from its class folder."""
+    from its jar (named by the jar's properties, with its version) and from its class folder. One
+    round each (the short battle above plays two): each round start can cost Robocode up to 10 s
+    with the pinned CPU constant (its start-of-round wait is 300 of them, capped at 10 s)."""
     classes, jar = circler
     out = tmp_path / "r.json"
     code = cli.main(["robocode", "--bot", "sittingduck", "--opponents",
-                     f"{jar}:zoo.tests.Circler,{classes}:zoo.tests.Circler", "--rounds", "2", "--seed", "1",
+                     f"{jar}:zoo.tests.Circler,{classes}:zoo.tests.Circler", "--rounds", "1", "--seed", "1",
                      "--json", str(out), "--workdir", str(workdir)])
     assert code == 0, capsys.readouterr().err
     doc = json.loads(out.read_text())
@@ -250,5 +252,5 @@ def test_a_robot_jar_and_a_class_folder_play_through_the_bridge(circler, workdir
         assert bots[circ]["total_score"] > 0 and bots[circ]["bullet_damage"] > 0
     assert [p["bots"] for p in doc["pairings"]] == [["sittingduck", "zoo.tests.Circler 1.0"],
                                                     ["sittingduck", "zoo.tests.Circler"]]
-    assert all(p["rounds"] == 2 for p in doc["pairings"])
-    assert all(b["bridge"]["rounds"] == 2 and not b["bridge"]["errors"] for b in doc["robocode"])
+    assert all(p["rounds"] == 1 for p in doc["pairings"])
+    assert all(b["bridge"]["rounds"] == 1 and not b["bridge"]["errors"] for b in doc["robocode"])
