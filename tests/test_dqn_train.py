@@ -37,9 +37,10 @@ def test_tiny_run_writes_checkpoint_logs_and_plots_then_resumes(tmp_path):
 
 def test_paper_preset_trains_the_cnn_on_frames(tmp_path):
     out = tmp_path / "paper"
-    # one battle of the untrained CNN lasts ~4000 decisions; one update per 50 of them is ~80 updates
-    assert train.main(["--preset", "paper", "--curriculum", "sittingduck:1@0.1", "--out", str(out),
-                       "--no-plots", *TINY, "--replay-ratio", "0.02"]) == 0
+    # one battle of the untrained CNN against SpinBot lasts ~600 decisions (against SittingDuck, which
+    # never ends it, ~4000); one update per 50 of them is ~10 updates
+    assert train.main(["--preset", "paper", "--curriculum", "spinbot:1@0.1", "--out", str(out),
+                       "--no-plots", *TINY, "--replay-ratio", "0.02", "--n-envs", "1"]) == 0     # one battle: one arena
     learner = Learner.load(out / "dqn.pt")
     assert learner.config.obs == "frames" and learner.config.n_actions == 5 and learner.counters.updates > 0
 
