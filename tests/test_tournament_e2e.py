@@ -227,14 +227,33 @@ def test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal(capsys, tmp_pa
     assert "crashes" in out and "skipped_turns" in out
 
 
-def test_a_dead_worker_has_its_battle_rerun(capsys, tmp_path, faulty, monkeypatch):
-    monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "died-once"))
-    js = tmp_path / "k.json"
-    # trusted, so it runs in the worker itself (sandboxed, it could only take down its sandbox)
-    run_cli(capsys, "run", "--bots", f"corners,walls,{faulty}:Killer", "--rounds", 2, "--workers", 2,
-            "--trusted", f"{faulty}:Killer", "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
-    doc = json.loads(js.read_text())
-    assert (tmp_path / "died-once").exists()
+KILLER_RUN = ["run", "--rounds", "1", "--workers", "2", "--out", "", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def killer_local(tmp_path_factory):
+    """corners, walls and the Killer (trusted, so it runs in the worker itself: sandboxed, it could
+    only take down its sandbox), which takes down its worker process once, on the local backend;
+    the worker-death test and the Ray comparison share this run."""
+    d = tmp_path_factory.mktemp("killer")
+    faulty = d / "faulty.py"
+    faulty.write_text(FAULTY)
+    saved = os.environ.get("KILLER_MARKER")
+    os.environ["KILLER_MARKER"] = str(d / "local-died")
+    try:
+        assert main([*KILLER_RUN, "--bots", f"corners,walls,{faulty}:Killer", "--trusted", f"{faulty}:Killer",
+                     "--db", str(d / "l.sqlite"), "--json", str(d / "local.json")]) == 0
+    finally:
+        if saved is None:
+            os.environ.pop("KILLER_MARKER", None)
+        else:
+            os.environ["KILLER_MARKER"] = saved
+    return d, faulty, json.loads((d / "local.json").read_text())
+
+
+def test_a_dead_worker_has_its_battle_rerun(killer_local):
+    d, _, doc = killer_local
+    assert (d / "local-died").exists()
     assert doc["failed_battles"] == [] and doc["battles_played"] == 3
     assert doc["worker_retries"] == 1
     assert {b["name"]: b for b in doc["bots"]}["Killer"]["battles"] == 2
@@ -281,20 +300,17 @@ def test_broken_plugins_are_reported_in_one_line_and_the_rest_play(capsys, tmp_p
     assert "Traceback" not in err
 
 
-def test_ray_backend_gives_identical_tables(capsys, tmp_path, faulty, monkeypatch):
+def test_ray_backend_gives_identical_tables(capsys, killer_local, monkeypatch):
     assert importlib.util.find_spec("ray") is not None, "ray is not installed: pip install -e '.[dev,ray]' (.ci/run does)"
     # the Killer takes down one worker under each backend; both re-run its battle
-    common = ["run", "--bots", f"corners,walls,{faulty}:Killer", "--rounds", 1, "--workers", 2,
-              "--trusted", f"{faulty}:Killer", "--out", "", "--quiet"]
-    monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "local-died"))
-    run_cli(capsys, *common, "--db", tmp_path / "l.sqlite", "--json", tmp_path / "local.json")
-    monkeypatch.setenv("KILLER_MARKER", str(tmp_path / "ray-died"))
-    run_cli(capsys, *common, "--backend", "ray", "--db", tmp_path / "r.sqlite", "--json", tmp_path / "ray.json")
-    assert (tmp_path / "local-died").exists() and (tmp_path / "ray-died").exists()
-    local = comparable(json.loads((tmp_path / "local.json").read_text()))
-    ray = comparable(json.loads((tmp_path / "ray.json").read_text()))
+    d, faulty, local = killer_local
+    monkeypatch.setenv("KILLER_MARKER", str(d / "ray-died"))
+    run_cli(capsys, *KILLER_RUN, "--bots", f"corners,walls,{faulty}:Killer", "--trusted", f"{faulty}:Killer",
+            "--backend", "ray", "--db", d / "r.sqlite", "--json", d / "ray.json")
+    assert (d / "ray-died").exists()
+    ray = comparable(json.loads((d / "ray.json").read_text()))
     assert ray["failed_battles"] == [] and ray["battles_played"] == 3
-    assert ray == local
+    assert ray == comparable(local)
 
 
 def test_example_plugin_package_installs_and_plays(tmp_path):
