@@ -9,10 +9,10 @@ from tools.dqn import compare, first_scan, keep_learning, probe
 def test_first_scan_replays_the_rounds_of_a_multi_round_battle(capsys):
     """--battle-rounds: the traced rounds are the very rounds the registered bot plays in that battle."""
     from robozoo.bots.battle import run_battle
-    rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=1, battle_rounds=2, seed=203, epsilon=0.2,
+    rows = first_scan.first_scans(str(PAPER_CHECKPOINT), rounds=1, battle_rounds=2, seed=190, epsilon=0.2,
                                   repeat=True)
-    played = run_battle(["dqn-paper", "sittingduck"], rounds=2, seed=203, hang_timeout_s=0)
-    assert [(r["seed"], r["round"]) for r in rows] == [(203, 1), (203, 2)]
+    played = run_battle(["dqn-paper", "sittingduck"], rounds=2, seed=190, hang_timeout_s=0)
+    assert [(r["seed"], r["round"]) for r in rows] == [(190, 1), (190, 2)]
     assert [r["ticks"] for r in rows] == [x.ticks for x in played.rounds]      # the same play, tick for tick
     assert [r["won"] for r in rows] == [x.survivors == ["dqn-paper"] for x in played.rounds]
     assert all(r["decisions"] > 0 and r["shots"] > 0 for r in rows)
@@ -24,9 +24,9 @@ def test_first_scan_replays_the_rounds_of_a_multi_round_battle(capsys):
 
 def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
     """tools.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
-    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=5, n_envs=1)
+    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=2, n_envs=1)
     assert frozen["battles"] == 1 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
-    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=5, n_envs=1, learn=True, learning_starts=64,
+    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=2, n_envs=1, learn=True, learning_starts=64,
                                   replay_ratio=0.05)
     assert learning["updates"] > 0
     with pytest.raises(SystemExit) as exc:
