@@ -180,7 +180,7 @@ def _wait_for_battles(db, n, proc, limit=120):
     return None
 
 
-def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path):
+def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys, monkeypatch):
     args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "1", "--battles", "3",
             "--workers", "2", "--out", "", "--quiet"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -202,14 +202,12 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path):
                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     assert f"{partial} of 18 battles already played" in resumed.stderr
-    fresh = subprocess.run([sys.executable, "-m", "robozoo.tournament", *args, "--db", str(tmp_path / "fresh.sqlite"),
-                            "--json", str(tmp_path / "fresh.json")],
-                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
-    assert fresh.returncode == 0, fresh.stderr
+    monkeypatch.chdir(tmp_path)                  # the uninterrupted run, in this process
+    fresh, _ = run_cli(capsys, *args, "--db", tmp_path / "fresh.sqlite", "--json", tmp_path / "fresh.json")
     a = comparable(json.loads((tmp_path / "resumed.json").read_text()))
     b = comparable(json.loads((tmp_path / "fresh.json").read_text()))
     assert a == b
-    assert resumed.stdout == fresh.stdout
+    assert resumed.stdout == fresh
 
 
 def test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal(capsys, tmp_path, faulty):
