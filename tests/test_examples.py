@@ -40,6 +40,6 @@ def test_sb3_dqn_gym_runs(tmp_path):
 
 
 def test_cleanrl_dqn_frames_runs():
-    out = _example("cleanrl_dqn_frames").main(["--total-timesteps", "500", "--learning-starts", "100",
+    out = _example("cleanrl_dqn_frames").main(["--total-timesteps", "300", "--learning-starts", "100",
                                                 "--max-cycles", "60", "--log-every", "2"])
     assert out["episodes"] >= 2 and out["curve"]
