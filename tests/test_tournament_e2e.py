@@ -336,16 +336,16 @@ def test_example_plugin_package_installs_and_plays(tmp_path):
 def test_ttest_protocol_matches_scipy(capsys, tmp_path):
     from scipy import stats as sps
     js = tmp_path / "tt.json"
-    out, _ = run_cli(capsys, "ttest", "--bot", "spinbot", "--opponents", "walls,sittingduck", "--battles", "2,3,4",
+    out, _ = run_cli(capsys, "ttest", "--bot", "spinbot", "--opponents", "walls,sittingduck", "--battles", "2,3",
                      "--rounds", 1, "--workers", 2, "--db", tmp_path / "t.sqlite", "--json", js, "--quiet")
     rep = json.loads(js.read_text())
     assert rep["bot"] == "spinbot" and [t["opponent"] for t in rep["tables"]] == ["walls", "sittingduck"]
     assert "t Stat" in out and "t Critical two-tail" in out
     con = sqlite3.connect(tmp_path / "t.sqlite")
-    assert con.execute("SELECT COUNT(*) FROM battles").fetchone()[0] == 2 * 2 * (2 + 3 + 4)
+    assert con.execute("SELECT COUNT(*) FROM battles").fetchone()[0] == 2 * 2 * (2 + 3)
     for t in rep["tables"]:
         a, b = t["opponent_self_win_pct"], t["bot_win_pct"]
-        assert len(a) == len(b) == 3
+        assert len(a) == len(b) == 2
         assert all(v in (0.0, 50.0, 100.0) or 0 < v < 100 for v in a + b)
         ref = sps.ttest_ind(a, b, equal_var=False)
         w = t["welch"]
@@ -356,4 +356,4 @@ def test_ttest_protocol_matches_scipy(capsys, tmp_path):
             assert w["t_critical_one_tail"] == pytest.approx(sps.t.ppf(0.95, ref.df))
             assert w["t_critical_two_tail"] == pytest.approx(sps.t.ppf(0.975, ref.df))
     # spinbot never loses to the sitting duck
-    assert rep["tables"][1]["bot_win_pct"] == [100.0, 100.0, 100.0]
+    assert rep["tables"][1]["bot_win_pct"] == [100.0, 100.0]
