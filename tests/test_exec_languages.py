@@ -1,5 +1,5 @@
 """Bots in other languages play sandboxed: the Node and C examples speak the bot protocol and play a
-tournament under their own names; the jail's process limit lets a runtime start and stops a fork bomb.
+tournament under their own names, and the jail's limits let a JVM start (the fork bomb is tests/test_jail.py's).
 Where the machine refuses sandboxed bots (``refusal.py``), each is checked to be refused in one line."""
 import json
 import shutil
@@ -40,28 +40,6 @@ def test_a_c_bot_built_under_tmp_plays_sandboxed(capsys, tmp_path):
     assert bots["CBot"]["crashes"] == 0 and bots["CBot"]["total_score"] > bots["sittingduck"]["total_score"]
 
 
-FORKER = '''import os, sys, time
-from robozoo.bots import Robot
-
-
-class Forker(Robot):
-    def run(self):
-        if {bomb}:
-            n = 0
-            for _ in range(200):                 # bounded, so that it is safe even without the limit
-                try:
-                    if os.fork() == 0:
-                        time.sleep(30)
-                        os._exit(0)
-                    n += 1
-                except OSError:
-                    break
-            print("forked", n, file=sys.stderr)
-        while True:
-            yield from self.ahead(20)
-'''
-
-
 def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int):
     """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed):
     (attack's result, twin's result, what the jail applied); None where the machine refuses
@@ -76,18 +54,6 @@ def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int):
         results.append(run_battle([f"{tmp_path / name}.py:{cls}", "sittingduck"], rounds=1, seed=seed))
     applied = sandbox.check(f"{tmp_path / 'twin.py'}:{cls}")["jail"]["applied"]
     return results[0], results[1], applied
-
-
-def test_a_fork_bomb_stops_at_the_jails_process_limit(tmp_path):
-    from robozoo.bots import sandbox
-    got = _beside_twin(tmp_path, "Forker", FORKER.format(bomb=True), FORKER.format(bomb=False), 2)
-    if got is None:
-        return
-    res, ref, applied = got
-    forked = int(res.console["forker"].split("forked ", 1)[1].split()[0])
-    assert "cgroup-pids" in applied                        # (rlimit-nproc too as root)
-    assert forked < sandbox.DEFAULT_LIMITS.nproc           # the limit held
-    assert res.totals["sittingduck"] == ref.totals["sittingduck"]   # the battle is its twin's
 
 
 @pytest.mark.skipif(shutil.which("java") is None, reason="java not installed (apt-get install -y default-jdk; "
