@@ -26,8 +26,16 @@ Modules:
 The native core (``_native``) is ``engines.COMPILED`` of these, compiled by ``setup.py``.
 """
 from robozoo.arena.commands import Intent
-from robozoo.arena.engines import Arena
 from robozoo.arena.settings import BattleSettings
+
+
+def __getattr__(name: str):
+    """``Arena`` (``engines.Arena``, the native core or the Python rules) loads on first use: a
+    process that plays no tick itself, as a sandboxed bot's, never loads the engine."""
+    if name == "Arena":
+        from robozoo.arena.engines import Arena
+        return Arena
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def parallel_env(**kwargs):
