@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import marshal
 import os
 import select
 import signal
@@ -367,7 +368,9 @@ class SandboxController:
                           "fsize_bytes": lim.file_mb << 20, "nofile": lim.nofile, "core": 0, "nproc": lim.nproc}}
         log = open(self._log_path, "wb")
         try:
-            self.proc = subprocess.Popen([sys.executable, "-I", "-S", str(JAIL), json.dumps(cfg), "--", *command],
+            # the configuration as marshal bytes: the jail reads them without importing json (see there)
+            self.proc = subprocess.Popen([sys.executable, "-I", "-S", str(JAIL), "marshal:" + marshal.dumps(cfg).hex(),
+                                          "--", *command],
                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log,
                                          close_fds=True, start_new_session=True, cwd=self._tmp.name)
         except OSError as exc:

@@ -1,4 +1,8 @@
-"""Put this process in a sandbox, then exec the bot: ``python -I -S jail.py CONFIG_JSON -- CMD...``.
+"""Put this process in a sandbox, then exec the bot: ``python -I -S jail.py CONFIG -- CMD...``.
+
+``CONFIG`` is a JSON object, or the same as ``marshal:`` and the hex of its ``marshal`` bytes (how
+``robozoo.bots.sandbox`` passes it: reading it imports no ``json`` and ``re``, about 13 ms of each
+start; it runs this same interpreter).
 
 Standard library only, and nothing of robozoo: it runs before the bot with the same standard
 input and output (the protocol pipe), builds the jail, writes one JSON line
@@ -55,11 +59,9 @@ holds); everything else is as above. The cgroup must be delegated to the user (`
 from __future__ import annotations
 
 import ctypes
-import glob
-import json
+import marshal
 import os
 import resource
-import signal
 import sys
 
 CLONE_NEWNS, CLONE_NEWUTS, CLONE_NEWIPC = 0x00020000, 0x04000000, 0x08000000
@@ -70,6 +72,7 @@ MS_PRIVATE, MS_RELATIME = 1 << 18, 1 << 21
 MNT_DETACH = 2
 PR_SET_PDEATHSIG, PR_SET_NO_NEW_PRIVS = 1, 38
 SYS_PIVOT_ROOT = {"x86_64": 155, "aarch64": 41}     # elsewhere: move the new root onto / and chroot
+SIGKILL = 9           # on every Linux (the signal module would import enum, as json would re: each jail pays)
 UID_BASE = 1_000_000
 HOSTNAME = "sandbox"
 WORKDIR = "/tmp/sandbox"
@@ -84,6 +87,7 @@ TMP_INODES = 4096          # files and folders a bot may make in its /tmp
 SYSTEM_TREE = "/usr"       # bound read-only whole: the runtimes and every shared library
 TOP_LEVEL_LINKS = ("/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32")   # links into /usr (merged /usr)
 ETC_FROM_HOST = ("/etc/ld.so.cache", "/etc/alternatives", "/etc/java-*")     # read-only, where present
+                                                  # (a name, or a prefix and ``*``: ``_host_etc``)
 DEVICES = ("null", "zero", "full", "random", "urandom")
 DEV_LINKS = {"fd": "/proc/self/fd", "stdin": "/proc/self/fd/0", "stdout": "/proc/self/fd/1",
              "stderr": "/proc/self/fd/2"}
@@ -171,8 +175,23 @@ def _add_etc(new: str, uid: int) -> None:
         with open(f"{new}/etc/{name}", "w") as f:
             f.write(text)
     for pattern in ETC_FROM_HOST:
-        for path in sorted(glob.glob(pattern)):
+        for path in _host_etc(pattern):
             _bind(path, new + path)
+
+
+def _host_etc(pattern: str) -> list[str]:
+    """The host's paths an ``ETC_FROM_HOST`` entry names, sorted: the path where it exists (a link
+    too), or for ``folder/prefix*`` every entry of the folder whose name starts with the prefix
+    (never a hidden one), as ``glob`` finds them (without importing it and ``re``: every jail
+    start pays for its imports)."""
+    if not pattern.endswith("*"):
+        return [pattern] if os.path.lexists(pattern) else []
+    folder, prefix = os.path.split(pattern[:-1])
+    try:
+        names = [e.name for e in os.scandir(folder) if e.name.startswith(prefix) and not e.name.startswith(".")]
+    except OSError:
+        return []
+    return sorted(os.path.join(folder, n) for n in names)
 
 
 def _add_dev(new: str) -> None:
@@ -285,10 +304,19 @@ DENIED_SYSCALLS = (
 )
 
 
+SECCOMP_SONAME = "libseccomp.so.2"     # what ctypes.util.find_library("seccomp") finds on Linux
+
+
 def _seccomp_library():
-    """libseccomp, loaded while the host's libraries are still reachable (None where missing)."""
-    import ctypes.util
-    name = ctypes.util.find_library("seccomp")
+    """libseccomp, loaded while the host's libraries are still reachable (None where missing): by
+    its soname, as the dynamic loader finds it (ld.so.cache, its default folders); else wherever
+    ``ctypes.util.find_library`` finds one (which runs ``ldconfig -p``, about 35 ms, so only then)."""
+    try:
+        return ctypes.CDLL(SECCOMP_SONAME)
+    except OSError:
+        pass
+    from ctypes.util import find_library
+    name = find_library("seccomp")
     if name is None:
         return None
     try:
@@ -463,9 +491,47 @@ REQUIRED = ("cgroup-memory", "cgroup-pids", "mount-namespace", "pid-namespace", 
 NAMESPACES = CLONE_NEWNS | CLONE_NEWPID | CLONE_NEWNET | CLONE_NEWIPC | CLONE_NEWUTS
 
 
+_JSON_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\f": "\\f", "\n": "\\n", "\r": "\\r", "\t": "\\t"}
+
+
+def _json(v) -> str:
+    """``json.dumps(v)`` of the report's values (None, bools, ints, strings, lists, dicts of
+    strings), character for character, without importing json."""
+    if v is None or isinstance(v, bool):
+        return {None: "null", True: "true", False: "false"}[v]
+    if isinstance(v, int):
+        return str(int(v))
+    if isinstance(v, str):
+        out = []
+        for c in v:
+            if " " <= c <= "~" and c not in '\\"':
+                out.append(c)
+            elif c in _JSON_ESCAPES:
+                out.append(_JSON_ESCAPES[c])
+            elif ord(c) > 0xFFFF:          # ensure_ascii: a surrogate pair
+                n = ord(c) - 0x10000
+                out.append("\\u%04x\\u%04x" % (0xD800 | (n >> 10), 0xDC00 | (n & 0x3FF)))
+            else:
+                out.append("\\u%04x" % ord(c))
+        return '"' + "".join(out) + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_json(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_json(str(k))}: {_json(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"not in a jail report: {type(v).__name__}")
+
+
+def _config(text: str) -> dict:
+    """The parent's configuration: ``marshal:HEX`` (``robozoo.bots.sandbox``) or JSON."""
+    if text.startswith("marshal:"):
+        return marshal.loads(bytes.fromhex(text[len("marshal:"):]))
+    import json
+    return json.loads(text)
+
+
 def _report(applied: list[str], missing: list[str], workdir: str | None, **extra) -> None:
     report = {"type": "jail", "applied": applied, "missing": missing, "workdir": workdir, "uid": os.getuid(), **extra}
-    os.write(1, (json.dumps(report) + "\n").encode())
+    os.write(1, (_json(report) + "\n").encode())
 
 
 def _refuse(applied: list[str], missing: list[str]) -> int:
@@ -480,10 +546,10 @@ def _refuse(applied: list[str], missing: list[str]) -> int:
 
 def main(argv: list[str]) -> int:
     if "--" not in argv:
-        print("usage: jail.py CONFIG_JSON -- CMD...", file=sys.stderr)
+        print("usage: jail.py CONFIG -- CMD...", file=sys.stderr)
         return 2
     sep = argv.index("--")
-    cfg = json.loads(argv[0])
+    cfg = _config(argv[0])
     cmd = argv[sep + 1:]
     applied: list[str] = []
     missing: list[str] = []
@@ -493,7 +559,7 @@ def main(argv: list[str]) -> int:
         print(f"jail: cannot enter its cgroup ({exc.strerror}: {exc.filename})", file=sys.stderr)
         return 111
     try:
-        _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+        _prctl(PR_SET_PDEATHSIG, SIGKILL)
         applied.append("dies-with-parent")
     except OSError:
         missing.append("dies-with-parent")
@@ -537,7 +603,7 @@ def main(argv: list[str]) -> int:
     try:
         _prctl(PR_SET_NO_NEW_PRIVS, 1)
         applied.append("no-new-privs")
-        _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)   # cleared by the uid change: set it again
+        _prctl(PR_SET_PDEATHSIG, SIGKILL)   # cleared by the uid change: set it again
     except OSError:
         missing.append("no-new-privs")
     if _seccomp(seccomp_lib):
