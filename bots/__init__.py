@@ -10,8 +10,9 @@ Modules:
 * playing bots: ``registry`` (built-ins, entry points and file plugins by name), ``driver`` (one bot
   through a battle), ``battle`` (``run_battle``, a battle of bots by name), ``console`` (a bot's
   prints and errors), ``hygiene`` (shared state put back after in-process bots), ``protocol`` (the
-  bot protocol over a pipe), ``sandbox`` (the jail untrusted bots play in), ``wheels`` (``wheel:``
-  bots, installed into a folder of their own for the jail);
+  bot protocol over a pipe), ``sandbox`` (the jail untrusted bots play in), ``sandbox_runner``
+  (what plays a plugin bot inside its sandbox), ``wheels`` (``wheel:`` bots, installed into a
+  folder of their own for the jail);
 * for learners: ``envs`` (the PettingZoo and Gymnasium envs against bots by name), ``vector_env``
   (the batched Gymnasium vector env), ``vector_workers`` (its worker processes).
 """

@@ -166,7 +166,7 @@ def decode_intent(d: dict, status: RobotStatus | None, last: Intent | None = Non
 
 
 # -- the compact wire of robozoo's own Python runner ----------------------------------------------
-# A bot whose hello says ``"wire": "compact-1"`` (robozoo's sandbox runner, ``robozoo.bots.sandbox.runner``)
+# A bot whose hello says ``"wire": "compact-1"`` (robozoo's sandbox runner, ``robozoo.bots.sandbox_runner``)
 # gets every later message in a compact binary form instead of JSON lines, and answers in one:
 #
 # * engine -> bot: a 4-byte little-endian length, then ``marshal`` of ``(KIND, status, events)``:

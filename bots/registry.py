@@ -9,17 +9,21 @@ exact spec.
 """
 from __future__ import annotations
 
-import hashlib
 import importlib
 import importlib.util
 import os
 import sys
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from robozoo.bots import wheels
 from robozoo.bots.table import BY_NAME, ROBOCODE_NAMES
+
+# importlib.metadata and hashlib are imported where they are used: a sandboxed bot's runner imports
+# this module at every start, and loads a file plugin without them
+if TYPE_CHECKING:
+    from importlib import metadata
 
 ENTRY_POINT_GROUP = "robozoo.bots"
 
@@ -48,6 +52,7 @@ def _module_exists(target: str) -> bool:
 def _entry_points(group: str = ENTRY_POINT_GROUP) -> dict[str, metadata.EntryPoint]:
     """One entry point per name: robozoo's own win over plugins; two plugins claiming one name are
     kept out (``_clashes`` names them, and resolving the name is an error listing both)."""
+    from importlib import metadata
     try:
         eps = list(metadata.entry_points(group=group))
     except Exception:
@@ -68,6 +73,7 @@ def _entry_points(group: str = ENTRY_POINT_GROUP) -> dict[str, metadata.EntryPoi
 
 def _clashes(group: str = ENTRY_POINT_GROUP) -> dict[str, list[str]]:
     """Bot names that two or more plugin packages claim: name -> "value (package)" of each."""
+    from importlib import metadata
     try:
         eps = list(metadata.entry_points(group=group))
     except Exception:
@@ -158,6 +164,7 @@ _COMMUNITY_PARAMS = Path(__file__).resolve().parent / "community" / "params"
 
 
 def _hash_files(paths, root: Path | None = None) -> str:
+    import hashlib
     h = hashlib.sha256()
     for p in sorted({Path(p) for p in paths}):
         try:

@@ -14,7 +14,7 @@ package does, without installing it where the tournament runs:
   ``pip wheel`` **inside a sandbox** (``robozoo.bots.sandbox.build_wheel``): its ``setup.py``
   and build backend are the bot's code, so they run in the jail like the bot itself;
 * the bot's folder is bound read-only into the bot's jail (``robozoo.bots.sandbox``), put first on
-  the import path there, and the entry point is loaded there (``robozoo.bots.sandbox.runner``).
+  the import path there, and the entry point is loaded there (``robozoo.bots.sandbox_runner``).
   Its ``.pth`` files never run: the folder is never a site folder, neither here nor in the jail.
 
 The bot's identity (``fingerprint``, part of a tournament's id) is the wheel file's hash (a source
@@ -24,18 +24,18 @@ same file, same ``NAME``). Everything here reads files only; nothing of the whee
 """
 from __future__ import annotations
 
-import configparser
-import hashlib
 import os
-import shutil
 import stat
-import subprocess
 import sys
-import tempfile
-import zipfile
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+# configparser, hashlib, shutil, subprocess, tempfile, zipfile and importlib.metadata are imported
+# where they are used: a sandboxed bot's runner imports this module at every start (SITE_PREFIX,
+# site_bots), and they would cost it about 60 ms
+if TYPE_CHECKING:
+    from importlib import metadata
 
 PREFIX = "wheel:"
 SITE_PREFIX = "wheel-site:"      # the runner's spec inside the jail: wheel-site:FOLDER:NAME
@@ -91,6 +91,7 @@ def same(spec: str, other: str) -> bool:
 
 # -- reading, never running ------------------------------------------------------------------------
 def _parse_entry_points(text: str) -> dict[str, str]:
+    import configparser
     cp = configparser.ConfigParser(delimiters=("=",), interpolation=None)
     cp.optionxform = str
     try:
@@ -104,6 +105,7 @@ def _parse_entry_points(text: str) -> dict[str, str]:
 
 def wheel_bots(path: Path) -> dict[str, str]:
     """The ``robozoo.bots`` entry points a wheel file declares, read from the zip ({} if none)."""
+    import zipfile
     try:
         with zipfile.ZipFile(path) as z:
             names = [n for n in z.namelist() if n.count("/") == 1 and n.endswith(".dist-info/entry_points.txt")]
@@ -117,6 +119,7 @@ def wheel_bots(path: Path) -> dict[str, str]:
 def site_bots(site: str | os.PathLike) -> dict[str, metadata.EntryPoint]:
     """The ``robozoo.bots`` entry points of the distributions in an installed folder (metadata
     files only: nothing is imported)."""
+    from importlib import metadata
     out = {}
     for dist in metadata.distributions(path=[str(site)]):
         for ep in dist.entry_points:
@@ -175,6 +178,7 @@ def _tree_files(folder: Path) -> list[Path]:
 
 
 def _digest_tree(folder: Path) -> str:
+    import hashlib
     h = hashlib.sha256()
     for p in _tree_files(folder):
         h.update(str(p.relative_to(folder)).encode() + b"\0")
@@ -186,6 +190,7 @@ def _digest_tree(folder: Path) -> str:
 
 
 def _digest_file(path: Path) -> str:
+    import hashlib
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -237,6 +242,7 @@ def _last_line(text: str) -> str:
 
 
 def _pip_install(wheel: Path, target: Path) -> None:
+    import subprocess
     cmd = [sys.executable, "-I", "-m", "pip", "install", "--isolated", "--no-deps", "--no-index", "--no-compile",
            "--no-warn-script-location", "--disable-pip-version-check", "--quiet", "--target", str(target), str(wheel)]
     env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "LANG": "C.UTF-8", "PIP_NO_INPUT": "1",
@@ -253,6 +259,7 @@ def _pip_install(wheel: Path, target: Path) -> None:
 def _move_into_place(made: Path, final: Path) -> None:
     """Rename a finished folder into place; where another process got there first with a complete
     one, keep it (a broken one, from a process killed midway, is replaced)."""
+    import shutil
     try:
         os.rename(made, final)
     except OSError:
@@ -264,6 +271,8 @@ def _move_into_place(made: Path, final: Path) -> None:
 def _install_once(home: Path, wheel: Path) -> Path:
     """``home/site``: the wheel installed there, made once (a temporary folder renamed into place, so
     two workers installing it at once leave one complete copy)."""
+    import shutil
+    import tempfile
     site = home / "site"
     if (site / ".robozoo-complete").is_file():
         return site
@@ -280,6 +289,8 @@ def _install_once(home: Path, wheel: Path) -> Path:
 
 def _copy_source(folder: Path, home: Path) -> Path:
     """A copy of a source tree the jail may read (links kept as links: never followed here)."""
+    import shutil
+    import tempfile
     src = home / "src"
     if (src / ".robozoo-complete").is_file():
         return src
@@ -302,6 +313,8 @@ def _copy_source(folder: Path, home: Path) -> Path:
 
 def _built_wheel(folder: Path, home: Path, limits=None) -> Path:
     """The wheel of a source tree, built once in a sandbox (its build code is the bot's code)."""
+    import shutil
+    import tempfile
     dist = home / "dist"
     found = sorted(dist.glob("*.whl")) if (dist / ".robozoo-complete").is_file() else []
     if found:

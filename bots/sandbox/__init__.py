@@ -22,7 +22,7 @@ Two kinds of sandboxed bots:
 
 * ``plugin_command(spec)``: a file or entry-point plugin written against ``bots.Robot``, or a
   ``wheel:`` bot (``robozoo.bots.wheels``: its installed folder bound read-only into the jail),
-  played by ``robozoo.bots.sandbox.runner`` (the ordinary ``BotDriver``) inside the sandbox;
+  played by ``robozoo.bots.sandbox_runner`` (the ordinary ``BotDriver``) inside the sandbox;
 * ``exec_command(spec)``: ``exec:PATH`` (``exec:path/to/bot.py`` or any executable), a program
   that speaks the protocol itself.
 """
@@ -136,6 +136,17 @@ def _package_dirs() -> list[str]:
     return out
 
 
+def _package_map() -> dict[str, str]:
+    """Each of robozoo's import packages -> its folder (the first of ``_package_dirs``'s for it):
+    how the sandbox runner finds them without an editable install's finder."""
+    out = {}
+    for name in ROBOZOO_PACKAGES:
+        spec = importlib.util.find_spec(name)
+        if spec is not None and spec.submodule_search_locations:
+            out[name] = os.path.abspath(list(spec.submodule_search_locations)[0])
+    return out
+
+
 def _checkout() -> str | None:
     """The source tree robozoo runs from (an editable install), or None when it is installed."""
     spec = importlib.util.find_spec("robozoo")
@@ -219,13 +230,33 @@ def plugin_command(spec: str, check: bool = False) -> tuple[list[str], dict[str,
         copy_in[src.name] = str(src)
         target = f"{{workdir}}/{src.name}:{cls}"
     # -I: no user site, no PYTHON* variables, no cwd on the path; the parent's import path is
-    # handed over explicitly (plugins installed with --target/PYTHONPATH are found as here)
-    cmd = [sys.executable, "-I", "-c", _BOOT, json.dumps([p for p in sys.path if p]), target]
+    # handed over explicitly (plugins installed with --target/PYTHONPATH are found as here). -S:
+    # no site, whose .pth files would run an editable install's finder (importlib.metadata and
+    # more, ~25 ms each start); _BOOT maps robozoo's packages onto their folders instead
+    cmd = [sys.executable, "-I", "-S", "-c", _BOOT, json.dumps([[p for p in sys.path if p], _package_map()]), target]
     return cmd + (["--check"] if check else []), copy_in
 
 
-_BOOT = ("import sys, json; sys.path[:] = json.loads(sys.argv.pop(1)); "
-         "from robozoo.bots.sandbox.runner import run; run(sys.argv[1:])")
+# the runner's start: the parent's import path; robozoo's packages found where the parent has them
+# (folders the jail binds: ``_package_dirs``), consulted after the path as an editable install's
+# finder is; and site's exit() and quit(), which -S leaves out
+_BOOT = """\
+import sys, json, builtins, _sitebuiltins
+from importlib.util import spec_from_file_location
+sys.path[:], _packages = json.loads(sys.argv.pop(1))
+class _RobozooPackages:
+    @staticmethod
+    def find_spec(name, path=None, target=None):
+        folder = _packages.get(name)
+        if folder is not None:
+            return spec_from_file_location(name, folder + "/__init__.py", submodule_search_locations=[folder])
+sys.meta_path.append(_RobozooPackages)
+builtins.exit = _sitebuiltins.Quitter("exit", "Ctrl-D (i.e. EOF)")
+builtins.quit = _sitebuiltins.Quitter("quit", "Ctrl-D (i.e. EOF)")
+del builtins, _sitebuiltins
+from robozoo.bots.sandbox_runner import run
+run(sys.argv[1:])
+"""
 
 
 def exec_command(spec: str) -> tuple[list[str], dict[str, str]]:

@@ -1,7 +1,9 @@
 """Inside the sandbox: import one plugin bot and play it over the bot protocol.
 
-``python -I -m robozoo.bots.sandbox.runner SPEC [--check] [--json-wire]`` (``robozoo.bots.sandbox`` starts it
-through ``run(argv)`` after setting the import path). ``SPEC`` is ``path/file.py:Class``, an
+``python -I -m robozoo.bots.sandbox_runner SPEC [--check] [--json-wire]`` (``robozoo.bots.sandbox`` starts it
+through ``run(argv)`` after setting the import path). It sits beside the ``sandbox`` package, not
+in it, so that a bot's start imports none of the controller's modules (``subprocess``,
+``tempfile``, the cgroups, ...): only what playing the bot needs. ``SPEC`` is ``path/file.py:Class``, an
 entry-point name, or ``wheel-site:FOLDER:NAME`` (a wheel bot: the entry point ``NAME`` of the
 package installed in ``FOLDER``, its folder bound read-only in the jail, ``robozoo.bots.wheels``). The plugin is driven by the ordinary ``robozoo.bots.driver.BotDriver`` and every
 message is translated to and from ``robozoo.bots.protocol``: its hello is a JSON line asking for the
