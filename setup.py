@@ -14,6 +14,12 @@ proves the two bit-identical. Compiled without fast-math and without FMA contrac
 double is the one Python computes. ``ROBOZOO_BUILD_NATIVE=0``, or no Cython, skips the core: robozoo
 then runs the Python engine and says so in one line (``robozoo.arena.engines``). Building it needs
 a C compiler.
+
+Bytecode. An editable install leaves the modules in the checkout, where nothing byte-compiles
+them (pip does so only for the files it copies), and where ``PYTHONDONTWRITEBYTECODE`` is set no
+process ever writes their caches: then every process, every sandboxed bot's among them (its jail
+is read-only), compiles each module it imports again. The editable build byte-compiles them once,
+as a regular install does; a module edited later is compiled again by whatever imports it.
 """
 import os
 import re
@@ -21,6 +27,7 @@ import shutil
 from pathlib import Path
 
 from setuptools import find_packages, setup
+from setuptools.command.build_py import build_py
 
 ROOT = Path(__file__).resolve().parent
 ROOMS = ("arena", "bots", "agents", "tournament")
@@ -98,4 +105,15 @@ def native_extensions():
                      compiler_directives={"binding": False, "embedsignature": False})
 
 
-setup(packages=packages, package_dir=package_dir, ext_modules=native_extensions())
+class BuildPy(build_py):
+    """build_py, and in an editable install the checkout's modules byte-compiled where they are."""
+
+    def run(self):
+        super().run()
+        if getattr(self, "editable_mode", False):
+            import compileall
+            for room in ("robozoo", *ROOMS):
+                compileall.compile_dir(str(ROOT / room), quiet=1)
+
+
+setup(packages=packages, package_dir=package_dir, ext_modules=native_extensions(), cmdclass={"build_py": BuildPy})

@@ -8,7 +8,15 @@ left (``_warm_tournament_workers``); the results are the same either way.
 """
 from __future__ import annotations
 
+import sys
+
 import pytest
+
+# pytest's rewritten test modules are cached beside them (tests/__pycache__, git-ignored) even where
+# PYTHONDONTWRITEBYTECODE is set: without the cache each test process rewrites and compiles every
+# test module again, about 2.5 s of its collection (robozoo's own modules are byte-compiled by the
+# editable install, setup.py)
+sys.dont_write_bytecode = False
 
 # each takes 3.5 s or more on one core (measured with --durations; the real-engine battles may wait 10 s
 # more at a round start, see test_robocode_bridge); a stable sort keeps the rest in order
@@ -45,3 +53,4 @@ def _warm_tournament_workers():
     from robozoo.tournament import runner
     with runner.warm_workers():
         yield
+
