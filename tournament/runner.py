@@ -381,6 +381,10 @@ class RayRunner:
             return
         root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         started_here = not ray.is_initialized()
+        # the workers' hash seed: a local cluster started here inherits it from this process's
+        # environment (given only while its processes start); a cluster elsewhere gets it as a
+        # runtime env, which costs each run about a second more
+        runtime_env = {"env_vars": {"PYTHONHASHSEED": WORKER_HASH_SEED}}
         if started_here:
             os.environ["PYTHONPATH"] = os.pathsep.join(
                 p for p in (root, os.environ.get("PYTHONPATH", "")) if p)
@@ -388,10 +392,19 @@ class RayRunner:
             if self.address:
                 ray.init(address=self.address, **kwargs)
             else:
-                ray.init(num_cpus=self.workers, **kwargs)
+                own_seed = os.environ.get("PYTHONHASHSEED")
+                os.environ["PYTHONHASHSEED"] = WORKER_HASH_SEED
+                try:
+                    ray.init(num_cpus=self.workers, **kwargs)
+                finally:
+                    if own_seed is None:
+                        os.environ.pop("PYTHONHASHSEED", None)
+                    else:
+                        os.environ["PYTHONHASHSEED"] = own_seed
+                runtime_env = None
         try:
             task = ray.remote(max_retries=self.max_attempts - 1, num_cpus=1,
-                              runtime_env={"env_vars": {"PYTHONHASHSEED": WORKER_HASH_SEED}})(play)
+                              **({"runtime_env": runtime_env} if runtime_env else {}))(play)
             settings_d = _battle_kwargs(self, settings)
             refs = {}
             t0 = {}
