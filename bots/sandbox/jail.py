@@ -584,7 +584,9 @@ def main(argv: list[str]) -> int:
     # the first process of the new PID namespace is our child; we only wait for it
     pid = os.fork()
     if pid:
-        return _wait_for(pid)
+        code = _wait_for(pid)
+        sys.stderr.flush()
+        os._exit(code)        # no interpreter teardown: the parent's close waits for this exit
     try:
         workdir = _jail_as_root(cfg, uid, folders, applied, missing)
     except OSError as exc:
