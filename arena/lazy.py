@@ -9,7 +9,7 @@ The finder stays in ``sys.meta_path``, inert once nothing waits, so the import m
 from __future__ import annotations
 
 import sys
-from typing import Callable
+from collections.abc import Callable     # (not typing's: every robozoo import would import typing)
 
 
 class _ThenCall:

@@ -26,7 +26,7 @@ import math
 import warnings
 from sys import _getframe
 from types import GeneratorType
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator     # (not typing's: a sandboxed bot's start would import typing)
 
 from robozoo.arena import rules
 from robozoo.arena.commands import Intent

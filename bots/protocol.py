@@ -50,7 +50,6 @@ import operator
 import struct
 import sys
 from dataclasses import fields
-from typing import Any
 
 from robozoo.arena import events as _ev, values as _values
 from robozoo.arena.commands import FLAG_FIELDS, NUMBER_FIELDS, Intent
@@ -93,7 +92,7 @@ def encode_status(s: RobotStatus) -> dict:
 
 
 def encode_event(e: _ev.Event) -> dict:
-    d: dict[str, Any] = {"type": type(e).__name__}
+    d: dict[str, object] = {"type": type(e).__name__}
     for f in _EVENT_FIELDS.get(type(e), ("time",)):
         v = getattr(e, f)
         if isinstance(v, _ev.BulletInfo):
@@ -103,7 +102,7 @@ def encode_event(e: _ev.Event) -> dict:
 
 
 def encode_intent(i: Intent, error: str | None = None) -> dict:
-    d: dict[str, Any] = {"type": "intent"}
+    d: dict[str, object] = {"type": "intent"}
     for f in INTENT_FIELDS:
         d[f] = getattr(i, f)
     if i.fire_assist_heading is not None:
@@ -266,7 +265,7 @@ def read_compact_intent(head: bytes) -> tuple[Intent, bool, int]:
     return i, bool(flags & _CRASHED), min(text_len, MAX_CRASH_TEXT)
 
 
-def hello(name: str, version: str = "1", advanced: bool = False, **extra: Any) -> dict:
+def hello(name: str, version: str = "1", advanced: bool = False, **extra: object) -> dict:
     return {"type": "hello", "protocol": PROTOCOL_VERSION, "name": name, "version": version,
             "advanced": bool(advanced), **extra}
 

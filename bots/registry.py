@@ -15,13 +15,13 @@ import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from robozoo.bots import wheels
 from robozoo.bots.table import BY_NAME, ROBOCODE_NAMES
 
 # importlib.metadata and hashlib are imported where they are used: a sandboxed bot's runner imports
 # this module at every start, and loads a file plugin without them
+TYPE_CHECKING = False          # (typing's costs an import)
 if TYPE_CHECKING:
     from importlib import metadata
 

@@ -29,11 +29,11 @@ import stat
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 # configparser, hashlib, shutil, subprocess, tempfile, zipfile and importlib.metadata are imported
 # where they are used: a sandboxed bot's runner imports this module at every start (SITE_PREFIX,
 # site_bots), and they would cost it about 60 ms
+TYPE_CHECKING = False          # (typing's costs an import)
 if TYPE_CHECKING:
     from importlib import metadata
 
