@@ -239,9 +239,10 @@ def plugin_command(spec: str, check: bool = False) -> tuple[list[str], dict[str,
 
 # the runner's start: the parent's import path; robozoo's packages found where the parent has them
 # (folders the jail binds: ``_package_dirs``), consulted after the path as an editable install's
-# finder is; and site's exit() and quit(), which -S leaves out
+# finder is; and what site does besides its .pth files (-S leaves it out): the builtins exit(),
+# quit(), help(), copyright, credits, license, and sitecustomize
 _BOOT = """\
-import sys, json, builtins, _sitebuiltins
+import sys, json, site
 from importlib.util import spec_from_file_location
 sys.path[:], _packages = json.loads(sys.argv.pop(1))
 class _RobozooPackages:
@@ -251,9 +252,7 @@ class _RobozooPackages:
         if folder is not None:
             return spec_from_file_location(name, folder + "/__init__.py", submodule_search_locations=[folder])
 sys.meta_path.append(_RobozooPackages)
-builtins.exit = _sitebuiltins.Quitter("exit", "Ctrl-D (i.e. EOF)")
-builtins.quit = _sitebuiltins.Quitter("quit", "Ctrl-D (i.e. EOF)")
-del builtins, _sitebuiltins
+site.setquit(); site.setcopyright(); site.sethelper(); site.execsitecustomize()
 from robozoo.bots.sandbox_runner import run
 run(sys.argv[1:])
 """
