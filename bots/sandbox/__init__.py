@@ -50,6 +50,17 @@ from robozoo.bots import protocol, wheels
 from robozoo.bots.sandbox.cgroup import CgroupUnavailable, JailCgroup, sweep as sweep_cgroups
 
 JAIL = Path(__file__).resolve().parent / "jail.py"
+# ``python -I -S -c _RUN_CACHED SCRIPT ARGS...`` runs SCRIPT as ``python -I -S SCRIPT ARGS...`` does (as
+# __main__, with sys.argv[0] the script), from its bytecode cached in __pycache__ (written on first
+# use where it can be, checked against the source as for every import) instead of compiling it at
+# every start: about 9 ms of each start for jail.py
+_RUN_CACHED = """\
+import sys
+from importlib.machinery import SourceFileLoader
+sys.argv.pop(0)
+exec(SourceFileLoader("__main__", sys.argv[0]).get_code("__main__"),
+     {"__name__": "__main__", "__file__": sys.argv[0], "__builtins__": __builtins__})
+"""
 EXEC_PREFIX = "exec:"
 _IDLE = Intent()
 SANDBOX_PREFIX = "robozoo-sandbox-"
@@ -399,8 +410,8 @@ class SandboxController:
         log = open(self._log_path, "wb")
         try:
             # the configuration as marshal bytes: the jail reads them without importing json (see there)
-            self.proc = subprocess.Popen([sys.executable, "-I", "-S", str(JAIL), "marshal:" + marshal.dumps(cfg).hex(),
-                                          "--", *command],
+            self.proc = subprocess.Popen([sys.executable, "-I", "-S", "-c", _RUN_CACHED, str(JAIL),
+                                          "marshal:" + marshal.dumps(cfg).hex(), "--", *command],
                                          stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=log,
                                          close_fds=True, start_new_session=True, cwd=self._tmp.name)
         except OSError as exc:

@@ -2,7 +2,8 @@
 
 ``CONFIG`` is a JSON object, or the same as ``marshal:`` and the hex of its ``marshal`` bytes (how
 ``robozoo.bots.sandbox`` passes it: reading it imports no ``json`` and ``re``, about 13 ms of each
-start; it runs this same interpreter).
+start; it runs this same interpreter). ``robozoo.bots.sandbox`` runs this script from its cached
+bytecode (``_RUN_CACHED``), the same code without compiling it at each start.
 
 Standard library only, and nothing of robozoo: it runs before the bot with the same standard
 input and output (the protocol pipe), builds the jail, writes one JSON line
