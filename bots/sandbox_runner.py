@@ -1,7 +1,8 @@
 """Inside the sandbox: import one plugin bot and play it over the bot protocol.
 
 ``python -I -m robozoo.bots.sandbox_runner SPEC [--check] [--json-wire]`` (``robozoo.bots.sandbox`` starts it
-through ``run(argv)`` after setting the import path). It sits beside the ``sandbox`` package, not
+through ``run(argv)`` under ``python -I -S``, after setting the import path and where robozoo's
+packages are: ``_BOOT`` there). It sits beside the ``sandbox`` package, not
 in it, so that a bot's start imports none of the controller's modules (``subprocess``,
 ``tempfile``, the cgroups, ...): only what playing the bot needs. ``SPEC`` is ``path/file.py:Class``, an
 entry-point name, or ``wheel-site:FOLDER:NAME`` (a wheel bot: the entry point ``NAME`` of the
