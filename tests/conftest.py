@@ -18,8 +18,9 @@ import pytest
 # editable install, setup.py)
 sys.dont_write_bytecode = False
 
-# each takes 3.5 s or more on one core (measured with --durations; the real-engine battles may wait 10 s
-# more at a round start, see test_robocode_bridge); a stable sort keeps the rest in order
+# each takes 2 s or more on one core (measured with --durations; the real-engine battle against
+# Robocode's SittingDuck may wait 10 s more at a round start, see CIRCLER in test_robocode_bridge);
+# a stable sort keeps the rest in order
 LONG_FIRST = (
     "test_examples.py::test_ppo_supersuit_learns_to_beat_sittingduck",
     "test_tournament_e2e.py::test_ray_backend_gives_identical_tables",

@@ -36,13 +36,19 @@ def workdir(tmp_path_factory):
     return tmp_path_factory.mktemp("robocode-wd")
 
 
-# a robot that is no sample: it circles, sweeping its gun (and so its radar), and fires at what it sees
+# a robot that is no sample: it circles, sweeping its gun (and so its radar), and fires at what it sees.
+# It first waits 50 ms: Robocode starts a robot's thread before it waits for the robot's first turn
+# (RobotPeer.startRound), so a robot that reaches its first execute() before that wait begins
+# loses the wake-up, and the round stands still for the whole start wait (300 CPU constants,
+# capped at 10 s: 10 s with the pinned constant). The bridged robozoo bots never win that race
+# (their first turn asks robozoo over a socket); the sample robots sometimes do.
 CIRCLER = """package zoo.tests;
 
 import robocode.*;
 
 public class Circler extends Robot {
     public void run() {
+        try { Thread.sleep(50); } catch (InterruptedException e) { return; }
         while (true) { ahead(100); turnRight(40); turnGunRight(90); }
     }
     public void onScannedRobot(ScannedRobotEvent e) { fire(2); }
@@ -236,9 +242,8 @@ def test_a_short_real_engine_battle(workdir, tmp_path, capsys):
 
 def test_a_robot_jar_and_a_class_folder_play_through_the_bridge(circler, workdir, tmp_path, capsys):
     """A robot that is no sample, compiled here, plays a bridged robozoo bot in the real engine:
-    from its jar (named by the jar's properties, with its version) and from its class folder. One
-    round each (the short battle above plays two): each round start can cost Robocode up to 10 s
-    with the pinned CPU constant (its start-of-round wait is 300 of them, capped at 10 s)."""
+    from its jar (named by the jar's properties, with its version) and from its class folder, one
+    round each (Circler's first wait keeps Robocode's round start from standing still: see CIRCLER)."""
     classes, jar = circler
     out = tmp_path / "r.json"
     code = cli.main(["robocode", "--bot", "sittingduck", "--opponents",
