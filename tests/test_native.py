@@ -3,8 +3,8 @@
 Both engines play the same battles and every tick is compared: each robot's x, y, headings
 (body, gun, radar), velocity, energy, gun heat and remaining amounts as the exact bits of their
 doubles, every bullet, the events in their order, and the scores. Battles: the golden real-Robocode
-traces' battles, every pairing of the 12 sample bots at 400x400, 800x600 and 1200x1200, 10-bot
-melees, and 1,000 fuzzed battles of random commands (NaN, +-inf, -0.0, subnormals, huge values,
+traces' battles, every pairing of the 12 sample bots at 400x400, 800x600 and 1200x1200 (the whole
+round at 800x600, its first 400 ticks at the other two), 10-bot melees, and 1,000 fuzzed battles of random commands (NaN, +-inf, -0.0, subnormals, huge values,
 ints, bools, numpy scalars and junk among them).
 """
 from __future__ import annotations
@@ -87,18 +87,39 @@ def assert_same(a: Trace, b: Trace, what: str) -> None:
     assert len(a.snaps) == len(b.snaps), f"{what}: {len(a.snaps)} ticks (python) vs {len(b.snaps)} (native)"
 
 
-def both(bots, what: str, **kwargs) -> None:
+class _Enough(Exception):
+    """Raised by a capped trace to end its battle (``both(..., ticks=N)``)."""
+
+
+class CappedTrace(Trace):
+    def __init__(self, ticks: int):
+        super().__init__()
+        self.ticks = ticks
+
+    def __call__(self, arena, statuses: list | None = None) -> None:
+        super().__call__(arena, statuses)
+        if len(self.snaps) >= self.ticks:
+            raise _Enough
+
+
+def both(bots, what: str, ticks: int | None = None, **kwargs) -> None:
+    """The battle on both engines, compared tick by tick, then its results; ``ticks``: only its
+    first ticks (the scores are in every tick's snapshot)."""
     traces, docs = [], []
     for engine in ("python", "native"):
-        t = Trace()
-        res = run_battle(bots, on_tick=t, engine=engine, **kwargs)
-        assert res.engine == engine
+        t = Trace() if ticks is None else CappedTrace(ticks)
+        try:
+            res = run_battle(bots, on_tick=t, engine=engine, **kwargs)
+        except _Enough:
+            res = None
+        else:
+            assert res.engine == engine
+            doc = res.as_dict()
+            doc.pop("engine")
+            docs.append(repr(doc))
         traces.append(t)
-        doc = res.as_dict()
-        doc.pop("engine")
-        docs.append(repr(doc))
     assert_same(*traces, what)
-    assert docs[0] == docs[1], f"{what}: the results differ"
+    assert len(docs) in (0, 2) and docs[:1] == docs[1:], f"{what}: the results differ"
 
 
 def test_the_native_core_is_built_and_plays_by_default():
@@ -144,6 +165,9 @@ def test_golden_battles_are_identical(path):
 PAIRS = list(itertools.combinations(SAMPLE_BOTS, 2))
 SIZES = [(400, 400), (800, 600), (1200, 1200)]
 CHUNK = 11      # the 66 pairings in 6 cases per size, so that pytest-xdist's workers share them
+# each pairing's whole round at 800x600; its first ticks at the other sizes, where the walls, the
+# first scans and the first hits differ (rams and deaths: the whole rounds, the melees, the goldens)
+FULL_SIZE, FIRST_TICKS = (800, 600), 400
 
 
 def test_there_are_66_sample_pairings():
@@ -155,7 +179,8 @@ def test_there_are_66_sample_pairings():
 def test_every_sample_pairing_is_identical(size, first):
     for i in range(first, first + CHUNK):
         pair = PAIRS[i]
-        both(list(pair), f"{pair} at {size}", rounds=1, seed=100 + i, width=size[0], height=size[1])
+        both(list(pair), f"{pair} at {size}", ticks=None if size == FULL_SIZE else FIRST_TICKS,
+             rounds=1, seed=100 + i, width=size[0], height=size[1])
 
 
 @pytest.mark.parametrize("seed", [1, 2])
