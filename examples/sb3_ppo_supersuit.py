@@ -2,8 +2,8 @@
 
     python examples/sb3_ppo_supersuit.py                       # vs Walls, a few minutes
     python examples/sb3_ppo_supersuit.py --timesteps 1000000 --envs 8 --plot ppo.png
-    python examples/sb3_ppo_supersuit.py --opponent sittingduck --timesteps 10240 --field 400 --max-cycles 200 \
-        --stack 1 --repeat 4 --gamma 0.95 --lr 1e-3 --log-std-init -0.5 --seed 3
+    python examples/sb3_ppo_supersuit.py --opponent sittingduck --timesteps 10240 --envs 8 --n-steps 128 \
+        --field 400 --max-cycles 200 --stack 1 --repeat 4 --gamma 0.95 --lr 1e-3 --log-std-init -0.5 --seed 1
 
 PettingZoo's canonical SB3 recipe, on ``robozoo.bots.envs.parallel_env(opponents=["walls"])``::
 
@@ -17,8 +17,9 @@ seeded, and every SB3 algorithm given ``seed=`` seeds its env). Actions are the 
 paper's energy difference). The learning curve printed is the mean episode return and the share
 of rounds won per PPO update; the greedy policy is evaluated on the same held-out seeds before
 and after training (a round is won when the opponent is destroyed and the learner lives). The
-third command above beats SittingDuck in 9 of 10 held-out rounds after about 12 s on one core
-(tests/test_examples.py runs it).
+third command above beats SittingDuck in 9 of 10 held-out rounds after about 8 s on one core
+(tests/test_examples.py runs it; the same 10,240 steps in 2 envs of 512 steps, seed 3, also win 9
+but take about 40% longer: SB3 asks the policy once per step of all the envs).
 """
 from __future__ import annotations
 

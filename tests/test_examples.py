@@ -17,11 +17,11 @@ def _example(name: str):
 
 def test_ppo_supersuit_learns_to_beat_sittingduck():
     """PPO through SuperSuit: untrained it destroys SittingDuck in no held-out round; after a short
-    run (the example's third command, about 12 s on one core) it wins most of them."""
+    run (the example's third command, about 7 s on one core) it wins most of them."""
     out = _example("sb3_ppo_supersuit").main(
-        ["--opponent", "sittingduck", "--timesteps", "10240", "--field", "400", "--max-cycles", "200",
-         "--stack", "1", "--repeat", "4", "--gamma", "0.95", "--lr", "1e-3", "--log-std-init", "-0.5",
-         "--seed", "3", "--eval-rounds", "10"])
+        ["--opponent", "sittingduck", "--timesteps", "10240", "--envs", "8", "--n-steps", "128", "--field", "400",
+         "--max-cycles", "200", "--stack", "1", "--repeat", "4", "--gamma", "0.95", "--lr", "1e-3",
+         "--log-std-init", "-0.5", "--seed", "1", "--eval-rounds", "10"])
     assert out["untrained"]["won"] <= 1
     assert out["trained"]["won"] >= out["untrained"]["won"] + 5
     assert len(out["curve"]) >= 4                       # a learning curve, one row per PPO update
