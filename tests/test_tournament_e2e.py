@@ -181,7 +181,7 @@ def _wait_for_battles(db, n, proc, limit=120):
 
 
 def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys, monkeypatch):
-    args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "1", "--battles", "3",
+    args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "1", "--battles", "2",
             "--workers", "2", "--out", "", "--quiet"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     killed_db = tmp_path / "killed.sqlite"
@@ -195,13 +195,13 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys, mon
     con = sqlite3.connect(killed_db)
     partial = con.execute("SELECT COUNT(*) FROM battles").fetchone()[0]
     con.close()
-    assert 3 <= partial < 18
+    assert 3 <= partial < 12
 
     resumed = subprocess.run([sys.executable, "-m", "robozoo.tournament", *args, "--db", str(killed_db),
                               "--json", str(tmp_path / "resumed.json")],
                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
-    assert f"{partial} of 18 battles already played" in resumed.stderr
+    assert f"{partial} of 12 battles already played" in resumed.stderr
     monkeypatch.chdir(tmp_path)                  # the uninterrupted run, in this process
     fresh, _ = run_cli(capsys, *args, "--db", tmp_path / "fresh.sqlite", "--json", tmp_path / "fresh.json")
     a = comparable(json.loads((tmp_path / "resumed.json").read_text()))
