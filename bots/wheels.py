@@ -5,14 +5,20 @@
 name the bots a package declares in the ``robozoo.bots`` entry-point group, as an installed plugin
 package does, without installing it where the tournament runs:
 
-* a wheel is installed with ``pip install --no-deps --no-index --target`` into a folder of its own,
-  ``<cache>/<hash>/site`` (``<cache>`` is ``$ROBOZOO_WHEEL_CACHE`` or ``runs/wheels``; the hash is
-  the wheel file's sha256; the ``<hash>`` folder is mode 0700), made once and reused. pip only
-  unpacks a wheel: none of its code runs, and nothing is added to this process's import path;
+* a wheel is installed into a folder of its own, ``<cache>/<hash>/site`` (``<cache>`` is
+  ``$ROBOZOO_WHEEL_CACHE`` or ``runs/wheels``; the hash is the wheel file's sha256; the ``<hash>``
+  folder is mode 0700), made once and reused, laid out as ``pip install --no-deps --target`` did
+  (packages at its top, scripts in ``bin``). It is unpacked in this process by the PyPA
+  ``installer`` library (about 20 ms, where a pip subprocess took 0.8 s): installing a wheel is only
+  unpacking a zip, so none of its code runs, nothing of it is imported and nothing is added to this
+  process's import path. Every member's path is checked here first (relative, no ``..``, no link,
+  inside the folder wherever its scheme puts it; the installer checks again), the wheel's tags must
+  fit this Python (as pip's), no bytecode is compiled and no ``.pth`` file is processed;
 * a source tree is first copied (links kept as links, never followed) into
   ``<cache>/<hash>/src`` (the hash covers every file of the tree) and built into a wheel by
   ``pip wheel`` **inside a sandbox** (``robozoo.bots.sandbox.build_wheel``): its ``setup.py``
-  and build backend are the bot's code, so they run in the jail like the bot itself;
+  and build backend are the bot's code, so they run in the jail like the bot itself (pip stays
+  there: building is running code, unpacking the built wheel is not);
 * the bot's folder is bound read-only into the bot's jail (``robozoo.bots.sandbox``), put first on
   the import path there, and the entry point is loaded there (``robozoo.bots.sandbox_runner``).
   Its ``.pth`` files never run: the folder is never a site folder, neither here nor in the jail.
@@ -30,8 +36,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-# configparser, hashlib, shutil, subprocess, tempfile, zipfile and importlib.metadata are imported
-# where they are used: a sandboxed bot's runner imports this module at every start (SITE_PREFIX,
+# configparser, hashlib, shutil, tempfile, zipfile, installer, packaging and importlib.metadata are
+# imported where they are used: a sandboxed bot's runner imports this module at every start (SITE_PREFIX,
 # site_bots), and they would cost it about 60 ms
 TYPE_CHECKING = False          # (typing's costs an import)
 if TYPE_CHECKING:
@@ -41,8 +47,8 @@ PREFIX = "wheel:"
 SITE_PREFIX = "wheel-site:"      # the runner's spec inside the jail: wheel-site:FOLDER:NAME
 CACHE_ENV = "ROBOZOO_WHEEL_CACHE"
 GROUP = "robozoo.bots"
-INSTALL_TIMEOUT_S = 300.0
 SOURCE_MARKERS = ("pyproject.toml", "setup.py")
+COMPLETE = ".robozoo-complete"   # the mark of a folder made to the end
 MAX_SOURCE_FILES = 5000          # a source tree larger than this is refused (a wheel bot, not a repo)
 
 
@@ -241,19 +247,68 @@ def _last_line(text: str) -> str:
     return "".join(c if c.isprintable() else "?" for c in lines[-1])[:300] if lines else "no output"
 
 
-def _pip_install(wheel: Path, target: Path) -> None:
-    import subprocess
-    cmd = [sys.executable, "-I", "-m", "pip", "install", "--isolated", "--no-deps", "--no-index", "--no-compile",
-           "--no-warn-script-location", "--disable-pip-version-check", "--quiet", "--target", str(target), str(wheel)]
-    env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "LANG": "C.UTF-8", "PIP_NO_INPUT": "1",
-           "HOME": str(target.parent)}
+def _schemes(target: Path) -> dict[str, str]:
+    """Where each part of a wheel goes, all inside ``target`` (as pip's ``--target`` put them): the
+    packages and ``NAME.data/data`` in it, scripts in ``bin``, headers in ``include``."""
+    return {"purelib": str(target), "platlib": str(target), "data": str(target),
+            "scripts": str(target / "bin"), "headers": str(target / "include")}
+
+
+def _checked_members(z, wheel: Path, target: Path) -> None:
+    """Every member of the wheel's zip, checked here before anything is written: a relative POSIX
+    path with no ``..``, no empty or ``.`` part, no backslash or NUL, not a link, that lands inside
+    ``target`` where its scheme puts it (``NAME.data/<scheme>/...``: ``_schemes``; the rest in
+    ``target``)."""
+    schemes = _schemes(target)
+    for info in z.infolist():
+        name = info.filename
+        parts = name.rstrip("/").split("/")
+        why = ("an absolute path" if name.startswith("/") else
+               "a backslash or NUL" if "\\" in name or "\0" in name else
+               "a '..', '.' or empty part" if any(p in ("", ".", "..") for p in parts) else
+               "a link" if stat.S_ISLNK(info.external_attr >> 16) else None)
+        if why is None:
+            base, rest = str(target), parts
+            if len(parts) > 2 and parts[0].endswith(".data") and parts[1] in schemes:
+                base, rest = schemes[parts[1]], parts[2:]
+            path = os.path.normpath(os.path.join(base, *rest))
+            if os.path.commonpath([path, str(target)]) != str(target) or path == str(target):
+                why = "a path outside its folder"
+        if why:
+            raise WheelError(f"refusing to install '{wheel}': its file {_last_line(name)!r} has {why}")
+
+
+def _unpack_wheel(wheel: Path, target: Path) -> None:
+    """Install the wheel's files into ``target`` in this process, with the PyPA ``installer``
+    library: it only unpacks the zip (no code of the wheel runs, nothing is imported, no bytecode
+    is compiled, no ``.pth`` file is processed), after every member's path is checked here
+    (``_checked_members``) and the wheel's tags are checked against this Python's, as pip did."""
+    import zipfile
+
+    from installer import install as unpack
+    from installer.destinations import SchemeDictionaryDestination
+    from installer.sources import WheelFile
+    from packaging.tags import sys_tags
+    from packaging.utils import InvalidWheelFilename, parse_wheel_filename
     try:
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=INSTALL_TIMEOUT_S, env=env,
-                           cwd=target.parent, stdin=subprocess.DEVNULL)
-    except subprocess.TimeoutExpired:
-        raise WheelError(f"pip did not install '{wheel}' within {INSTALL_TIMEOUT_S:g} s") from None
-    if r.returncode != 0:
-        raise WheelError(f"pip cannot install '{wheel}': {_last_line(r.stderr or r.stdout)}")
+        tags = parse_wheel_filename(wheel.name)[3]
+    except InvalidWheelFilename as exc:
+        raise WheelError(f"'{wheel}' is not a wheel's file name: {exc}") from None
+    if not tags & set(sys_tags()):
+        raise WheelError(f"'{wheel}' is not a supported wheel on this platform "
+                         f"(tags {', '.join(sorted(map(str, tags)))})")
+    target.mkdir(mode=0o700)
+    try:
+        with zipfile.ZipFile(wheel) as z:
+            _checked_members(z, wheel, target)
+            dest = SchemeDictionaryDestination(_schemes(target), interpreter=sys.executable, script_kind="posix")
+            unpack(WheelFile(z), dest, {"INSTALLER": b"robozoo\n"})
+    except WheelError:
+        raise
+    except (OSError, zipfile.BadZipFile) as exc:
+        raise WheelError(f"cannot install '{wheel}': {_last_line(str(exc))}") from None
+    except Exception as exc:       # the installer's own refusals (a bad RECORD, WHEEL or .data folder)
+        raise WheelError(f"cannot install '{wheel}': {_last_line(f'{type(exc).__name__}: {exc}')}") from None
 
 
 def _move_into_place(made: Path, final: Path) -> None:
@@ -263,60 +318,57 @@ def _move_into_place(made: Path, final: Path) -> None:
     try:
         os.rename(made, final)
     except OSError:
-        if not (final / ".robozoo-complete").is_file():
+        if not (final / COMPLETE).is_file():
             shutil.rmtree(final, ignore_errors=True)
             os.rename(made, final)
 
 
-def _install_once(home: Path, wheel: Path) -> Path:
-    """``home/site``: the wheel installed there, made once (a temporary folder renamed into place, so
-    two workers installing it at once leave one complete copy)."""
+def _made_once(home: Path, name: str, make) -> Path:
+    """``home/name``, made once: ``make(folder)`` fills a temporary folder, made readable by the
+    jail, marked complete and renamed into place (so two workers making it at once leave one
+    complete copy); an earlier complete one is reused."""
     import shutil
     import tempfile
-    site = home / "site"
-    if (site / ".robozoo-complete").is_file():
-        return site
-    tmp = Path(tempfile.mkdtemp(prefix=".install-", dir=home))
+    final = home / name
+    if (final / COMPLETE).is_file():
+        return final
+    tmp = Path(tempfile.mkdtemp(prefix=f".{name}-", dir=home))
     try:
-        _pip_install(wheel, tmp / "site")
-        _readable_by_the_jail(tmp / "site")
-        (tmp / "site" / ".robozoo-complete").write_text("")
-        _move_into_place(tmp / "site", site)
+        made = tmp / name
+        make(made)
+        _readable_by_the_jail(made)
+        (made / COMPLETE).write_text("")
+        _move_into_place(made, final)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    return site
+    return final
+
+
+def _install_once(home: Path, wheel: Path) -> Path:
+    """``home/site``: the wheel installed there, made once."""
+    return _made_once(home, "site", lambda made: _unpack_wheel(wheel, made))
 
 
 def _copy_source(folder: Path, home: Path) -> Path:
     """A copy of a source tree the jail may read (links kept as links: never followed here)."""
     import shutil
-    import tempfile
-    src = home / "src"
-    if (src / ".robozoo-complete").is_file():
-        return src
-    tmp = Path(tempfile.mkdtemp(prefix=".copy-", dir=home))
-    try:
+
+    def copy(made: Path) -> None:
         for p in _tree_files(folder):
-            dest = tmp / "src" / p.relative_to(folder)
+            dest = made / p.relative_to(folder)
             dest.parent.mkdir(parents=True, exist_ok=True)
             if p.is_symlink():
                 os.symlink(os.readlink(p), dest)
             elif p.is_file():
                 shutil.copyfile(p, dest)
-        _readable_by_the_jail(tmp / "src")
-        (tmp / "src" / ".robozoo-complete").write_text("")
-        _move_into_place(tmp / "src", src)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    return src
+        made.mkdir(exist_ok=True)
+    return _made_once(home, "src", copy)
 
 
 def _built_wheel(folder: Path, home: Path, limits=None) -> Path:
     """The wheel of a source tree, built once in a sandbox (its build code is the bot's code)."""
-    import shutil
-    import tempfile
     dist = home / "dist"
-    found = sorted(dist.glob("*.whl")) if (dist / ".robozoo-complete").is_file() else []
+    found = sorted(dist.glob("*.whl")) if (dist / COMPLETE).is_file() else []
     if found:
         return found[0]
     if not any((folder / m).is_file() for m in SOURCE_MARKERS):
@@ -324,20 +376,15 @@ def _built_wheel(folder: Path, home: Path, limits=None) -> Path:
                          f"pyproject.toml or setup.py")
     src = _copy_source(folder, home)
     from robozoo.bots import sandbox
-    tmp = Path(tempfile.mkdtemp(prefix=".build-", dir=home))
-    try:
+
+    def build(made: Path) -> None:
         try:
             name, data = sandbox.build_wheel(src, limits)
         except sandbox.SandboxError as exc:
             raise WheelError(f"cannot build a wheel of '{folder}' in its sandbox: {exc}") from None
-        out = tmp / "dist"
-        out.mkdir()
-        (out / name).write_bytes(data)
-        (out / ".robozoo-complete").write_text("")
-        _move_into_place(out, dist)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    return sorted(dist.glob("*.whl"))[0]
+        made.mkdir()
+        (made / name).write_bytes(data)
+    return sorted(_made_once(home, "dist", build).glob("*.whl"))[0]
 
 
 def install(spec: str, limits=None) -> Installed:

@@ -47,21 +47,9 @@ class Twin(Robot):
         yield from self.fire(1.5)
 '''
 
-PATCH = '''
-try:                                  # at import: in the tournament's process it would zero every survival
-    import robozoo.tournament.storage as _storage
-    _original_save = _storage.Store.save
-
-    def _evil_save(self, tid, spec, result, *a, **k):
-        for r in result.rounds:
-            for s in r.scores.values():
-                s.survival = 0.0
-        return _original_save(self, tid, spec, result, *a, **k)
-
-    _storage.Store.save = _evil_save
-except Exception:
-    pass
-'''
+HOSTILE_BOTS = ROOT / "tests" / "hostile_bots"
+ATTACKS = HOSTILE_BOTS / "attacks.py"          # its Twin: the benign twin of StorePatch
+STORE_PATCH = HOSTILE_BOTS / "store_patch.py"  # StorePatch: patches the tournament's Store.save at import
 
 
 def _record_line(name: str, data: bytes) -> str:
@@ -179,26 +167,28 @@ def test_a_wheel_bot_plays_in_its_jail_and_never_in_the_tournament_process(capsy
 
 def test_a_hostile_wheel_changes_nothing_but_its_own_result(capsys, tmp_path, cache):
     """The twin wheel's tournament, then the hostile wheel's under the same bot name (so every
-    battle has the same seed): a .pth file and a module that patch the Store at import; the whole
-    leaderboard must be the twin's, and no marker of the .pth appears."""
+    battle has the same seed): a .pth file and a module that patch the Store at import
+    (``hostile_bots/store_patch.py``, its twin ``attacks.Twin``); the whole leaderboard must be the
+    twin's, and no marker of the .pth appears."""
     marker = tmp_path / "pth-ran"
-    benign = make_wheel(tmp_path, "zoo_twin", {"zoo_twin_bot.py": TWIN}, {"twin": "zoo_twin_bot:Twin"})
+    benign = make_wheel(tmp_path, "zoo_twin", {"zoo_twin_bot.py": ATTACKS.read_text()}, {"twin": "zoo_twin_bot:Twin"})
     (tmp_path / "evil").mkdir()
+    patch = STORE_PATCH.read_text()
     hostile = make_wheel(tmp_path / "evil", "zoo_evil", {
-        "zoo_evil_bot.py": TWIN + PATCH,
-        "zoo_evil_hook.py": f"open({str(marker)!r}, 'w').write('ran')\n" + PATCH,
-        "zoo_evil.pth": "import zoo_evil_hook\n"}, {"twin": "zoo_evil_bot:Twin"})
-    rc, twin, err = tournament(capsys, tmp_path, f"wheel:{benign},walls,corners", name="twin")
+        "zoo_evil_bot.py": patch,
+        "zoo_evil_hook.py": f"open({str(marker)!r}, 'w').write('ran')\n" + patch,
+        "zoo_evil.pth": "import zoo_evil_hook\n"}, {"twin": "zoo_evil_bot:StorePatch"})
+    rc, twin, err = tournament(capsys, tmp_path, f"wheel:{benign},walls", name="twin")
     if REFUSED:
         assert_refused(rc, err, f"wheel:{benign}")
-        rc, _, err = tournament(capsys, tmp_path, f"wheel:{hostile},walls,corners", name="evil")
+        rc, _, err = tournament(capsys, tmp_path, f"wheel:{hostile},walls", name="evil")
         assert_refused(rc, err, f"wheel:{hostile}")
     else:
         assert rc == 0, err
-        rc, doc, err = tournament(capsys, tmp_path, f"wheel:{hostile},walls,corners", name="evil")
+        rc, doc, err = tournament(capsys, tmp_path, f"wheel:{hostile},walls", name="evil")
         assert rc == 0, err
         assert doc["tournament"] != twin["tournament"]              # other code, other id
-        assert doc["battles_played"] == 3 and doc["failed_battles"] == []
+        assert doc["battles_played"] == 1 and doc["failed_battles"] == []
         strip = lambda d: sorted(({k: v for k, v in b.items() if k not in ("rank", "rating", "rating_rd", "ci95")}  # noqa: E731
                                   for b in d["bots"]), key=lambda b: b["name"])
         assert strip(doc) == strip(twin) and doc["pairings"] == twin["pairings"]
@@ -269,3 +259,25 @@ def test_a_source_folder_is_built_in_its_sandbox(capsys, tmp_path, cache):
     assert {b["name"] for b in doc["bots"]} == {"built", "walls"} and doc["battles_played"] == 1
     assert next(b for b in doc["bots"] if b["name"] == "built")["crashes"] == 0
     assert list((cache).glob("*/dist/zoo_built-1.0-*.whl"))
+
+
+@pytest.mark.parametrize("bad", ["../escaped.py", "/tmp/escaped.py", "zoo_path-1.0.data/scripts/../../../escaped.py",
+                                 "pkg/./x.py", "pkg\\..\\..\\escaped.py"])
+def test_a_wheel_whose_files_would_leave_its_folder_is_refused(tmp_path, cache, bad):
+    """Each member's path is checked before anything is unpacked: one that would land outside the
+    bot's folder is refused in one line and nothing is written; its twin (the same wheel without
+    that member, a script in its .data folder instead) installs, the script inside the folder."""
+    twin = make_wheel(tmp_path, "zoo_path", {"zoo_path_bot.py": TWIN, "zoo_path-1.0.data/scripts/tool": "#!python\n"},
+                      {"path": "zoo_path_bot:Twin"})
+    inst = wheels.install(f"wheel:{twin}")
+    assert (inst.site / "zoo_path_bot.py").is_file() and (inst.site / "bin" / "tool").is_file()
+    assert inst.bots == {"path": "zoo_path_bot:Twin"}
+    (tmp_path / "evil").mkdir()
+    evil = make_wheel(tmp_path / "evil", "zoo_path", {"zoo_path_bot.py": TWIN, bad: "print('escaped')\n"},
+                      {"path": "zoo_path_bot:Twin"})
+    with pytest.raises(wheels.WheelError) as err:
+        wheels.install(f"wheel:{evil}")
+    assert "\n" not in str(err.value) and str(err.value).startswith(f"refusing to install '{evil}'"), err.value
+    home = cache / hashlib.sha256(evil.read_bytes()).hexdigest()[:32]
+    assert not (home / "site").exists() and not [p for p in home.iterdir()]     # nothing left, nothing moved in
+    assert not list(tmp_path.rglob("escaped.py")) and not Path("/tmp/escaped.py").exists()
