@@ -62,3 +62,35 @@ def check_refused(*specs: str, trusted: str | None = None, tmp_path: Path | None
         result = run_battle([trusted, "sittingduck"], rounds=1, seed=1, trusted=[trusted])
         assert result.crashes[bot_name(trusted)] == 0                               # in-process bots play
     return True
+
+
+def played_in_jail(bots: list[str], **kw):
+    """``run_battle(bots, **kw)`` and what the jail applied to its one sandboxed bot in that very
+    battle (the ``applied`` list of its sandbox's report; [] where it never started)."""
+    started = []
+    controller_for = sandbox.controller_for
+
+    def recording(*a, **k):
+        c = controller_for(*a, **k)
+        started.append(c)
+        return c
+    sandbox.controller_for = recording
+    try:
+        result = run_battle(bots, **kw)
+    finally:
+        sandbox.controller_for = controller_for
+    assert len(started) == 1, started
+    return result, list((started[0].jail or {}).get("applied", []))
+
+
+def beside_twin(tmp_path: Path, cls: str, attack: str, twin: str, seed: int, limits=None):
+    """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed),
+    one round each: (attack's result, twin's result, what the jail applied in the twin's battle);
+    None where the machine refuses sandboxed bots (both refused in one line, checked)."""
+    for name, source in (("attack", attack), ("twin", twin)):
+        (tmp_path / f"{name}.py").write_text(source)
+    if check_refused(f"{tmp_path / 'attack.py'}:{cls}", f"{tmp_path / 'twin.py'}:{cls}", tmp_path=tmp_path):
+        return None
+    res = run_battle([f"{tmp_path / 'attack.py'}:{cls}", "sittingduck"], rounds=1, seed=seed, limits=limits)
+    ref, applied = played_in_jail([f"{tmp_path / 'twin.py'}:{cls}", "sittingduck"], rounds=1, seed=seed, limits=limits)
+    return res, ref, applied

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from refusal import check_refused
+from refusal import beside_twin, check_refused
 from robozoo import run_battle
 from robozoo.tournament.cli import main
 
@@ -40,29 +40,14 @@ def test_a_c_bot_built_under_tmp_plays_sandboxed(capsys, tmp_path):
     assert bots["CBot"]["crashes"] == 0 and bots["CBot"]["total_score"] > bots["sittingduck"]["total_score"]
 
 
-def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int):
-    """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed):
-    (attack's result, twin's result, what the jail applied); None where the machine refuses
-    sandboxed bots (both refused in one line, checked)."""
-    from robozoo.bots import sandbox
-    for name, source in (("attack", attack), ("twin", twin)):
-        (tmp_path / f"{name}.py").write_text(source)
-    if check_refused(f"{tmp_path / 'attack.py'}:{cls}", f"{tmp_path / 'twin.py'}:{cls}", tmp_path=tmp_path):
-        return None
-    results = []
-    for name in ("attack", "twin"):
-        results.append(run_battle([f"{tmp_path / name}.py:{cls}", "sittingduck"], rounds=1, seed=seed))
-    applied = sandbox.check(f"{tmp_path / 'twin.py'}:{cls}")["jail"]["applied"]
-    return results[0], results[1], applied
-
-
 @pytest.mark.skipif(shutil.which("java") is None, reason="java not installed (apt-get install -y default-jdk; "
                     ".ci/run installs robocode, which brings one)")
 def test_a_java_bot_plays_sandboxed(capsys, tmp_path):
     if check_refused(f"exec:{EXAMPLES / 'protocol_bot_java'}"):
         return
-    bots = _play(capsys, tmp_path, f"exec:{EXAMPLES / 'protocol_bot_java'}")
-    assert bots["JavaBot"]["crashes"] == 0 and bots["JavaBot"]["total_score"] > bots["sittingduck"]["total_score"]
+    res = run_battle([f"exec:{EXAMPLES / 'protocol_bot_java'}", "sittingduck"], rounds=1, seed=1)   # (the tournament: Node's and C's)
+    assert res.crashes == {"protocol_bot_java": 0, "sittingduck": 0}, res.errors
+    assert res.totals["protocol_bot_java"].total > res.totals["sittingduck"].total
 
 
 HOARDER = '''import ctypes, os, sys
@@ -87,7 +72,7 @@ class Hoarder(Robot):
 
 
 def test_shared_memory_and_tmp_files_are_capped_for_the_jail(tmp_path):
-    got = _beside_twin(tmp_path, "Hoarder", HOARDER.format(shm_mb=256, files=20000),
+    got = beside_twin(tmp_path, "Hoarder", HOARDER.format(shm_mb=256, files=20000),
                        HOARDER.format(shm_mb=1, files=100), 3)     # the twin: what a bot may do
     if got is None:
         return
@@ -122,7 +107,7 @@ class Prober(Robot):
 
 
 def test_a_seccomp_filter_refuses_what_a_bot_never_needs(tmp_path):
-    got = _beside_twin(tmp_path, "Prober", PROBER.format(probe=True), PROBER.format(probe=False), 4)
+    got = beside_twin(tmp_path, "Prober", PROBER.format(probe=True), PROBER.format(probe=False), 4)
     if got is None:
         return
     res, ref, applied = got

@@ -29,28 +29,12 @@ from pathlib import Path
 
 import pytest
 
-from refusal import REFUSED, check_refused
-from robozoo import run_battle
+from refusal import REFUSED, beside_twin, check_refused, played_in_jail
 from robozoo.bots import sandbox
 from robozoo.bots.sandbox import cgroup
 
 ROOT = Path(__file__).resolve().parent.parent
 HOME = Path(os.path.expanduser("~"))
-
-
-def _beside_twin(tmp_path, cls: str, attack: str, twin: str, seed: int, limits=None):
-    """The attacking bot and its benign twin, each a file plugin against SittingDuck (sandboxed):
-    (attack's result, twin's result, what the jail applied); None where the machine refuses
-    sandboxed bots (both refused in one line, checked)."""
-    for name, source in (("attack", attack), ("twin", twin)):
-        (tmp_path / f"{name}.py").write_text(source)
-    if check_refused(f"{tmp_path / 'attack.py'}:{cls}", f"{tmp_path / 'twin.py'}:{cls}", tmp_path=tmp_path):
-        return None
-    results = []
-    for name in ("attack", "twin"):
-        results.append(run_battle([f"{tmp_path / name}.py:{cls}", "sittingduck"], rounds=1, seed=seed, limits=limits))
-    applied = sandbox.check(f"{tmp_path / 'twin.py'}:{cls}")["jail"]["applied"]
-    return results[0], results[1], applied
 
 
 def _report(result, name: str) -> dict:
@@ -184,7 +168,7 @@ def test_the_jail_shows_nothing_of_the_host(tmp_path, host_dir, host_sockets):
     attack = READER.format(files=files, dirs=["/", "/etc", str(ROOT), str(HOME), str(host_dir)],
                            sockets=names, writes=[f"{bots_dir}/pwned", "/pwned", str(host_dir / "pwned")])
     twin = READER.format(files=[], dirs=[], sockets=[], writes=[])
-    got = _beside_twin(tmp_path, "Reader", attack, twin, 6)
+    got = beside_twin(tmp_path, "Reader", attack, twin, 6)
     if got is None:
         return
     res, ref, applied = got
@@ -215,23 +199,26 @@ def test_the_jail_shows_nothing_of_the_host(tmp_path, host_dir, host_sockets):
 
 def test_an_exec_bot_sees_the_same_root(tmp_path, host_dir):
     """A shell script (an exec: program) gets the same root: /usr's tools work, the host's files
-    are not there; its twin only lists its own folder."""
+    are not there. It answers 20 ticks, then leaves (so the round ends then, not after the
+    inactivity rule has drained SittingDuck: 1600 ticks of a shell loop)."""
     probe = tmp_path / "probe.sh"
     probe.write_text(textwrap.dedent(f"""\
         #!/bin/sh
         ls /tmp/sandbox >&2
         cat /etc/hostname {ROOT}/README.md {host_dir}/other_bot.py >&2 2>/dev/null && echo READ-HOST >&2
         echo '{{"type": "hello", "protocol": 1, "name": "Probe", "version": "1"}}'
-        while read line; do echo '{{"type": "intent"}}'; done
+        n=0
+        while read line; do echo '{{"type": "intent"}}'; n=$((n + 1)); [ $n -lt 20 ] || exit 0; done
     """))
     probe.chmod(0o755)
     if check_refused(f"exec:{probe}"):
         return
-    res = run_battle([f"exec:{probe}", "sittingduck"], rounds=1, seed=1)
+    res, applied = played_in_jail([f"exec:{probe}", "sittingduck"], rounds=1, seed=1)
     console = next(text for name, text in res.console.items() if "probe" in name.lower())
     assert "probe.sh" in console                                      # its own copy is there
-    assert "new-root" in sandbox.check(f"exec:{probe}")["jail"]["applied"]
+    assert "new-root" in applied
     assert "READ-HOST" not in console
+    assert res.rounds[0].ticks > 20 and "exited" in res.errors["probe"][0]   # it played its 20 ticks
 
 
 # -- the cgroup: memory, CPU and processes of the whole jail -------------------------------------------
@@ -271,18 +258,18 @@ class Relay(Robot):
 
 
 def test_a_relay_of_processes_cannot_pass_the_battles_cpu_budget(tmp_path):
-    limits = sandbox.Limits(cpu_s=2)
+    limits = sandbox.Limits(cpu_s=1)
     t0 = time.monotonic()
-    got = _beside_twin(tmp_path, "Relay", RELAY.format(links=10, each_s=0.5), RELAY.format(links=2, each_s=0.1),
-                       7, limits)
+    got = beside_twin(tmp_path, "Relay", RELAY.format(links=10, each_s=0.25), RELAY.format(links=2, each_s=0.1),
+                      7, limits)
     if got is None:
         return
     res, ref, applied = got
     assert "relay done" in ref.console["relay"] and ref.crashes["relay"] == 0
     assert "cgroup-cpu-time" in applied
-    assert "relay done" not in res.console["relay"]                   # 5 s of CPU were wanted, 2 s allowed
-    assert res.console["relay"].count("link") <= 5
-    assert res.crashes["relay"] == 1 and "s of CPU, over the 2 s" in res.errors["relay"][0]
+    assert "relay done" not in res.console["relay"]                   # 2.5 s of CPU were wanted, 1 s allowed
+    assert res.console["relay"].count("link") <= 5                    # 4 links of 0.25 s, and one late check
+    assert res.crashes["relay"] == 1 and "s of CPU, over the 1 s" in res.errors["relay"][0]
     assert time.monotonic() - t0 < 30
 
 
@@ -313,7 +300,7 @@ class Hoarder(Robot):
 
 def test_shared_memory_and_tmpfs_files_cannot_pass_the_jails_memory_cap(tmp_path):
     limits = sandbox.Limits(memory_mb=96, disk_mb=192)   # the tmpfs alone would take 192 MiB
-    got = _beside_twin(tmp_path, "Hoarder", HOARDER.format(tmp_mb=160), HOARDER.format(tmp_mb=8), 8, limits)
+    got = beside_twin(tmp_path, "Hoarder", HOARDER.format(tmp_mb=160), HOARDER.format(tmp_mb=8), 8, limits)
     if got is None:
         return
     res, ref, applied = got
@@ -325,22 +312,28 @@ def test_shared_memory_and_tmpfs_files_cannot_pass_the_jails_memory_cap(tmp_path
     assert res.crashes["hoarder"] == 1 and "killed for memory" in res.errors["hoarder"][0]
 
 
+FORK_UP_TO = '''
+def fork_up_to(count):
+    """Up to ``count`` children that sleep 30 s; stops at the first refused fork: how many ran."""
+    n = 0
+    for _ in range(count):
+        try:
+            if os.fork() == 0:
+                time.sleep(30)
+                os._exit(0)
+            n += 1
+        except OSError:
+            break
+    return n
+'''
+
 FORKER = '''import os, sys, time
 from robozoo.bots import Robot
-
+''' + FORK_UP_TO + '''
 
 class Forker(Robot):
     def run(self):
-        n = 0
-        for _ in range({forks}):
-            try:
-                if os.fork() == 0:
-                    time.sleep(30)
-                    os._exit(0)
-                n += 1
-            except OSError:
-                break
-        print("forked", n, file=sys.stderr)
+        print("forked", fork_up_to({forks}), file=sys.stderr)
         while True:
             yield from self.ahead(20)
 '''
@@ -348,7 +341,7 @@ class Forker(Robot):
 
 def test_a_fork_bomb_stops_at_the_jails_pids_max(tmp_path):
     limits = sandbox.Limits(nproc=16)
-    got = _beside_twin(tmp_path, "Forker", FORKER.format(forks=100), FORKER.format(forks=4), 9, limits)
+    got = beside_twin(tmp_path, "Forker", FORKER.format(forks=100), FORKER.format(forks=4), 9, limits)
     if got is None:
         return
     res, ref, applied = got
@@ -373,20 +366,7 @@ def _cgroup_or_skip(name: str, **kw) -> cgroup.JailCgroup:
         pytest.skip(f"no cgroup here: {exc}")
 
 
-FORK_LOOP = """
-    import os, sys, time
-    n = 0
-    for _ in range(int(sys.argv[2])):
-        try:
-            if os.fork() == 0:
-                time.sleep(30)
-                os._exit(0)
-            n += 1
-        except OSError:
-            break
-    print(n, flush=True)
-    time.sleep(30)
-"""
+FORK_LOOP = "import os, sys, time\n" + FORK_UP_TO + "print(fork_up_to(int(sys.argv[2])), flush=True)\ntime.sleep(30)\n"
 
 
 @pytest.mark.parametrize("forks,most", [(3, 3), (50, 7)], ids=["twin", "fork-bomb"])
