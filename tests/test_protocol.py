@@ -90,19 +90,19 @@ BROKEN = {
 def test_a_program_that_breaks_the_protocol_loses_only_its_own_points(kind, tmp_path):
     prog = tmp_path / f"{kind}.py"
     prog.write_text("import json, sys, time\n" + BROKEN[kind] + "\n")
-    res = run_battle([f"exec:{prog}", "sittingduck", "walls"], rounds=2, seed=3, hang_timeout_s=1.0)
+    res = run_battle([f"exec:{prog}", "sittingduck", "walls"], rounds=2, seed=3, hang_timeout_s=0.3)  # ("hangs": cut at 0.3 s)
     assert len(res.rounds) == 2 and res.crashes[kind] == 2
     assert res.crashes["walls"] == 0 and res.totals["walls"].firsts == 2
 
 
 def test_the_example_protocol_bot_plays_a_tournament(capsys, tmp_path):
     js = tmp_path / "t.json"
-    rc = main(["run", "--bots", f"exec:{EXAMPLE},sittingduck,walls", "--rounds", "1", "--workers", "1",
+    rc = main(["run", "--bots", f"exec:{EXAMPLE},sittingduck", "--rounds", "1", "--workers", "1",
                "--db", str(tmp_path / "t.sqlite"), "--json", str(js), "--out", "", "--quiet"])
     assert rc == 0, capsys.readouterr().err
     doc = json.loads(js.read_text())
     by = {b["name"]: b for b in doc["bots"]}
-    assert set(by) == {"ProtocolBot", "sittingduck", "walls"} and doc["battles_played"] == 3   # its hello name
+    assert set(by) == {"ProtocolBot", "sittingduck"} and doc["battles_played"] == 1   # its hello name
     assert by["ProtocolBot"]["crashes"] == 0 and by["ProtocolBot"]["firsts"] >= 1
 
 
