@@ -26,8 +26,8 @@ def scores(result):
             list(result.crashes.values()))
 
 
-def battle(cls, isolate, **kw):
-    return run_battle([spec(cls), "walls"], rounds=2, seed=SEED, isolate=isolate, hang_timeout_s=0.5, **kw)
+def battle(cls, isolate, hang_timeout_s=0.5, **kw):
+    return run_battle([spec(cls), "walls"], rounds=2, seed=SEED, isolate=isolate, hang_timeout_s=hang_timeout_s, **kw)
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +64,9 @@ def test_overriding_the_old_plumbing_changes_nothing(isolate, twin):
 def test_hangs_outside_the_tick_are_cut_off(attack, isolate, twin):
     if isolate and check_refused(spec(attack)):
         return
-    result = battle(attack, isolate)
+    # in-process, each round's hang is cut by the tick guard's alarm: 0.25 s each (sandboxed, once,
+    # by the reply timeout, which stays 0.5 s for a jail's reply on a loaded machine)
+    result = battle(attack, isolate, hang_timeout_s=0.5 if isolate else 0.25)
     assert len(result.rounds) == 2
     # the first round is played exactly as the twin's; the hang comes after it
     assert scores(result)[0][0] == twin[isolate][0][0]
