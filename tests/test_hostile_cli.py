@@ -22,6 +22,9 @@ def cli(capsys, *argv):
     return rc, out, err
 
 
+FIELD = "400x400"      # the attacking plugins' tournaments: small, so their rounds are short
+
+
 def run(capsys, tmp_path, bots, *extra, name="t"):
     js = tmp_path / f"{name}.json"
     rc, out, err = cli(capsys, "run", "--bots", bots, "--rounds", 1, "--workers", 1, "--db", tmp_path / f"{name}.sqlite",
@@ -37,12 +40,12 @@ def rows(doc, *names):
 
 @pytest.fixture(scope="module")
 def twin(tmp_path_factory):
-    """The benign tournament of Twin,walls,corners that each attacking one must equal."""
+    """The benign tournament of Twin,walls,corners (on the FIELD) that each attacking one must equal."""
     if REFUSED:
         return None
     tmp = tmp_path_factory.mktemp("twin")
     js = tmp / "twin.json"
-    rc = main(["run", "--bots", f"{ATTACKS}:Twin,walls,corners", "--rounds", "1", "--workers", "1",
+    rc = main(["run", "--bots", f"{ATTACKS}:Twin,walls,corners", "--rounds", "1", "--workers", "1", "--field", FIELD,
                "--db", str(tmp / "twin.sqlite"), "--json", str(js), "--out", "", "--quiet"])
     assert rc == 0
     return json.loads(js.read_text())
@@ -50,8 +53,9 @@ def twin(tmp_path_factory):
 
 @pytest.mark.parametrize("attack", ["StorePatch", "GcTamper", "RulesPoison"])
 def test_attacking_plugins_change_nothing_but_their_own_result(capsys, tmp_path, twin, attack):
-    """A default tournament of X,walls,corners; X is the attacker under its twin's name, so every
-    battle has the twin tournament's seed: the whole leaderboard must be the twin's."""
+    """A tournament of X,walls,corners (default settings but a 400x400 field); X is the attacker
+    under its twin's name, so every battle has the twin tournament's seed: the whole leaderboard
+    must be the twin's, the battle between walls and corners included."""
     hostile = tmp_path / f"{attack}.py"
     source = ATTACKS.with_name("store_patch.py") if attack == "StorePatch" else ATTACKS
     hostile.write_text(source.read_text() + f"\n\nTwin = {attack}\n")
@@ -64,7 +68,7 @@ def test_attacking_plugins_change_nothing_but_their_own_result(capsys, tmp_path,
         assert storage.Store.save.__module__ == "robozoo.tournament.storage"
         assert check_refused(f"{hostile}:Twin", trusted=f"{ATTACKS}:Twin", tmp_path=tmp_path)
         return
-    doc, _ = run(capsys, tmp_path, f"{hostile}:Twin,walls,corners", name=attack)
+    doc, _ = run(capsys, tmp_path, f"{hostile}:Twin,walls,corners", "--field", FIELD, name=attack)
     assert doc["tournament"] != twin["tournament"]          # other code, other id
     assert doc["battles_played"] == 3 and doc["failed_battles"] == []
     assert rows(doc, "Twin", "walls", "corners") == rows(twin, "Twin", "walls", "corners"), attack
@@ -78,7 +82,7 @@ def test_exit_or_hang_at_import_skips_the_plugin(capsys, tmp_path):
     (tmp_path / "exits.py").write_text("import sys\nsys.exit(0)\n")
     (tmp_path / "hangs.py").write_text("while True:\n    pass\n")
     doc, err = run(capsys, tmp_path, f"{tmp_path}/exits.py:A,{tmp_path}/hangs.py:B,walls,corners",
-                   "--plugin-start-timeout", 1.5, "--skip-broken")
+                   "--plugin-start-timeout", 0.8, "--skip-broken")   # (the one that exits does in about 0.2 s)
     skipped = [l for l in err.splitlines() if l.startswith("skipping bot")]
     if REFUSED:                                   # refused before any of their code runs
         assert len(skipped) == 2 and all("refusing to run a sandboxed bot" in l for l in skipped)
@@ -155,9 +159,9 @@ def test_bad_output_paths_are_refused_before_playing(capsys, tmp_path):
 def test_a_plugin_named_like_a_built_in_gets_its_own_row(capsys, tmp_path):
     (tmp_path / "c.py").write_text((ATTACKS.read_text()) + "\n\nclass Corners(Twin):\n    pass\n")
     trust = ("--trusted", f"{tmp_path}/c.py:Corners") if REFUSED else ()     # (labels, not the sandbox)
-    doc, _ = run(capsys, tmp_path, f"{tmp_path}/c.py:Corners,corners,walls", *trust)
+    doc, _ = run(capsys, tmp_path, f"{tmp_path}/c.py:Corners,corners", *trust)
     names = [b["name"] for b in doc["bots"]]
-    assert len(names) == 3 and "corners" in names and f"{tmp_path}/c.py:Corners" in names
+    assert len(names) == 2 and "corners" in names and f"{tmp_path}/c.py:Corners" in names
 
 
 def test_the_id_follows_plugin_code_and_learned_weights(capsys, tmp_path, monkeypatch):
