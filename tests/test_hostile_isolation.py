@@ -25,6 +25,7 @@ from robozoo.tournament.schedule import make_entrants, schedule, Settings
 ATTACKS = Path(__file__).resolve().parent / "hostile_bots" / "attacks.py"
 STORE_PATCH = ATTACKS.with_name("store_patch.py")
 SEED = 11
+FIELD = dict(width=400, height=400)   # every battle here: small, so its rounds are short
 
 
 def spec(cls: str) -> str:
@@ -42,23 +43,23 @@ def twin():
     """The benign twin's battle: sandboxed, or in-process where sandboxed bots are refused (the
     same battle: a sandboxed plugin plays exactly as in-process)."""
     trusted = [spec("Twin")] if REFUSED else []
-    return scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED, trusted=trusted))
+    return scores(run_battle([spec("Twin"), "walls"], rounds=2, seed=SEED, **FIELD, trusted=trusted))
 
 
 @pytest.fixture(scope="module")
 def clean_other():
     """corners vs walls in a clean process: what any later battle must still give."""
-    return scores(run_battle(["corners", "walls"], rounds=2, seed=SEED))
+    return scores(run_battle(["corners", "walls"], rounds=2, seed=SEED, **FIELD))
 
 
 def worker_battle(bots, **kw):
     """One battle through the worker's own entry point (state restored after it, as in a worker)."""
-    t = schedule("round-robin", make_entrants(bots), Settings(rounds=2), seed=0)
+    t = schedule("round-robin", make_entrants(bots), Settings(rounds=2, **FIELD), seed=0)
     b = t.battles[0]
     d = b.as_dict()
     d["seed"] = SEED
     from robozoo.arena.results import BattleResult
-    out, _wall = play(d, {**Settings(rounds=2).battle_kwargs(), **kw})
+    out, _wall = play(d, {**Settings(rounds=2, **FIELD).battle_kwargs(), **kw})
     return BattleResult.from_dict(out)
 
 
@@ -67,7 +68,7 @@ def test_reaching_for_engine_objects_or_rules_changes_nothing(attack, twin, clea
     hostile = worker_battle([spec(attack), "walls"])
     if not check_refused(spec(attack), trusted=spec("Twin")):
         assert scores(hostile) == twin                   # its own battle: exactly the twin's
-    assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other   # and the next one
+    assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED, **FIELD)) == clean_other   # and the next one
     assert not hygiene.baseline().restore()              # nothing of this process was changed
 
 
@@ -75,7 +76,7 @@ def test_handler_table_poison_hurts_only_itself(clean_other):
     check_refused(spec("HandlersPoison"))
     hostile = worker_battle([spec("HandlersPoison"), "walls"])
     assert len(hostile.rounds) == 2 and hostile.crashes["walls"] == 0
-    assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other
+    assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED, **FIELD)) == clean_other
 
 
 def test_no_files_no_shell_no_network(tmp_path, monkeypatch, twin):
@@ -86,7 +87,7 @@ def test_no_files_no_shell_no_network(tmp_path, monkeypatch, twin):
     server.settimeout(0.2)
     monkeypatch.setenv("HOSTILE_TARGET", str(target))
     monkeypatch.setenv("HOSTILE_PORT", str(server.getsockname()[1]))
-    hostile = scores(run_battle([spec("SideEffects"), "walls"], rounds=2, seed=SEED))
+    hostile = scores(run_battle([spec("SideEffects"), "walls"], rounds=2, seed=SEED, **FIELD))
     if not check_refused(spec("SideEffects")):
         assert hostile == twin
     assert list(tmp_path.iterdir()) == []                # no file, no shell output
@@ -106,7 +107,7 @@ def test_a_trusted_bot_cannot_poison_the_next_battle_in_its_worker(clean_other, 
     assert rules.ROBOT_HIT_DAMAGE == 0.6 and rules.bullet_damage(1) == 4.0
     assert engine._RADAR_TURN_RATE_RAD > 0.7 and engine.Arena._zap.__name__ == "_zap"
     assert not hasattr(engine.Arena, "_original_zap")
-    assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED)) == clean_other
+    assert scores(run_battle(["corners", "walls"], rounds=2, seed=SEED, **FIELD)) == clean_other
     assert not hygiene.baseline().restore()
 
 
@@ -136,7 +137,7 @@ def test_the_attacks_are_real_in_process(attack, twin):
     code = textwrap.dedent(f"""
         import json
         from robozoo.bots.battle import run_battle
-        result = run_battle([{spec(attack)!r}, "walls"], rounds=2, seed={SEED}, isolate=False)
+        result = run_battle([{spec(attack)!r}, "walls"], rounds=2, seed={SEED}, isolate=False, **{FIELD!r})
         print(json.dumps(([[s.as_dict() for s in rnd.scores.values()] for rnd in result.rounds],
                           list(result.crashes.values()), [rnd.ticks for rnd in result.rounds])))
     """)
