@@ -95,11 +95,15 @@ def site_packages() -> dict[str, float]:
     return out
 
 
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    d = tmp_path / "wheel-cache"
-    monkeypatch.setenv(wheels.CACHE_ENV, str(d))
-    return d
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    """One wheel cache for the module (each bot has its own folder in it, by its hash): the
+    environment stays the same from test to test, so the tournaments take the idle worker the
+    last one left (``runner.warm_workers``) instead of starting one each (about 0.5 s)."""
+    d = tmp_path_factory.mktemp("wheels") / "wheel-cache"
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(wheels.CACHE_ENV, str(d))
+        yield d
 
 
 def tournament(capsys, tmp_path, bots, *extra, name="t"):
