@@ -61,10 +61,13 @@ def test_hello_must_speak_our_version():
             protocol.check_hello(bad)
 
 
+SMALL = dict(width=400, height=400)      # a small field: short rounds, the same wire
+
+
 def test_a_sandboxed_plugin_plays_exactly_as_in_process():
     for bots in ([f"{ATTACKS}:Twin", "walls"], ["spinbot", f"{ATTACKS}:HugeAhead"]):
-        inproc = run_battle(bots, rounds=2, seed=9, isolate=False)
-        boxed = run_battle(bots, rounds=2, seed=9)
+        inproc = run_battle(bots, rounds=2, seed=9, isolate=False, **SMALL)
+        boxed = run_battle(bots, rounds=2, seed=9, **SMALL)
         assert boxed.as_dict() == inproc.as_dict()
 
 
@@ -153,8 +156,8 @@ def test_the_compact_wire_carries_what_the_json_lines_carry():
 def test_a_plugin_plays_the_same_battle_on_either_wire(monkeypatch):
     from robozoo.bots import sandbox
     bots = [f"{ATTACKS}:Twin", "spinbot"]
-    compact = run_battle(bots, rounds=2, seed=4)
+    compact = run_battle(bots, rounds=2, seed=4, **SMALL)
     plain = sandbox.plugin_command
     monkeypatch.setattr(sandbox, "plugin_command", lambda spec, check=False: (
         lambda cmd, files: (cmd + ["--json-wire"], files))(*plain(spec, check)))
-    assert run_battle(bots, rounds=2, seed=4).as_dict() == compact.as_dict()
+    assert run_battle(bots, rounds=2, seed=4, **SMALL).as_dict() == compact.as_dict()
