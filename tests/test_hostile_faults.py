@@ -27,7 +27,9 @@ def scores(result):
 
 
 def battle(cls, isolate, hang_timeout_s=0.5, **kw):
-    return run_battle([spec(cls), "walls"], rounds=2, seed=SEED, isolate=isolate, hang_timeout_s=hang_timeout_s, **kw)
+    """Two rounds against walls on a 400x400 field (small: short rounds)."""
+    return run_battle([spec(cls), "walls"], rounds=2, seed=SEED, isolate=isolate, hang_timeout_s=hang_timeout_s,
+                      width=400, height=400, **kw)
 
 
 @pytest.fixture(scope="module")
