@@ -2,11 +2,11 @@
 non-finite amounts, strange types, env action shapes and dtypes. A bad value is clipped or
 ignored (the same way everywhere) and never aborts a battle; geometry is NaN-safe."""
 import math
+import random
 from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
 
 from robozoo.arena import rules
 from robozoo.arena.commands import Intent, action_values, flag, heading, number, sanitize
@@ -63,32 +63,65 @@ class _Explodes:
         raise RuntimeError("user code ran in the engine")
 
 
-junk = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-10 ** 400, 10 ** 400),
-                 st.text(max_size=3), st.booleans(), st.none(), st.complex_numbers(),
-                 st.just(_Explodes()), st.lists(st.integers(), max_size=2),
-                 st.floats(width=32).map(np.float32))
-intents = st.one_of(st.none(), st.just("garbage"), st.builds(
-    Intent, distance=junk, body_turn=junk, gun_turn=junk, radar_turn=junk, fire_power=junk,
-    max_velocity=junk, max_turn_rate=junk, adjust_gun_for_body=junk, adjust_radar_for_body=junk,
-    adjust_radar_for_gun=junk, scan=junk, fire_assist_heading=junk))
+def _junk(rng: random.Random):
+    """One value a bot might put in an Intent field: any float (NaN, inf, subnormal, huge), an int
+    beyond float range, short text, a bool, None, a complex, an object whose __float__/__bool__
+    raises, a list, a numpy float32."""
+    kind = rng.randrange(10)
+    if kind == 0:
+        return rng.choice([math.nan, math.inf, -math.inf, -0.0, 0.0, 5e-324, -5e-324, 1.7976931348623157e308,
+                           -1e308, 2.2250738585072014e-308, rng.uniform(-1e6, 1e6), rng.uniform(-10, 10)])
+    if kind == 1:
+        return rng.choice([math.nan, math.inf, -math.inf]) if rng.random() < 0.3 else rng.uniform(-500, 500)
+    if kind == 2:
+        return rng.randint(-10 ** 400, 10 ** 400) if rng.random() < 0.5 else rng.randint(-1000, 1000)
+    if kind == 3:
+        return "".join(rng.choice("0aZ.-é\x00") for _ in range(rng.randrange(4)))
+    if kind == 4:
+        return rng.random() < 0.5
+    if kind == 5:
+        return None
+    if kind == 6:
+        return complex(rng.uniform(-10, 10), rng.choice([0.0, 1.0, math.nan]))
+    if kind == 7:
+        return _Explodes()
+    if kind == 8:
+        return [rng.randint(-5, 5) for _ in range(rng.randrange(3))]
+    return np.float32(rng.choice([rng.uniform(-1e3, 1e3), math.nan, math.inf, 3.4e38]))
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.lists(st.tuples(intents, intents), min_size=1, max_size=25))
-def test_fuzz_the_engine_boundary(ticks):
-    arena = Arena(["a", "b"], [False, True], BattleSettings(), seed=3)
-    arena.start_round()
-    for pair in ticks:
-        if arena.round_over:
-            break
-        arena.tick(list(pair))
-        for b in arena.bodies:
-            assert 0 <= b.x <= 800 and 0 <= b.y <= 600
-            assert math.isfinite(b.energy) and math.isfinite(b.velocity) and abs(b.velocity) <= 8
-            assert 0 <= b.heading < 360 and 0 <= b.gun_heading < 360 and 0 <= b.radar_heading < 360
-            assert math.isfinite(b.body_turn) and math.isfinite(b.gun_heat)
-        for bl in arena.bullets:
-            assert math.isfinite(bl.x) and math.isfinite(bl.y)
+_FIELDS = ("distance", "body_turn", "gun_turn", "radar_turn", "fire_power", "max_velocity", "max_turn_rate",
+           "adjust_gun_for_body", "adjust_radar_for_body", "adjust_radar_for_gun", "scan", "fire_assist_heading")
+
+
+def _intent(rng: random.Random):
+    r = rng.random()
+    if r < 0.1:
+        return None
+    if r < 0.15:
+        return "garbage"
+    return Intent(**{name: _junk(rng) for name in _FIELDS})
+
+
+def test_fuzz_the_engine_boundary():
+    """60 battles of up to 25 ticks of junk intents for both robots, each drawn from its own seed
+    (``case``, shown with the locals when an assertion fails)."""
+    for case in range(60):
+        rng = random.Random(case)
+        ticks = [(_intent(rng), _intent(rng)) for _ in range(rng.randint(1, 25))]
+        arena = Arena(["a", "b"], [False, True], BattleSettings(), seed=3)
+        arena.start_round()
+        for pair in ticks:
+            if arena.round_over:
+                break
+            arena.tick(list(pair))
+            for b in arena.bodies:
+                assert 0 <= b.x <= 800 and 0 <= b.y <= 600
+                assert math.isfinite(b.energy) and math.isfinite(b.velocity) and abs(b.velocity) <= 8
+                assert 0 <= b.heading < 360 and 0 <= b.gun_heading < 360 and 0 <= b.radar_heading < 360
+                assert math.isfinite(b.body_turn) and math.isfinite(b.gun_heat)
+            for bl in arena.bullets:
+                assert math.isfinite(bl.x) and math.isfinite(bl.y)
 
 
 def scores(result):
