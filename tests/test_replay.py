@@ -197,7 +197,7 @@ def test_dqn_overlay_replays_the_paper_agent_s_own_battle(tmp_path, capsys):
     from robozoo.tournament.cli import main
     db = tmp_path / "t.sqlite"
     assert main(["run", "--bots", "dqn-paper,sittingduck", "--mode", "series", "--rounds", "1", "--record",
-                 "--workers", "1", "--quiet", "--db", str(db), "--out", "", "--seed", "203"]) == 0
+                 "--workers", "1", "--quiet", "--db", str(db), "--out", "", "--seed", "91"]) == 0
     with sqlite3.connect(db) as c:
         (tid, idx), = c.execute("SELECT tournament, idx FROM replays").fetchall()
     capsys.readouterr()
