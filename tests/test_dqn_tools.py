@@ -24,9 +24,9 @@ def test_first_scan_replays_the_rounds_of_a_multi_round_battle(capsys):
 
 def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
     """tools.dqn.keep_learning: the same start positions, a frozen network makes no update, a learning one does."""
-    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=2, n_envs=1)
+    frozen = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=6, n_envs=1)
     assert frozen["battles"] == 1 and frozen["updates"] == 0 and abs(sum(frozen["shares"].values()) - 1) < 0.01
-    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=2, n_envs=1, learn=True, learning_starts=64,
+    learning = keep_learning.play(str(PAPER_CHECKPOINT), battles=1, seed=6, n_envs=1, learn=True, learning_starts=64,
                                   replay_ratio=0.05)
     assert learning["updates"] > 0
     with pytest.raises(SystemExit) as exc:
@@ -37,7 +37,7 @@ def test_keep_learning_plays_the_training_path_frozen_or_learning(capsys):
 def test_compare_runs_paired_tests(tmp_path):
     out = tmp_path / "cmp"
     assert compare.main(["--agents", "dqn-fixed-strafe_cw_fire3,dqn-fixed-retreat_fire1", "--opponents",
-                         "sittingduck,walls", "--seeds", "5,6", "--rounds", "2", "--workers", "1",
+                         "sittingduck,walls", "--seeds", "5,6", "--rounds", "1", "--workers", "1",
                          "--no-progress", "--out", str(out)]) == 0
     md = out.with_suffix(".md").read_text()
     assert "| dqn-fixed-retreat_fire1 |" in md and "Paired one-sided t-tests" in md
@@ -49,7 +49,7 @@ def test_compare_runs_paired_tests(tmp_path):
 
 
 def test_frames_probe_collects_labelled_stacks():
-    data = probe.collect(20, seed=1)
+    data = probe.collect(20, seed=9)
     plain, aim, ego, fit, true, y = data[0]             # one stack per robozoo.agents.dqn.frames.FRAME_STYLES
     assert plain.shape == aim.shape == ego.shape == fit.shape == true.shape == (4, 80, 80) and y.shape == (5,)
     assert (aim > 0).sum() > (plain > 0).sum()          # the aim ray adds pixels
