@@ -180,7 +180,7 @@ def _wait_for_battles(db, n, proc, limit=120):
     return None
 
 
-def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys, monkeypatch):
+def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys):
     args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "1", "--battles", "2",
             "--workers", "2", "--out", "", "--quiet"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -202,7 +202,7 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys, mon
                              cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     assert f"{partial} of 12 battles already played" in resumed.stderr
-    monkeypatch.chdir(tmp_path)                  # the uninterrupted run, in this process
+    # the uninterrupted run, in this process, from its own working directory: it takes the idle warm workers
     fresh, _ = run_cli(capsys, *args, "--db", tmp_path / "fresh.sqlite", "--json", tmp_path / "fresh.json")
     a = comparable(json.loads((tmp_path / "resumed.json").read_text()))
     b = comparable(json.loads((tmp_path / "fresh.json").read_text()))
@@ -213,14 +213,14 @@ def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys, mon
 def test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal(capsys, tmp_path, faulty):
     js = tmp_path / "f.json"
     bots = ",".join(["spinbot"] + [f"{faulty}:{c}" for c in ("Crasher", "Sleeper", "Hanger")])
-    out, _ = run_cli(capsys, "run", "--bots", bots, "--rounds", 1, "--turn-budget-ms", 5, "--workers", 2,
-                     "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
+    out, _ = run_cli(capsys, "run", "--bots", bots, "--rounds", 1, "--turn-budget-ms", 5, "--max-skipped-turns", 10,
+                     "--workers", 2, "--db", tmp_path / "t.sqlite", "--json", js, "--out", "", "--quiet")
     doc = json.loads(js.read_text())
     by = {b["name"]: b for b in doc["bots"]}
     assert doc["failed_battles"] == [] and sum(p["battles"] for p in doc["pairings"]) == 6
     assert by["Crasher"]["crashes"] == 3            # disabled in each of its 3 rounds (3 battles of 1 round)
     assert by["Hanger"]["crashes"] == 3
-    assert by["Sleeper"]["skipped_turns"] >= 3 * 30 and by["Sleeper"]["crashes"] == 3
+    assert by["Sleeper"]["skipped_turns"] >= 3 * 10 and by["Sleeper"]["crashes"] == 3   # 10 skipped a round
     assert by["spinbot"]["crashes"] == 0 and by["spinbot"]["firsts"] == 3
     assert "crashes" in out and "skipped_turns" in out
 
