@@ -275,7 +275,7 @@ def test_supersuit_recipe_runs_across_round_ends():
     assert np.array_equal(obs, (venv.seed(0), venv.reset())[1])     # seeded copies: seed + i
     assert obs.shape == (6, 33 * 3)
     dones = 0
-    for _ in range(400):
+    for _ in range(200):        # a copy's episode lasts 150 cycles, 50 to 150 steps (frame skip 1 to 3)
         obs, rew, done, infos = venv.step(np.stack([venv.action_space.sample() for _ in range(6)]))
         dones += int(done.sum())
     assert dones >= 6                                        # several episodes ended and restarted
