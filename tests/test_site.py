@@ -56,12 +56,11 @@ def test_the_site_has_rankings_bot_and_pairing_pages(built):
 @needs_chromium
 def test_the_ranking_page_in_headless_chromium(built, tmp_path):
     index = (built / "site" / "index.html").resolve().as_uri()
-    dom = _chromium(tmp_path / "p1", "--dump-dom", index).stdout
+    shot = tmp_path / "shot.png"
+    dom = _chromium(tmp_path / "p1", "--dump-dom", f"--screenshot={shot}", index).stdout   # one load: its DOM and its picture
     rows = re.findall(r"<tr><td>(\d+)</td><td><a href=\"bot/([a-z]+)\.html\">", dom)
     assert [int(r[0]) for r in rows] == [1, 2, 3, 4] and {r[1] for r in rows} == {"corners", "walls", "sittingduck", "evil"}
     assert dom.count("pairing/") == 6
-    shot = tmp_path / "shot.png"
-    _chromium(tmp_path / "p2", f"--screenshot={shot}", index)
     from PIL import Image
     img = np.asarray(Image.open(shot).convert("L"), dtype=float)
     assert img.shape == (600, 900)
