@@ -18,25 +18,25 @@ import pytest
 # editable install, setup.py)
 sys.dont_write_bytecode = False
 
-# each takes 2 s or more on one core (measured with --durations; the real-engine battle against
+# each takes 1.6 s or more in the suite (measured with --durations; the real-engine battle against
 # Robocode's SittingDuck may wait 10 s more at a round start, see CIRCLER in test_robocode_bridge);
 # a stable sort keeps the rest in order
 LONG_FIRST = (
     "test_examples.py::test_ppo_supersuit_learns_to_beat_sittingduck",
     "test_tournament_e2e.py::test_ray_backend_gives_identical_tables",
-    "test_robocode_bridge.py::test_a_short_real_engine_battle",
     "test_robocode_bridge.py::test_a_robot_jar_and_a_class_folder_play_through_the_bridge",
-    "test_wheel_bots.py::test_a_hostile_wheel_changes_nothing_but_its_own_result",
-    "test_wheel_bots.py::test_a_source_folder_is_built_in_its_sandbox",
-    "test_wheel_bots.py::test_a_wheel_bot_plays_in_its_jail_and_never_in_the_tournament_process",
-    "test_tournament_e2e.py::test_example_plugin_package_installs_and_plays",
+    "test_robocode_bridge.py::test_a_short_real_engine_battle",
     "test_tournament_e2e.py::test_crashing_slow_and_hanging_plugins_are_disabled_not_fatal",
+    "test_tournament_e2e.py::test_example_plugin_package_installs_and_plays",
     "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
-    "test_no_throw_outs.py::test_a_bot_that_stalls_when_losing_cannot_raise_its_aps",
-    "test_rumble.py::test_a_new_version_plays_its_pairings_again",
+    "test_wheel_bots.py::test_a_wheel_bot_plays_in_its_jail_and_never_in_the_tournament_process",
+    "test_ppo_example.py::test_ppo_trains_evaluates_and_writes_its_curve",
+    "test_replay.py::test_tournament_record_and_replay_commands",
+    "test_dqn_train.py::test_tiny_run_writes_checkpoint_logs_and_plots_then_resumes",
     "test_tournament_e2e.py::test_resume_after_kill_9_gives_the_uninterrupted_table",
-    "test_rumble.py::test_killing_a_rumble_loses_nothing",
-    "test_exec_languages.py::test_a_java_bot_plays_sandboxed",
+    "test_replay.py::test_html_page_draws_the_tick_in_headless_chromium",
+    "test_wheel_bots.py::test_a_source_folder_is_built_in_its_sandbox",
+    "test_extras.py::test_default_outputs_go_to_runs_not_the_source_tree",
 )
 
 
