@@ -69,8 +69,8 @@ def in_process(engine: str, bots: list[str], rounds: int, seed: int, **kw) -> tu
 
 def tick_alone(engine: str, bots: list[str], rounds: int, seed: int) -> float:
     """Seconds a tick of the engine alone takes inside ``run_battle`` (a clock read around each tick)."""
-    import robozoo.arena.battle as battle
-    from robozoo.arena.engines import arena_class
+    from robozoo.arena.engines import arena_class, compiled
+    battle = compiled("battle", engine)     # the battle loop run_battle plays with this engine
     base, spent = arena_class(engine), [0.0, 0]
 
     class Timed(base):
@@ -87,6 +87,9 @@ def tick_alone(engine: str, bots: list[str], rounds: int, seed: int) -> float:
         in_process(engine, bots, rounds, seed)
     finally:
         battle.arena_class = chosen
+    if not spent[1]:
+        raise RuntimeError(f"the {engine} battle loop never called the timed tick: tools.bench must patch "
+                           f"the loop run_battle plays")
     return spent[0] / spent[1]
 
 
