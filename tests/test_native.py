@@ -253,3 +253,10 @@ FUZZ_BATTLES, FUZZ_CHUNK = 1000, 100
 def test_a_thousand_fuzzed_battles_are_identical(first):
     for seed in range(first, first + FUZZ_CHUNK):
         assert_same(_fuzz_battle("python", seed), _fuzz_battle("native", seed), f"fuzz seed {seed}")
+
+
+@pytest.mark.parametrize("engine", ["python", "native"])
+def test_the_bench_times_the_tick_of_the_loop_the_battle_plays(engine):
+    """tools.bench's "engine tick alone": the tick it times is the one run_battle's loop calls."""
+    from tools import bench
+    assert 0 < bench.tick_alone(engine, ["sittingduck", "fire"], 1, 1) < 0.01
