@@ -96,6 +96,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from gymnasium import spaces
@@ -447,7 +448,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         v = validation.box_action(agent, action, ACTION_FIELDS, self.nan)   # exact shape, real dtype, NaN
         intent = self._intents[agent]
         (intent.distance, intent.body_turn, intent.gun_turn, intent.radar_turn,
-         intent.fire_power, intent.max_velocity) = box_commands(np.array([v]), self.action_type)[0].tolist()
+         intent.fire_power, intent.max_velocity) = box_command(v, self.action_type)
         return intent
 
     def _know(self, agent: str, events: list) -> None:
@@ -485,6 +486,28 @@ def box_commands(values: np.ndarray, action_type: str) -> np.ndarray:
     if nan.any():
         out = np.where(nan, _NAN_ROW, out)
     return out
+
+
+_LOW_ROW, _HIGH_ROW = tuple(_LOW_F64.tolist()), tuple(_HIGH_F64.tolist())
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one float that is no NaN, to the bit (a -0.0 at a bound of 0.0 becomes 0.0)."""
+    x = lo if lo >= x else x
+    return hi if hi <= x else x
+
+
+def box_command(values: Sequence[float], action_type: str) -> tuple[float, ...]:
+    """One row of ``box_commands`` in Python floats, the same doubles to the bit
+    (``tests/test_env_api.py``): the single env's step, where numpy's per-call cost on one row of
+    six was a third of the step."""
+    v = values
+    if action_type == "normalized":
+        v = [x if x != x else _clip(x, -1.0, 1.0) for x in v]
+        f, m = v[4], v[5]
+        v = (v[0] * _SCALE[0], v[1] * _SCALE[1], v[2] * _SCALE[2], v[3] * _SCALE[3],
+             0.0 if f <= 0 else 0.1 + 2.9 * f, 4.0 * (m + 1.0))
+    return tuple(d if x != x else _clip(x, lo, hi) for x, lo, hi, d in zip(v, _LOW_ROW, _HIGH_ROW, _NAN_DEFAULTS))
 
 
 def _resolve_opponent(spec):

@@ -345,3 +345,23 @@ def test_discrete_modes_give_action_masks():
     assert info["action_mask"].tolist() == [1] * 8
     assert "action_mask" in env.step(0)[4]
     assert "action_mask" not in ArenaEnv(opponent="walls").reset(seed=0)[1]
+
+
+def test_one_rows_box_command_is_box_commands_to_the_bit():
+    """The single env converts its one action row in Python floats (``box_command``); it must give
+    the doubles ``box_commands`` (numpy, the vector env's) gives, NaN, inf, -0.0 and bounds included."""
+    import math
+    import random
+    import struct
+
+    from robozoo.arena.pettingzoo_env import box_command, box_commands
+    odd = [math.nan, math.inf, -math.inf, 0.0, -0.0, 1.0, -1.0, 5e-324, -5e-324, 1e308, -1e308, 1000.0,
+           -1000.0, 360.0, 3.0, 8.0, 1.0000001, -1.0000001]
+    rng = random.Random(0)
+    rows = [[rng.choice(odd) if rng.random() < 0.4 else rng.uniform(-2000, 2000) if rng.random() < 0.5
+             else rng.uniform(-1.5, 1.5) for _ in range(6)] for _ in range(5000)]
+    for action_type in ("raw", "normalized"):
+        batch = box_commands(np.array(rows), action_type).tolist()
+        for row, expected in zip(rows, batch):
+            got = box_command(row, action_type)
+            assert struct.pack("6d", *got) == struct.pack("6d", *expected), (action_type, row, got, expected)
