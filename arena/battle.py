@@ -6,6 +6,7 @@ PettingZoo env and future bridges are other controllers of the same loop.
 """
 from __future__ import annotations
 
+import _signal
 import signal
 import sys
 import threading
@@ -251,17 +252,19 @@ class _Watchdog:
         self.hard = 0.0                    # that call's hard limit
         self._old_handler = None
 
+    # _signal's own functions, not signal's wrappers (which turn every number into an enum): the
+    # PettingZoo env arms and disarms once a step, and the wrappers were an eighth of its step
     def arm(self, interval: float) -> None:
         if self.depth == 0:
-            self._old_handler = signal.signal(signal.SIGALRM, self._on_alarm)
-            signal.setitimer(signal.ITIMER_REAL, interval, interval)
+            self._old_handler = _signal.signal(_SIGALRM, self._on_alarm)
+            _signal.setitimer(_ITIMER_REAL, interval, interval)
         self.depth += 1
 
     def disarm(self) -> None:
         self.depth -= 1
         if self.depth == 0:
-            signal.setitimer(signal.ITIMER_REAL, 0)
-            signal.signal(signal.SIGALRM, self._old_handler)
+            _signal.setitimer(_ITIMER_REAL, 0)
+            _signal.signal(_SIGALRM, self._old_handler)
             self.since = None
 
     def _on_alarm(self, signum, frame) -> None:
@@ -271,6 +274,8 @@ class _Watchdog:
             raise BotTimeout("the bot's code did not return within its tick budget")
 
 
+_SIGALRM = int(getattr(signal, "SIGALRM", 0))            # (no SIGALRM, no setitimer: the watchdog is off)
+_ITIMER_REAL = getattr(signal, "ITIMER_REAL", 0)
 _WATCHDOG = _Watchdog()
 
 
