@@ -15,22 +15,18 @@ def _example(name: str):
     return module
 
 
-def test_ppo_supersuit_learns_to_beat_sittingduck():
+def test_ppo_supersuit_learns_to_beat_sittingduck(tmp_path):
     """PPO through SuperSuit: untrained it destroys SittingDuck in no held-out round; after a short
-    run (the example's third command, about 7 s on one core) it wins most of them."""
+    run (the example's third command, about 8 s on one core) it wins most of them, and its
+    learning curve is drawn."""
     out = _example("sb3_ppo_supersuit").main(
         ["--opponent", "sittingduck", "--timesteps", "10240", "--envs", "8", "--n-steps", "128", "--field", "400",
          "--max-cycles", "200", "--stack", "1", "--repeat", "4", "--gamma", "0.95", "--lr", "1e-3",
-         "--log-std-init", "-0.5", "--seed", "1", "--eval-rounds", "10"])
+         "--log-std-init", "-0.5", "--seed", "1", "--eval-rounds", "10", "--plot", str(tmp_path / "ppo.png")])
     assert out["untrained"]["won"] <= 1
     assert out["trained"]["won"] >= out["untrained"]["won"] + 5
     assert len(out["curve"]) >= 4                       # a learning curve, one row per PPO update
-
-
-def test_ppo_supersuit_runs_against_walls(tmp_path):
-    out = _example("sb3_ppo_supersuit").main(["--timesteps", "512", "--n-steps", "128", "--max-cycles", "60",
-                                               "--eval-rounds", "1", "--plot", str(tmp_path / "ppo.png")])
-    assert out["curve"] and (tmp_path / "ppo.png").stat().st_size > 0
+    assert (tmp_path / "ppo.png").stat().st_size > 0
 
 
 def test_sb3_dqn_gym_runs(tmp_path):
