@@ -214,18 +214,19 @@ def test_install_puts_robots_where_robocode_loads_them_and_takes_them_back(tmp_p
 
 def test_a_short_real_engine_battle(workdir, tmp_path, capsys):
     """dqn through the bridge vs real sample.SittingDuck (named as Robocode names it, with its
-    version): it plays, scores, skips no turn."""
+    version): it plays, scores, skips no turn. One round: a round start of SittingDuck's can stand
+    still for 10 s (see CIRCLER); the rounds after the first are played in the test below."""
     _engine()
     out = tmp_path / "r.json"
-    code = cli.main(["robocode", "--bot", "dqn", "--opponents", "sample.SittingDuck 1.0", "--rounds", "2", "--seed", "1",
+    code = cli.main(["robocode", "--bot", "dqn", "--opponents", "sample.SittingDuck 1.0", "--rounds", "1", "--seed", "1",
                      "--json", str(out), "--workdir", str(workdir)])
     assert code == 0, capsys.readouterr().err
     doc = json.loads(out.read_text())
     bots = {b["name"]: b for b in doc["bots"]}
-    assert set(bots) == {"dqn", "sittingduck"} and doc["rounds"] == 2
-    assert bots["dqn"]["bullet_damage"] > 0 and bots["dqn"]["firsts"] == 2
+    assert set(bots) == {"dqn", "sittingduck"} and doc["rounds"] == 1
+    assert bots["dqn"]["bullet_damage"] > 0 and bots["dqn"]["firsts"] == 1
     bridge = doc["robocode"][0]["bridge"]
-    assert bridge["turns"] > 100 and bridge["rounds"] == 2 and not bridge["errors"]
+    assert bridge["turns"] > 100 and bridge["rounds"] == 1 and not bridge["errors"]
     assert bridge["skipped_turns"] == 0 and bots["dqn"]["skipped_turns"] == 0
     assert not list(Path(rb.SOURCE_DIR).glob("*.class"))      # compiled into the working folder only
 
@@ -235,19 +236,20 @@ def test_a_short_real_engine_battle(workdir, tmp_path, capsys):
     assert real_robocode.main(["--real", str(out), "--seeds", "1", "--out", str(report)]) == 0
     row = next(line for line in report.read_text().splitlines() if line.startswith("| dqn | sittingduck |"))
     cells = [c.strip() for c in row.strip("|").split("|")]
-    assert cells[2] == "2" and float(cells[3]) == pytest.approx(doc["pairings"][0]["share"]["dqn"] / 100.0, abs=1e-3)
-    assert float(cells[4]) > 0.9 and cells[6] == "2" and cells[7] == "2.0"    # the arena's share and wins
+    assert cells[2] == "1" and float(cells[3]) == pytest.approx(doc["pairings"][0]["share"]["dqn"] / 100.0, abs=1e-3)
+    assert float(cells[4]) > 0.9 and cells[6] == "1" and cells[7] == "1.0"    # the arena's share and wins
     assert "`dqn`: mean |share diff|" in report.read_text()
 
 
 def test_a_robot_jar_and_a_class_folder_play_through_the_bridge(circler, workdir, tmp_path, capsys):
     """A robot that is no sample, compiled here, plays a bridged robozoo bot in the real engine:
-    from its jar (named by the jar's properties, with its version) and from its class folder, one
-    round each (Circler's first wait keeps Robocode's round start from standing still: see CIRCLER)."""
+    from its jar (named by the jar's properties, with its version) and from its class folder, two
+    rounds each (the bridge plays on from round to round; Circler's first wait keeps Robocode's round
+    start from standing still: see CIRCLER)."""
     classes, jar = circler
     out = tmp_path / "r.json"
     code = cli.main(["robocode", "--bot", "sittingduck", "--opponents",
-                     f"{jar}:zoo.tests.Circler,{classes}:zoo.tests.Circler", "--rounds", "1", "--seed", "1",
+                     f"{jar}:zoo.tests.Circler,{classes}:zoo.tests.Circler", "--rounds", "2", "--seed", "1",
                      "--json", str(out), "--workdir", str(workdir)])
     assert code == 0, capsys.readouterr().err
     doc = json.loads(out.read_text())
@@ -257,5 +259,5 @@ def test_a_robot_jar_and_a_class_folder_play_through_the_bridge(circler, workdir
         assert bots[circ]["total_score"] > 0 and bots[circ]["bullet_damage"] > 0
     assert [p["bots"] for p in doc["pairings"]] == [["sittingduck", "zoo.tests.Circler 1.0"],
                                                     ["sittingduck", "zoo.tests.Circler"]]
-    assert all(p["rounds"] == 1 for p in doc["pairings"])
-    assert all(b["bridge"]["rounds"] == 1 and not b["bridge"]["errors"] for b in doc["robocode"])
+    assert all(p["rounds"] == 2 for p in doc["pairings"])
+    assert all(b["bridge"]["rounds"] == 2 and not b["bridge"]["errors"] for b in doc["robocode"])
