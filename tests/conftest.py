@@ -51,25 +51,9 @@ def pytest_collection_modifyitems(config, items):
 def _warm_tournament_workers():
     """The in-process tournaments of a test process share their idle local workers
     (``robozoo.tournament.runner.warm_workers``): each start costs about half a second of imports.
-    A worker is kept for the runs started as it was (``runner._start_key``: the environment among
-    the rest), less ``PYTEST_CURRENT_TEST``, which pytest sets to each test's name and no worker
-    reads: with it, no test's tournament could take the worker an earlier test left."""
-    import os
-
+    A worker is kept for the runs started as it was (the environment among the rest), less
+    ``PYTEST_CURRENT_TEST``, which pytest sets to each test's name and no worker reads: with it, no
+    test's tournament could take the worker an earlier test left."""
     from robozoo.tournament import runner
-    start_key = runner._start_key
-
-    def start_key_but_the_test_name() -> tuple:
-        name = os.environ.pop("PYTEST_CURRENT_TEST", None)
-        try:
-            return start_key()
-        finally:
-            if name is not None:
-                os.environ["PYTEST_CURRENT_TEST"] = name
-    runner._start_key = start_key_but_the_test_name
-    try:
-        with runner.warm_workers():
-            yield
-    finally:
-        runner._start_key = start_key
-
+    with runner.warm_workers(ignore_env=("PYTEST_CURRENT_TEST",)):
+        yield

@@ -259,16 +259,19 @@ def test_a_dead_worker_has_its_battle_rerun(killer_local):
 
 def test_warm_workers_serve_the_next_run_only_when_clean_and_started_alike(capsys, tmp_path, faulty, monkeypatch):
     """runner.warm_workers (the suite runs inside one): a finished run's idle worker plays the next
-    run started the same way; a changed environment starts a new one; a worker that played a
-    plugin in its own process is not kept; outside the block no worker outlives its run."""
+    run started the same way; a changed environment starts a new one, unless only a variable the
+    block ignores changed; a worker that played a plugin in its own process is not kept; outside
+    the block no worker outlives its run."""
     import multiprocessing
     from robozoo.tournament import runner
     monkeypatch.setattr(runner, "_WARM", None)          # a block of this test's own
+    monkeypatch.setattr(runner, "_IGNORED_ENV", frozenset())
     args = ["run", "--rounds", 1, "--workers", 1, "--out", "", "--quiet"]
     idle = lambda: [w.proc.pid for _, w in runner._WARM]
-    with runner.warm_workers():
+    with runner.warm_workers(ignore_env=("ROBOZOO_TEST_IGNORED",)):
         run_cli(capsys, *args, "--bots", "corners,walls", "--db", tmp_path / "a.sqlite")
         (first,) = idle()
+        monkeypatch.setenv("ROBOZOO_TEST_IGNORED", "1")
         run_cli(capsys, *args, "--bots", "spinbot,walls", "--db", tmp_path / "b.sqlite")
         assert idle() == [first]                       # the same process played the second run
         monkeypatch.setenv("ROBOZOO_TEST_WARM", "1")

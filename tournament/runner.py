@@ -25,7 +25,7 @@ import time
 from collections import deque
 from dataclasses import dataclass
 from multiprocessing.connection import wait
-from typing import Callable, Iterable, Protocol
+from typing import Callable, Iterable, Protocol, Sequence
 
 from robozoo.arena.results import BattleResult
 from robozoo.tournament.schedule import BattleSpec, Settings
@@ -235,28 +235,32 @@ class _Worker:
 # the idle workers kept by ``warm_workers`` (None outside it), each with the key it was started under
 _WARM: list[tuple[tuple, _Worker]] | None = None
 _WARM_MAX = max(2, os.cpu_count() or 1)
+_IGNORED_ENV: frozenset[str] = frozenset()     # environment variables the start key leaves out
 
 
 def _start_key() -> tuple:
-    """What a spawned worker takes from this process when it starts."""
+    """What a spawned worker takes from this process when it starts (less the environment
+    variables ``warm_workers`` was told no worker reads)."""
     main = sys.modules.get("__main__")
-    return (os.getcwd(), tuple(sys.path), tuple(sorted(os.environ.items())), tuple(sys.argv),
-            getattr(main, "__file__", None))
+    env = tuple(sorted(kv for kv in os.environ.items() if kv[0] not in _IGNORED_ENV))
+    return (os.getcwd(), tuple(sys.path), env, tuple(sys.argv), getattr(main, "__file__", None))
 
 
 @contextlib.contextmanager
-def warm_workers():
+def warm_workers(ignore_env: Sequence[str] = ()):
     """Keep the local runner's idle workers between the runs inside the block (see the module's
-    docstring); they are stopped when the outermost block ends."""
-    global _WARM
+    docstring); they are stopped when the outermost block ends. ``ignore_env``: environment
+    variables that may change from run to run without a new worker, because no worker reads them
+    (the outermost block's count)."""
+    global _WARM, _IGNORED_ENV
     outer = _WARM is not None
     if not outer:
-        _WARM = []
+        _WARM, _IGNORED_ENV = [], frozenset(ignore_env)
     try:
         yield
     finally:
         if not outer:
-            idle, _WARM = _WARM, None
+            idle, _WARM, _IGNORED_ENV = _WARM, None, frozenset()
             for _, w in idle:
                 w.stop()
 
