@@ -430,3 +430,16 @@ def test_without_a_cgroup_a_sandboxed_bot_is_refused_in_one_line(tmp_path, monke
     line = str(err.value)
     assert "\n" not in line and "cgroup" in line and "--trusted" in line
     assert not list(Path(tempfile.gettempdir()).glob(f"{sandbox.SANDBOX_PREFIX}{os.getpid()}-*"))
+
+
+def test_the_jail_writes_its_report_as_json_dumps_would():
+    """jail.py encodes its report line without importing json: the same text, character for character."""
+    import json
+
+    from robozoo.bots.sandbox import jail
+    odd = ["", "plain", 'quo"te \\ back', "\x00\x1f\x7f\b\f\n\r\t", "é ü", "\U0001F600", "\ud800", "/tmp/sandbox"]
+    report = {"type": "jail", "applied": odd, "missing": [], "workdir": None, "uid": 1000007,
+              "refused": False, "ok": True, "nested": [odd, {"k": odd[3]}], odd[4]: -3}
+    assert jail._dumps(report) == json.dumps(report)
+    with pytest.raises(TypeError):
+        jail._dumps(1.5)

@@ -62,6 +62,7 @@ from __future__ import annotations
 import ctypes
 import marshal
 import os
+from _json import encode_basestring_ascii
 import resource
 import sys
 
@@ -492,33 +493,20 @@ REQUIRED = ("cgroup-memory", "cgroup-pids", "mount-namespace", "pid-namespace", 
 NAMESPACES = CLONE_NEWNS | CLONE_NEWPID | CLONE_NEWNET | CLONE_NEWIPC | CLONE_NEWUTS
 
 
-_JSON_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\f": "\\f", "\n": "\\n", "\r": "\\r", "\t": "\\t"}
-
-
-def _json(v) -> str:
+def _dumps(v) -> str:
     """``json.dumps(v)`` of the report's values (None, bools, ints, strings, lists, dicts of
-    strings), character for character, without importing json."""
+    strings), character for character, without importing json (and re, which its decoder needs):
+    strings are encoded by ``_json.encode_basestring_ascii``, the C function json.dumps itself uses."""
     if v is None or isinstance(v, bool):
         return {None: "null", True: "true", False: "false"}[v]
     if isinstance(v, int):
         return str(int(v))
     if isinstance(v, str):
-        out = []
-        for c in v:
-            if " " <= c <= "~" and c not in '\\"':
-                out.append(c)
-            elif c in _JSON_ESCAPES:
-                out.append(_JSON_ESCAPES[c])
-            elif ord(c) > 0xFFFF:          # ensure_ascii: a surrogate pair
-                n = ord(c) - 0x10000
-                out.append("\\u%04x\\u%04x" % (0xD800 | (n >> 10), 0xDC00 | (n & 0x3FF)))
-            else:
-                out.append("\\u%04x" % ord(c))
-        return '"' + "".join(out) + '"'
+        return encode_basestring_ascii(v)
     if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_json(x) for x in v) + "]"
+        return "[" + ", ".join(_dumps(x) for x in v) + "]"
     if isinstance(v, dict):
-        return "{" + ", ".join(f"{_json(str(k))}: {_json(x)}" for k, x in v.items()) + "}"
+        return "{" + ", ".join(f"{_dumps(str(k))}: {_dumps(x)}" for k, x in v.items()) + "}"
     raise TypeError(f"not in a jail report: {type(v).__name__}")
 
 
@@ -532,7 +520,7 @@ def _config(text: str) -> dict:
 
 def _report(applied: list[str], missing: list[str], workdir: str | None, **extra) -> None:
     report = {"type": "jail", "applied": applied, "missing": missing, "workdir": workdir, "uid": os.getuid(), **extra}
-    os.write(1, (_json(report) + "\n").encode())
+    os.write(1, (_dumps(report) + "\n").encode())
 
 
 def _refuse(applied: list[str], missing: list[str]) -> int:
