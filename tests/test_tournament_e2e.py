@@ -39,11 +39,13 @@ FAULTY = textwrap.dedent('''
             while True:
                 pass
 
-    class Killer(Robot):           # takes its worker process down, once
-        def run(self):
-            marker = os.environ["KILLER_MARKER"]
-            if not os.path.exists(marker):
-                open(marker, "w").close()
+    class Killer(Robot):           # takes its worker process down, once (two of its battles may start
+        def run(self):             # at the same moment: only the one that creates the marker dies)
+            try:
+                os.close(os.open(os.environ["KILLER_MARKER"], os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+            except FileExistsError:
+                pass
+            else:
                 os._exit(3)
             while True:
                 yield from self.turn_right(10)
