@@ -16,7 +16,8 @@ seeded, and every SB3 algorithm given ``seed=`` seeds its env). Actions are the 
 ``Box(6)`` (each held for ``--repeat`` ticks), the reward the change of Robocode score (or the
 paper's energy difference). The learning curve printed is the mean episode return and the share
 of rounds won per PPO update; the greedy policy is evaluated on the same held-out seeds before
-and after training (a round is won when the opponent is destroyed and the learner lives). The
+and after training, one env per seed, stepped together (a round is won when the opponent is
+destroyed and the learner lives). The
 third command above beats SittingDuck in 9 of 10 held-out rounds after about 8 s on one core
 (tests/test_examples.py runs it; the same 10,240 steps in 2 envs of 512 steps, seed 3, also win 9
 but take about 40% longer: SB3 asks the policy once per step of all the envs).
@@ -43,19 +44,21 @@ def make_venv(args, envs: int):
     return sb3_vec_env(venv)
 
 
-def evaluate(model, venv, rounds: int, seed: int) -> dict:
-    """Greedy rounds on held-out seeds (one env): rounds won."""
-    wins = 0
-    for i in range(rounds):
-        venv.seed(seed + i)
-        obs = venv.reset()
-        while True:
-            action, _ = model.predict(obs, deterministic=True)
-            obs, _, done, infos = venv.step(action)
-            if done[0]:
-                wins += bool(infos[0].get("won", False))
-                break
-    return {"won": wins, "rounds": rounds}
+def evaluate(model, venv, seed: int) -> dict:
+    """One greedy round on each of the held-out seeds ``seed``, ``seed + 1``, ... (one env per
+    round, all stepped together): rounds won."""
+    venv.seed(seed)
+    obs = venv.reset()
+    won = np.zeros(venv.num_envs, bool)
+    over = np.zeros(venv.num_envs, bool)
+    while not over.all():
+        action, _ = model.predict(obs, deterministic=True)
+        obs, _, done, infos = venv.step(action)
+        done = np.asarray(done, bool)
+        for i in np.flatnonzero(done & ~over):
+            won[i] = bool(infos[i].get("won", False))
+        over |= done
+    return {"won": int(won.sum()), "rounds": venv.num_envs}
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -84,7 +87,7 @@ def main(argv: list[str] | None = None) -> dict:
     torch.set_num_threads(1)
 
     venv = VecMonitor(make_venv(args, args.envs))
-    eval_venv = make_venv(args, 1)
+    eval_venv = make_venv(args, args.eval_rounds)
     eval_seed = 10_000 + args.seed
     curve: list[tuple[int, float, float, int]] = []
     start = time.perf_counter()
@@ -113,9 +116,9 @@ def main(argv: list[str] | None = None) -> dict:
     model = PPO("MlpPolicy", venv, n_steps=args.n_steps, batch_size=min(128, args.n_steps * args.envs),
                 learning_rate=args.lr, gamma=args.gamma, ent_coef=0.0, seed=args.seed, verbose=0,
                 policy_kwargs=dict(log_std_init=args.log_std_init))
-    untrained = evaluate(model, eval_venv, args.eval_rounds, eval_seed)
+    untrained = evaluate(model, eval_venv, eval_seed)
     model.learn(args.timesteps, callback=Curve())
-    trained = evaluate(model, eval_venv, args.eval_rounds, eval_seed)
+    trained = evaluate(model, eval_venv, eval_seed)
     print(f"greedy rounds won on {args.eval_rounds} held-out seeds: untrained {untrained['won']}, "
           f"trained {trained['won']}")
     venv.close()
