@@ -1,6 +1,7 @@
 """Test-run order (the longest tests start first) and warm tournament workers.
 
-The suite runs on pytest-xdist (``addopts`` in pyproject.toml, ``--dist worksteal``). A worker that
+The suite runs on pytest-xdist (``addopts`` in pyproject.toml, ``--dist worksteal``), one worker
+more than the cores (``pytest_xdist_auto_num_workers``). A worker that
 finishes its share takes waiting tests from the other, so the run ends when the last long test
 ends; started first, the long ones overlap with the many short ones instead of trailing them.
 It also lets the in-process tournaments of one test process take the idle workers an earlier one
@@ -8,6 +9,7 @@ left (``_warm_tournament_workers``); the results are the same either way.
 """
 from __future__ import annotations
 
+import os
 import sys
 
 import pytest
@@ -38,6 +40,14 @@ LONG_FIRST = (
     "test_wheel_bots.py::test_a_source_folder_is_built_in_its_sandbox",
     "test_extras.py::test_default_outputs_go_to_runs_not_the_source_tree",
 )
+
+
+def pytest_xdist_auto_num_workers(config) -> int:
+    """``-n auto``: one worker more than the cores this process may use. About a sixth of the
+    suite's test time is spent waiting (on real Robocode's JVM, Chromium, sandboxed bots' starts
+    and hang timeouts, Ray's start), and a third worker fills it: on the 2 cores, 82 and 89 s
+    against 88 and 94 s with two (alternating runs of the whole suite)."""
+    return len(os.sched_getaffinity(0)) + 1
 
 
 def pytest_collection_modifyitems(config, items):
