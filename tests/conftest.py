@@ -1,11 +1,12 @@
-"""Test-run order (the longest tests start first) and warm tournament workers.
+"""Test-run order (the longest tests start first), the torch tests' one worker, and warm
+tournament workers.
 
-The suite runs on pytest-xdist (``addopts`` in pyproject.toml, ``--dist worksteal``), one worker
-more than the cores (``pytest_xdist_auto_num_workers``). A worker that
-finishes its share takes waiting tests from the other, so the run ends when the last long test
-ends; started first, the long ones overlap with the many short ones instead of trailing them.
-It also lets the in-process tournaments of one test process take the idle workers an earlier one
-left (``_warm_tournament_workers``); the results are the same either way.
+The suite runs on pytest-xdist (``addopts`` in pyproject.toml, ``--dist loadgroup``), one worker
+more than the cores (``pytest_xdist_auto_num_workers``). Tests go to whichever worker is free,
+except the ones that import torch (``TORCH_TESTS``), which all go to one worker. The long tests
+start first, so they overlap with the many short ones instead of trailing them. The in-process
+tournaments of one test process take the idle workers an earlier one left
+(``_warm_tournament_workers``); the results are the same either way.
 """
 from __future__ import annotations
 
@@ -50,11 +51,33 @@ def pytest_xdist_auto_num_workers(config) -> int:
     return len(os.sched_getaffinity(0)) + 1
 
 
+# the tests that import torch in the test process (found by running each module alone and looking
+# for torch in sys.modules after it): one worker runs them all (``--dist loadgroup``), so the
+# others never import torch (2.3 s) nor build an optimizer (torch._dynamo, 2 s). No test module
+# imports torch at collection; a test left off this list still passes, it only costs its worker
+# those 4 s of CPU
+TORCH_TESTS = (
+    "test_dqn_bot.py", "test_dqn_learner.py", "test_dqn_network.py", "test_dqn_tools.py", "test_dqn_train.py",
+    "test_examples.py", "test_ppo_example.py",
+    "test_env_api.py::test_the_standard_checks_pass_headless", "test_env_api.py::test_supersuit_recipe_runs_across_round_ends",
+    "test_env_gym.py::test_checkers_pass", "test_env_gym.py::test_the_frames_wrapper_passes_check_env",
+    "test_env_gym.py::test_knowledge_frames_wrapper",
+    "test_replay.py::test_tournament_record_and_replay_commands",
+    "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
+    "test_robocode_bridge.py::test_a_short_real_engine_battle",
+)
+
+
+@pytest.hookimpl(tryfirst=True)     # before pytest-xdist's own hook reads the groups
 def pytest_collection_modifyitems(config, items):
     def rank(item) -> int:
         path = item.nodeid.split("/")[-1].split("[")[0]
         return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
     items.sort(key=rank)
+    for item in items:
+        path = item.nodeid.split("/")[-1].split("[")[0]
+        if path in TORCH_TESTS or path.split("::")[0] in TORCH_TESTS:
+            item.add_marker(pytest.mark.xdist_group("torch"))
 
 
 @pytest.fixture(scope="session", autouse=True)

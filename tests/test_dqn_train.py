@@ -5,7 +5,6 @@ import pytest
 
 from robozoo.agents.dqn import train
 from robozoo.agents.dqn.config import PRESETS, Config, parse
-from robozoo.agents.dqn.learner import Learner
 from robozoo.bots.actions import TACTICS_ACTIONS
 
 TINY = ["--n-envs", "2", "--learning-starts", "64", "--batch-size", "16", "--buffer-size", "4000",
@@ -22,7 +21,7 @@ def test_tiny_run_writes_checkpoint_logs_and_plots_then_resumes(tmp_path):
     assert diag and float(diag[-1]["decisions_per_s"]) > 0 and int(diag[-1]["episodes"]) >= 1
     for png in ("score.png", "actions.png", "actions_per_opponent.png", "q_vs_returns.png"):
         assert (out / png).stat().st_size > 1000
-    first = Learner.load(out / "dqn.pt")
+    first = _learner().load(out / "dqn.pt")
     assert first.counters.updates > 0 and first.extra["actions"] == list(TACTICS_ACTIONS)
     assert first.config.obs == "vector" and first.extra["progress"]["stage"] == 1
 
@@ -31,7 +30,7 @@ def test_tiny_run_writes_checkpoint_logs_and_plots_then_resumes(tmp_path):
                        "--no-plots", *TINY]) == 0
     rows2 = list(csv.DictReader(open(out / "battles.csv")))
     assert len(rows2) > len(rows) and "walls" in {r["opponent"] for r in rows2[len(rows):]}
-    assert Learner.load(out / "dqn.pt").counters.updates > first.counters.updates
+    assert _learner().load(out / "dqn.pt").counters.updates > first.counters.updates
     assert (out / "dqn-after-stage2.pt").exists()
 
 
@@ -41,7 +40,7 @@ def test_paper_preset_trains_the_cnn_on_frames(tmp_path):
     # never ends it, ~4000); one update per 50 of them is ~10 updates
     assert train.main(["--preset", "paper", "--curriculum", "spinbot:1@0.1", "--out", str(out),
                        "--no-plots", *TINY, "--replay-ratio", "0.02", "--n-envs", "1"]) == 0     # one battle: one arena
-    learner = Learner.load(out / "dqn.pt")
+    learner = _learner().load(out / "dqn.pt")
     assert learner.config.obs == "frames" and learner.config.n_actions == 5 and learner.counters.updates > 0
 
 
@@ -99,7 +98,7 @@ def test_same_seed_same_network_although_learning_overlaps_the_arenas(tmp_path):
     for name in ("a", "b"):
         out = tmp_path / name
         assert train.main(["--curriculum", "sittingduck:8@0.5", "--out", str(out), "--no-plots", *TINY]) == 0
-        runs.append(Learner.load(out / "dqn.pt"))
+        runs.append(_learner().load(out / "dqn.pt"))
     assert runs[0].counters.updates == runs[1].counters.updates > 0
     for k, v in runs[0].q.state_dict().items():
         assert torch.equal(v, runs[1].q.state_dict()[k]), k
@@ -117,3 +116,10 @@ def test_compare_runs_plot_draws_each_run_and_rejects_a_missing_log(tmp_path, ca
     with pytest.raises(SystemExit):
         plots.main(["--compare", f"a={tmp_path / 'nothing.csv'}", "--out", str(tmp_path / "x.png")])
     assert "no battles.csv" in capsys.readouterr().err
+
+
+def _learner():
+    """The learner class, imported by the tests that read a checkpoint, not at collection (see
+    TORCH_TESTS in tests/conftest.py)."""
+    from robozoo.agents.dqn.learner import Learner
+    return Learner
