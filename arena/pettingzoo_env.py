@@ -109,9 +109,8 @@ from robozoo.arena import rules
 from robozoo.arena.battle import RoundLoop, _TickGuard, robot_names
 from robozoo.arena import validation
 from robozoo.arena.commands import Intent
-from robozoo.arena.engines import Arena
-from robozoo.arena.observation import (AGE_SCALE, OBS_FIELDS, OBS_HIGH, OBS_LOW, TIME_SCALE,  # noqa: F401
-                                       Knowledge, clip)
+from robozoo.arena.engines import Arena, compiled
+from robozoo.arena.observation import AGE_SCALE, OBS_FIELDS, OBS_HIGH, OBS_LOW, TIME_SCALE  # noqa: F401
 from robozoo.arena.results import BattleResult
 from robozoo.arena.rewards import energy_reward
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
@@ -427,7 +426,7 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         self._round = RoundLoop(self.arena, drivers, self._guard, self.result)
         with self._guard:
             self._round.start()
-        self._knowledge = {a: Knowledge() for a in self.possible_agents}
+        self._knowledge = {a: _OBSERVATION.Knowledge() for a in self.possible_agents}
         self._last_score = dict.fromkeys(self.possible_agents, 0.0)
         self._last_energy = {a: self._energies(a) for a in self.possible_agents}
 
@@ -458,7 +457,9 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
     def observe(self, agent: str, events: list = ()) -> np.ndarray:
         """``agent``'s observation now, with ``events`` as the step's event flags (``robozoo.arena.observation``)."""
         body = self.arena.bodies[self._index[agent]]
-        return clip(np.array(self._knowledge[agent].values(self.arena, body, events), dtype=np.float32))
+        out = np.empty((1, len(OBS_FIELDS)), dtype=np.float32)
+        _OBSERVATION.store_rows(out, [self._knowledge[agent].values(self.arena, body, events)])
+        return out[0]
 
     def _energies(self, agent: str) -> tuple[float, float]:
         me = self.arena.bodies[self._index[agent]]
@@ -469,6 +470,11 @@ class RobocodeParallelEnv(NoCopy, ParallelEnv):
         a0, r0 = self._last_energy[agent]
         self._last_energy[agent] = (a, r)
         return energy_reward(a0, a, r0, r)
+
+
+# the observation as the engine that plays computes it: with the native core, its compiled twin
+# (the same observation.py), which writes the clipped row straight into the array
+_OBSERVATION = compiled("observation")
 
 
 def box_commands(values: np.ndarray, action_type: str) -> np.ndarray:

@@ -365,3 +365,11 @@ def test_one_rows_box_command_is_box_commands_to_the_bit():
         for row, expected in zip(rows, batch):
             got = box_command(row, action_type)
             assert struct.pack("6d", *got) == struct.pack("6d", *expected), (action_type, row, got, expected)
+
+
+def test_the_env_bench_runs_every_row(capsys):
+    """``python -m tools.env_bench``'s rows each play (a row that crashed hid the ones after it)."""
+    from tools import env_bench
+    assert env_bench.main(["--seconds", "0.05", "--no-pettingzoo"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("steps/s") == 6 and out.count("frames/s") == 2, out

@@ -14,7 +14,9 @@ vectorization_mode="vector_entry_point")``, one-tick normalized Box steps, the B
 observation, against Walls) at 1, 64, 1,024 and 4,096 arenas in one process and split between
 two worker processes, beside today's Gym env alone and under Gymnasium's ``AsyncVectorEnv`` (2
 processes), and Gymnasium's ``CartPole-v1`` through ``make_vec`` in both its vectorization modes;
-each row's ratio to the Gym env and to CartPole alone. Run it with nothing else running.
+each row's ratio to the Gym env and to CartPole alone. Every row's random actions are drawn before
+its clock starts and cycled (Gymnasium's ``Box.sample`` costs more than a step of the env). Run it
+with nothing else running.
 """
 from __future__ import annotations
 
@@ -41,29 +43,38 @@ def parallel_rate(seconds: float, **kwargs) -> tuple[float, float]:
     from robozoo.bots.envs import parallel_env
     env = parallel_env(**kwargs) if kwargs.get("opponents") else arena.parallel_env(**kwargs)
     env.reset(seed=0)
-    spaces = {a: env.action_space(a) for a in env.possible_agents}
-    for s in spaces.values():
-        s.seed(0)
+    drawn = {a: _drawn(env.action_space(a)) for a in env.possible_agents}
+    k = [0]
 
     def step() -> int:
         if not env.agents:
             env.reset()
         t = env.arena.time
-        env.step({a: spaces[a].sample() for a in env.agents})
+        env.step({a: drawn[a][k[0] & 63] for a in env.agents})
+        k[0] += 1
         return env.arena.time - t if env.arena.time >= t else env.arena.time
 
     n, elapsed, ticks = _timed(step, seconds)
     return n / elapsed, ticks / elapsed
 
 
+def _drawn(space, n: int = 64) -> list:
+    """``n`` random actions of ``space``, drawn before the clock starts and then cycled: Gymnasium's
+    ``Box.sample`` alone takes about 60 us a call here, more than a step of the env (the vector
+    rows cycle pre-drawn actions the same way)."""
+    space.seed(0)
+    return [space.sample() for _ in range(n)]
+
+
 def gym_rate(seconds: float, **kwargs) -> tuple[float, float]:
     from robozoo.bots.envs import ArenaEnv
     env = ArenaEnv(**kwargs)
     env.reset(seed=0)
-    env.action_space.seed(0)
+    actions, k = _drawn(env.action_space), [0]
 
     def step() -> int:
-        _, _, term, trunc, info = env.step(env.action_space.sample())
+        _, _, term, trunc, info = env.step(actions[k[0] & 63])
+        k[0] += 1
         if term or trunc:
             env.reset()
         return len(info["ticks"])
@@ -172,10 +183,10 @@ def gym_rate_cartpole(seconds: float) -> float:
     import gymnasium
     env = gymnasium.make("CartPole-v1")
     env.reset(seed=0)
-    env.action_space.seed(0)
+    actions = _drawn(env.action_space)
     n, start = 0, time.perf_counter()
     while True:
-        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        _, _, term, trunc, _ = env.step(actions[n & 63])
         if term or trunc:
             env.reset()
         n += 1
@@ -195,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.vector:
         rows = vector_rows(s)
         gym, cartpole = rows[3][1], rows[0][1]
-        print(f"{'agent steps/s (random actions, one-tick steps, vs walls)':<58} {'steps/s':>10} {'x gym env':>10} {'x CartPole':>11}")
+        print(f"{'agent steps/s (random actions drawn beforehand, one-tick steps, vs walls)':<58} {'steps/s':>10} {'x gym env':>10} {'x CartPole':>11}")
         for label, rate in rows:
             print(f"{label:<58} {rate:10.0f} {rate / gym:10.1f} {rate / cartpole:11.2f}")
         best = max(rate for label, rate in rows if "1 process" in label)
@@ -209,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = [
         ("parallel env, 2 agents, raw Box", parallel_rate(s)),
         ("parallel env, 2 agents, normalized Box, repeat 4", parallel_rate(s, action_type="normalized", action_repeat=4)),
-        ("parallel env, 1 agent vs walls, discrete", parallel_rate(s, opponents=["walls"], action_type="discrete")),
+        ("parallel env, 1 agent vs walls, paper commands", parallel_rate(s, opponents=["walls"], action_type="commands")),
         ("gym env vs walls, normalized Box", gym_rate(s, opponent="walls")),
         ("gym env vs walls, discrete paper (blocking)", gym_rate(s, opponent="walls", action_type="discrete")),
         ("gym env vs walls, discrete tactics (8 ticks)", gym_rate(s, opponent="walls", action_type="discrete",
