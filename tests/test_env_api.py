@@ -373,3 +373,12 @@ def test_the_env_bench_runs_every_row(capsys):
     assert env_bench.main(["--seconds", "0.05", "--no-pettingzoo"]) == 0
     out = capsys.readouterr().out
     assert out.count("steps/s") == 6 and out.count("frames/s") == 2, out
+
+
+def test_the_env_bench_draws_the_vector_envs_curve(tmp_path):
+    from tools import env_bench
+    rows = [("CartPole-v1, one env", 1e5), ("robozoo Gym env, one env", 2e4),
+            ("robozoo vector env, 1 arenas, 1 process", 1e4), ("robozoo vector env, 64 arenas, 1 process", 5e4),
+            ("robozoo vector env, 64 arenas, 2 processes", 4e4), ("robozoo vector env, 1024 arenas, 2 processes", 8e4)]
+    env_bench.plot_curve(rows, str(tmp_path / "curve.png"))
+    assert (tmp_path / "curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -2,7 +2,8 @@
 
     python -m tools.env_bench                  # everything (about 20 s)
     python -m tools.env_bench --seconds 1      # shorter runs of the own measurements
-    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 2 min)
+    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 3 min)
+    python -m tools.env_bench --vector --plot curve.png   # ... and its steps/s against its arenas, drawn
 
 Printed: PettingZoo's ``performance_benchmark`` on the AEC env (its own 5 s loop and output),
 the parallel env's steps/s and ticks/s with random actions (2 agents; 1 agent against Walls),
@@ -11,7 +12,7 @@ the Gymnasium env's steps/s with the paper's blocking actions and with the tacti
 
 ``--vector``: agent steps/s of the batched vector env (``gymnasium.make_vec(...,
 vectorization_mode="vector_entry_point")``, one-tick normalized Box steps, the Box(33)
-observation, against Walls) at 1, 64, 1,024 and 4,096 arenas in one process and split between
+observation, against Walls) at 1, 16, 64, 256, 1,024 and 4,096 arenas in one process and split between
 two worker processes, beside today's Gym env alone and under Gymnasium's ``AsyncVectorEnv`` (2
 processes), and Gymnasium's ``CartPole-v1`` through ``make_vec`` in both its vectorization modes;
 each row's ratio to the Gym env and to CartPole alone. Every row's random actions are drawn before
@@ -140,7 +141,7 @@ def vector_rows(seconds: float) -> list[tuple[str, float]]:
              _batch_rate(gymnasium.make_vec("robozoo/Arena-v0", 2, vectorization_mode="async",
                                             vector_kwargs={"shared_memory": True}, **arena), seconds))]
     for workers in (1, 2):
-        for n in (1, 64, 1024, 4096):
+        for n in (1, 16, 64, 256, 1024, 4096):
             if workers > n:
                 continue
             env = gymnasium.make_vec("robozoo/Arena-v0", n, vectorization_mode="vector_entry_point",
@@ -195,12 +196,45 @@ def gym_rate_cartpole(seconds: float) -> float:
             return n / elapsed
 
 
+def plot_curve(rows: list[tuple[str, float]], path: str) -> None:
+    """The vector env's steps/s against its arenas (one line per process count), beside the Gym
+    env and CartPole-v1 alone (``vector_rows``' rows)."""
+    import re
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    lines: dict[int, list[tuple[int, float]]] = {}
+    for label, rate in rows:
+        m = re.match(r"robozoo vector env, (\d+) arenas, (\d+) process", label)
+        if m:
+            lines.setdefault(int(m[2]), []).append((int(m[1]), rate))
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for workers, points in sorted(lines.items()):
+        ax.plot([n for n, _ in points], [r for _, r in points], marker="o",
+                label=f"vector env, {workers} process{'es' if workers > 1 else ''}")
+    rate = dict(rows)
+    ax.axhline(rate["robozoo Gym env, one env"], color="grey", linestyle="--", label="Gym env, one env")
+    ax.axhline(rate["CartPole-v1, one env"], color="black", linestyle=":", label="CartPole-v1, one env")
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("arenas in the vector env")
+    ax.set_ylabel("agent steps/s")
+    ax.set_title("one-tick steps against Walls, 2 cores")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m tools.env_bench", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seconds", type=float, default=2.0, help="length of each own measurement (default 2)")
     p.add_argument("--no-pettingzoo", action="store_true", help="skip PettingZoo's 5 s performance_benchmark")
     p.add_argument("--vector", action="store_true", help="the vector env beside the Gym env and CartPole, side by side")
+    p.add_argument("--plot", default=None, metavar="PNG",
+                   help="with --vector: draw the vector env's steps/s against its arenas to this PNG")
     args = p.parse_args(argv)
     s = args.seconds
     if args.vector:
@@ -214,6 +248,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"one agent step in one process, at the best rate above: {1e6 / best:.1f} us; of it, the "
               f"engine's tick {engine:.1f} us, Walls's driver and status {driver:.1f} us, the rest "
               f"(round loop, observation, reward, buffers, round ends) {1e6 / best - engine - driver:.1f} us")
+        if args.plot:
+            plot_curve(rows, args.plot)
+            print(f"curve: {args.plot}")
         return 0
     if not args.no_pettingzoo:
         print(f"pettingzoo performance_benchmark (AEC, 2 agents, raw Box) : {pettingzoo_benchmark()}")
