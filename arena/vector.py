@@ -95,7 +95,11 @@ class Lanes:
         if lane.round is not None:
             self._end_round(lane)
         drivers = [None] + [make() for make in self.opponents]
-        advanced = [True] + [bool(getattr(d, "advanced", False)) for d in drivers[1:]]
+        program = self.program() if self.program is not None else None
+        # the learner: an AdvancedRobot played by its Box commands, or the program's robot (the discrete
+        # modes' LearnerRobot, a basic Robot)
+        advanced = [True if program is None else bool(program.advanced)] + [bool(getattr(d, "advanced", False))
+                                                                            for d in drivers[1:]]
         lane.arena = self.arena_cls(self.names, advanced, self.config, seed)
         lane.result = BattleResult(names=list(self.names), bots=list(self.names), seed=seed,
                                    crashes=dict.fromkeys(self.names, 0),
@@ -104,7 +108,7 @@ class Lanes:
         lane.guard.use_alarm = False              # the batch's guard holds the watchdog
         lane.total_turns = 0
         lane.drivers = drivers
-        lane.program = self.program() if self.program is not None else None
+        lane.program = program
         with self.guard:
             self._start_round(i, lane)
 

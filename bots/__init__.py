@@ -13,8 +13,9 @@ Modules:
   bot protocol over a pipe), ``sandbox`` (the jail untrusted bots play in), ``sandbox_runner``
   (what plays a plugin bot inside its sandbox), ``wheels`` (``wheel:`` bots, installed into a
   folder of their own for the jail);
-* for learners: ``envs`` (the PettingZoo and Gymnasium envs against bots by name), ``vector_env``
-  (the batched Gymnasium vector env), ``vector_workers`` (its worker processes).
+* for learners: ``learner`` (``LearnerRobot``, the one robot the ``dqn`` bot and the envs'
+  discrete learner both are), ``envs`` (the PettingZoo and Gymnasium envs against bots by name),
+  ``vector_env`` (the batched Gymnasium vector env), ``vector_workers`` (its worker processes).
 """
 from robozoo.arena.events import (BulletHitBulletEvent, BulletHitEvent, BulletInfo, BulletMissedEvent, DeathEvent,
                           HitByBulletEvent, HitRobotEvent, HitWallEvent, RobotDeathEvent, RoundEndedEvent,

@@ -41,8 +41,11 @@ Observation: ``Box(33)``, the parallel env's (``robozoo.arena.pettingzoo_env.OBS
 cover every tick of the step. ``info``: ``status``, ``events`` (all of the step's), ``ticks``
 (``(status, events)`` of each tick, what ``robozoo.agents.dqn.gym_frames.KnowledgeFrames`` draws from),
 with ``"discrete"`` ``action_mask`` (every action always allowed), and at the episode's end ``won``
-(the learner outlived every opponent) and ``scores``. The
-learner is an AdvancedRobot; with the paper's actions its gun and radar stay fixed to the body.
+(the learner outlived every opponent) and ``scores``. With
+Box actions the learner is an AdvancedRobot (its commands are an AdvancedRobot's ``set*`` calls);
+with ``"discrete"`` it is the ``dqn`` bot's own robot (``robozoo.bots.learner.LearnerRobot``, a
+basic Robot: no wall damage, fire assist), so a policy trained here plays tournaments by the same
+rules; with the paper's actions its gun and radar stay fixed to the body.
 """
 from __future__ import annotations
 
@@ -55,10 +58,10 @@ from gymnasium import spaces
 from robozoo.arena import pettingzoo_env as _pz
 from robozoo.arena import validation
 from robozoo.arena.commands import Intent
-from robozoo.bots import tactics
-from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
-from robozoo.bots.api import AdvancedRobot
+from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
 from robozoo.bots.driver import BotDriver
+from robozoo.bots.learner import LearnerRobot
+from robozoo.bots.learner import learner_class as _learner_class
 from robozoo.bots.registry import bot_name, resolve
 
 ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
@@ -107,20 +110,11 @@ def env(opponents: Sequence = (), **kwargs):
 DECIDE = object()       # what the learner's program yields when it wants the next action
 
 
-class _Learner(AdvancedRobot):
-    """The learner's robot: each decision runs one action, a blocking call or a tactics macro
-    (``robozoo.bots.tactics``, the same macros the ``dqn`` bot plays). ``decide()`` is where the
-    action comes from: the env's step (it yields ``DECIDE`` and is sent the action), or a
+class _Learner(LearnerRobot):
+    """The env's learner robot: the ``dqn`` bot's robot (``robozoo.bots.learner.LearnerRobot``, a
+    basic Robot), each decision one action, a blocking call or a tactics macro. ``decide()`` is
+    where the action comes from: the env's step (it yields ``DECIDE`` and is sent the action), or a
     subclass's own choice (a recorded sequence, a policy)."""
-
-    actions: tuple[str, ...] = PAPER_ACTIONS
-
-    def run(self):
-        if any(a in TACTICS_ACTIONS for a in self.actions):
-            tactics.setup(self)
-        while True:
-            action = yield from self.decide()
-            yield from paper_action(self, self.actions[action]) or tactics.do(self, self.actions[action])
 
     def decide(self):
         return (yield DECIDE)
@@ -128,7 +122,7 @@ class _Learner(AdvancedRobot):
 
 def learner_class(actions: tuple[str, ...], base: type = _Learner) -> type:
     """The learner's robot class for one action set."""
-    return type("Learner", (base,), {"actions": tuple(actions)})
+    return _learner_class(actions, base)
 
 
 class _LearnerProgram(BotDriver):
@@ -204,8 +198,10 @@ class ArenaEnv(_pz.NoCopy, gymnasium.Env):
         self.max_cycles = max_cycles
         self.name = name
         self.render_mode = render_mode
+        # Box actions: an AdvancedRobot's set* commands; discrete: the dqn bot's robot, a basic Robot
         self.penv = parallel_env(opponents=opponents if opponents is not None else opponent, names=[name],
-                                 advanced=True, action_type="raw" if self.discrete else action_type,
+                                 advanced=bool(_Learner.advanced) if self.discrete else True,
+                                 action_type="raw" if self.discrete else action_type,
                                  action_repeat=1 if self.discrete else self.action_repeat,
                                  reward=reward, render_mode=render_mode, **kwargs)
         self.observation_space = self.penv.observation_space(name)

@@ -187,3 +187,83 @@ def test_export_writes_a_slim_copy_with_the_chosen_play_settings(tmp_path, capsy
     with pytest.raises(SystemExit) as exc:
         export.main([str(PAPER_CHECKPOINT), str(dst), "--eval-epsilon", "2"])
     assert exc.value.code == 2 and "not a probability" in capsys.readouterr().err
+
+
+class _Recording:
+    """A policy of the ``dqn`` bot, its decisions written down."""
+
+    def __init__(self, inner):
+        self.inner, self.decisions = inner, []
+        self.actions, self.obs = inner.actions, inner.obs
+        self.opening_scan = getattr(inner, "opening_scan", False)
+
+    def begin_round(self, seed):
+        self.inner.begin_round(seed)
+
+    def observe(self, frame, reward):
+        self.decisions.append(self.inner.observe(frame, reward))
+        return self.decisions[-1]
+
+    def finish(self, reward, done, won):
+        self.inner.finish(reward, done, won)
+
+
+class _Cycle:
+    """The paper's actions in a fixed cycle: 30 steps ahead (into the walls, which damage only an
+    AdvancedRobot), a shot (fire assist, a basic Robot's, when it has just scanned), a 30 deg turn."""
+
+    actions, obs = PAPER_ACTIONS, "frames"
+    plan = [PAPER_ACTIONS.index("ahead_5")] * 30 + [PAPER_ACTIONS.index("fire_1")] + [PAPER_ACTIONS.index("turn_right_10")] * 3
+
+    def begin_round(self, seed):
+        self.k = 0
+
+    def observe(self, frame, reward):
+        self.k += 1
+        return self.plan[(self.k - 1) % len(self.plan)]
+
+    def finish(self, reward, done, won):
+        pass
+
+
+@pytest.mark.parametrize("which", ["shipped-dqn", "paper-cycle"])
+def test_the_envs_learner_is_the_dqn_bots_robot(which):
+    """One learner robot: the ``dqn`` bot (the shipped network with the tactics actions, or the
+    paper's actions in a cycle that drives into walls and fires) plays Walls in a tournament
+    battle, and its decisions, replayed in the Gymnasium env with the same seed, play the same
+    battle: the learner's status at every tick it decided, the round's ticks and every score. The
+    env's discrete learner is the same class, a basic Robot (no wall damage, fire assist)."""
+    from robozoo.agents.dqn.bot import default_policy
+    from robozoo.bots.envs import ArenaEnv, _Learner
+    from robozoo.bots.learner import LearnerRobot
+    assert issubclass(DQNRobot, LearnerRobot) and issubclass(_Learner, LearnerRobot) and not LearnerRobot.advanced
+    policy = _Recording(default_policy() if which == "shipped-dqn" else _Cycle())
+    statuses = []
+
+    def on_tick(arena):
+        b = arena.bodies[0]
+        statuses.append((b.x, b.y, b.heading, b.gun_heading, b.energy))
+
+    bot = type("RecordedDQN", (DQNRobot,), {"policy": policy})
+    field = dict(width=400, height=400)
+    result = run_battle([bot, "walls"], rounds=1, seed=7, on_tick=on_tick, **field)
+    assert len(policy.decisions) > 20 and len(set(policy.decisions)) > 1
+
+    env = ArenaEnv(opponent="walls", action_type="discrete", actions=policy.actions, name=result.names[0], **field)
+    env.reset(seed=7)
+    replayed, term, trunc = [], False, False
+    for a in policy.decisions:
+        _, _, term, trunc, info = env.step(a)
+        replayed += [(s.x, s.y, s.heading, s.gun_heading, s.energy) for s, _ in info["ticks"]]
+        if term:
+            break
+    # the bot decides no more once it has won; the env asks on until the round ends (about 150
+    # ticks later), where the scores stand as they were at the last death
+    assert replayed == statuses[:len(replayed)] and len(replayed) > 150
+    while not (term or trunc):
+        _, _, term, trunc, info = env.step(0)
+    rnd = result.rounds[0]
+    assert term and info["won"] == (rnd.survivors == [result.names[0]])
+    assert env.penv.arena.time == rnd.ticks
+    assert {k: v.as_dict() for k, v in env.penv.arena.result_scores().items()} == \
+        {k: v.as_dict() for k, v in rnd.scores.items()}

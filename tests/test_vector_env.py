@@ -100,8 +100,9 @@ def test_a_lane_plays_run_battles_battle_tick_for_tick(mode):
         learner.battle.plan = plan
     else:
         learner = _ReplayBox([list(r) for r in intents[:2]])
-    result = play_battle([learner, BotDriver(resolve("walls"), "walls")], ["learner", "walls"], [True, False],
-                         cfg, seed=1, on_tick=on_tick)
+    # the discrete learner is the dqn bot's robot, a basic Robot; a Box learner an AdvancedRobot
+    result = play_battle([learner, BotDriver(resolve("walls"), "walls")], ["learner", "walls"],
+                         [learner.advanced, False], cfg, seed=1, on_tick=on_tick)
     assert [r.ticks for r in result.rounds] == [r.ticks for r in battle.rounds]
     assert [r.scores for r in result.rounds] == [r.scores for r in battle.rounds]
     assert replay_worlds == worlds[:2]

@@ -28,9 +28,8 @@ import numpy as np
 
 from robozoo.arena import rules
 from robozoo.arena.rewards import energy_reward
-from robozoo.bots import tactics
-from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS, paper_action
-from robozoo.bots.api import Robot
+from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
+from robozoo.bots.learner import GUN_TURNS, LearnerRobot
 from robozoo.agents.dqn.frames import FRAME_STYLES, FrameStack, render
 from robozoo.agents.dqn.knowledge import Knowledge
 from robozoo.agents.dqn.observation import vector_observation
@@ -40,7 +39,7 @@ DEFAULT_CHECKPOINT = CHECKPOINTS / "dqn.pt"          # --preset best, seed 2 (le
 AIM_CHECKPOINT = CHECKPOINTS / "dqn-aim.pt"          # the paper's 5 actions + face_enemy, after stage 1
 PAPER_CHECKPOINT = CHECKPOINTS / "dqn-paper.pt"      # the paper's agent, --preset paper-fixed
 # the extended set adds gun turns; with it the gun and radar turn independently of the body
-GUN_ACTIONS = PAPER_ACTIONS + ("turn_gun_right_10", "turn_gun_left_10")
+GUN_ACTIONS = PAPER_ACTIONS + tuple(GUN_TURNS)      # (robozoo.bots.learner runs them)
 # the aim set adds one macro action: turn the body (and so gun and radar) to face the last
 # scanned rival; the turn re-scans it on the way, so "face_enemy" then "fire_1" is head-on aim
 AIM_ACTIONS = PAPER_ACTIONS + ("face_enemy",)
@@ -161,8 +160,10 @@ class Checked:
         return cls
 
 
-class DQNRobot(Robot):
-    """The paper's DQN agent (see the module docstring), registered as ``dqn``."""
+class DQNRobot(LearnerRobot):
+    """The paper's DQN agent (see the module docstring), registered as ``dqn``: the learner's robot
+    (``robozoo.bots.learner``, the one the Gymnasium env's discrete learner is too), deciding with
+    its policy."""
 
     checked = Checked()
     policy: Policy | None = None          # set on a subclass to plug in a learning policy
@@ -176,47 +177,38 @@ class DQNRobot(Robot):
         self._last_rivals: float | None = None
         self._policy = type(self).policy
 
-    # ---------------------------------------------------------------- the main loop
-    def run(self):
+    # ---------------------------------------------------------------- the decisions (LearnerRobot's hooks)
+    def prepare(self) -> None:
         if self._policy is None:
             if getattr(self.battle, "dqn_policy", None) is None:
                 self.battle.dqn_policy = default_policy(type(self).checkpoint)
             self._policy = self.battle.dqn_policy
+        self.actions = self._actions = self._policy.actions
+
+    def opening(self):
         policy = self._policy
-        self._actions = policy.actions
-        if "turn_gun_right_10" in self._actions:
-            self.set_adjust_gun_for_robot_turn(True)
-        if self._actions[0] in TACTICS_ACTIONS:
-            tactics.setup(self)
         policy.begin_round(hash((round(self.x, 6), round(self.y, 6), round(self.heading, 6),
                                  self.round_num)) & 0x7FFFFFFF)
         if getattr(policy, "opening_scan", False):   # one radar sweep: the rival is known from the start
             yield from self.turn_radar_right(360)
         self._last_rivals = self._rival_energy()
-        kind = getattr(policy, "obs", "frames")
-        while not self.finished:
-            action = policy.observe(self.observation(kind), self._reward())
-            yield from self._do(self._actions[action])
-        while True:
-            yield from self.do_nothing()
 
-    def _do(self, name: str):
-        call = paper_action(self, name)
-        if call is not None:
-            yield from call
-        elif name == "face_enemy":
+    def decide(self):
+        if self.finished:
+            return None
+        return self._policy.observe(self.observation(getattr(self._policy, "obs", "frames")), self._reward())
+        yield   # (a blocking call's shape; a decision takes no tick)
+
+    def act(self, name: str):
+        if name == "face_enemy":
             bearing = self.knowledge.bearing_to_nearest(self.status)
             if bearing is None:
                 bearing = 45.0                      # nobody seen yet: a search turn
             elif abs(bearing) < 1e-6:
                 bearing = 1e-3                      # still one tick, like every action
             yield from self.turn_right(bearing)
-        elif name == "turn_gun_right_10":
-            yield from self.turn_gun_right(10)
-        elif name == "turn_gun_left_10":
-            yield from self.turn_gun_left(10)
         else:
-            yield from tactics.do(self, name)   # the tactics set, or one clear error
+            yield from super().act(name)
 
     # ---------------------------------------------------------------- knowledge and reward
     def _rival_energy(self) -> float:
