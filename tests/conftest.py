@@ -55,7 +55,9 @@ def pytest_xdist_auto_num_workers(config) -> int:
 # for torch in sys.modules after it): one worker runs them all (``--dist loadgroup``), so the
 # others never import torch (2.3 s) nor build an optimizer (torch._dynamo, 2 s). No test module
 # imports torch at collection; a test left off this list still passes, it only costs its worker
-# those 4 s of CPU
+# those 4 s of CPU. Left off on purpose: the real-engine battle of the dqn bot against Robocode's
+# SittingDuck (test_robocode_bridge.py), whose round start can stand still for 10 s (CIRCLER there):
+# in the group nobody could take the group's other tests meanwhile, out of it the other workers do
 TORCH_TESTS = (
     "test_dqn_bot.py", "test_dqn_learner.py", "test_dqn_network.py", "test_dqn_tools.py", "test_dqn_train.py",
     "test_examples.py", "test_ppo_example.py",
@@ -64,7 +66,6 @@ TORCH_TESTS = (
     "test_env_gym.py::test_knowledge_frames_wrapper",
     "test_replay.py::test_tournament_record_and_replay_commands",
     "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
-    "test_robocode_bridge.py::test_a_short_real_engine_battle",
 )
 
 
