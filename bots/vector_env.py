@@ -65,6 +65,10 @@ from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
 
 INFOS = ("stats", "rich")
+# up to this many envs, a step converts its Box actions row by row in Python floats
+# (``pettingzoo_env.box_command``, bit for bit ``box_commands``): numpy's calls cost about 27 us a
+# step whatever the batch, Python about 2.5 us a row
+SCALAR_ROWS = 8
 
 
 class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
@@ -190,7 +194,12 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         if self.discrete:
             values = np.asarray(validation.discrete_batch(actions, n, self.actions), dtype=np.int64)
         else:
-            values = _pz.box_commands(validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan), self.action_type)
+            checked = validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan)
+            if self._pool is None and n <= SCALAR_ROWS:       # the same doubles, row by row
+                obs, rewards, term, trunc, infos = self.step_values(
+                    [_pz.box_command(row, self.action_type) for row in checked.tolist()])
+                return self._out(obs), self._out(rewards), term, trunc, infos
+            values = _pz.box_commands(checked, self.action_type)
         if self._pool is not None:
             obs, rewards, term, trunc, infos = self._pool.step(values)
             return self._out(obs), self._out(rewards), term, trunc, infos
