@@ -183,7 +183,7 @@ class DQNRobot(LearnerRobot):
             if getattr(self.battle, "dqn_policy", None) is None:
                 self.battle.dqn_policy = default_policy(type(self).checkpoint)
             self._policy = self.battle.dqn_policy
-        self.actions = self._actions = self._policy.actions
+        self.actions = self._policy.actions
 
     def opening(self):
         policy = self._policy
