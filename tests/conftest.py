@@ -61,9 +61,7 @@ def pytest_xdist_auto_num_workers(config) -> int:
 # for torch in sys.modules after it): one worker runs them all (``--dist loadgroup``), so the
 # others never import torch (2.3 s) nor build an optimizer (torch._dynamo, 2 s). No test module
 # imports torch at collection; a test left off this list still passes, it only costs its worker
-# those 4 s of CPU. Left off on purpose: the real-engine battle of the dqn bot against Robocode's
-# SittingDuck (test_robocode_bridge.py), whose round start can stand still for 10 s (CIRCLER there):
-# in the group nobody could take the group's other tests meanwhile, out of it the other workers do
+# those 4 s of CPU (and says so in a warning, pytest_runtest_call below)
 TORCH_TESTS = (
     "test_dqn_bot.py", "test_dqn_learner.py", "test_dqn_network.py", "test_dqn_tools.py", "test_dqn_train.py",
     "test_examples.py", "test_ppo_example.py",
@@ -73,6 +71,11 @@ TORCH_TESTS = (
     "test_replay.py::test_tournament_record_and_replay_commands",
     "test_replay.py::test_dqn_overlay_replays_the_paper_agent_s_own_battle",
 )
+# torch tests left out of the group on purpose: the real-engine battle of the dqn bot against
+# Robocode's SittingDuck, whose round start can stand still for 10 s (CIRCLER in
+# test_robocode_bridge.py): in the group nobody could take the group's other tests meanwhile, out of
+# it the other workers do
+TORCH_ELSEWHERE = ("test_robocode_bridge.py::test_a_short_real_engine_battle",)
 
 
 @pytest.hookimpl(tryfirst=True)     # before pytest-xdist's own hook reads the groups
@@ -85,6 +88,20 @@ def pytest_collection_modifyitems(config, items):
         path = item.nodeid.split("/")[-1].split("[")[0]
         if path in TORCH_TESTS or path.split("::")[0] in TORCH_TESTS:
             item.add_marker(pytest.mark.xdist_group("torch"))
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    """A test outside ``TORCH_TESTS`` that imports torch in a parallel run says so in a warning:
+    its worker then pays torch's import, which the group is there to spare."""
+    had = "torch" in sys.modules
+    yield
+    if (not had and "torch" in sys.modules and item.get_closest_marker("xdist_group") is None
+            and getattr(item.config.option, "loadgroup", False)         # (a worker of --dist loadgroup)
+            and item.nodeid.split("/")[-1].split("[")[0] not in TORCH_ELSEWHERE):
+        import warnings
+        warnings.warn(pytest.PytestWarning(f"{item.nodeid.split('/')[-1]} imported torch outside the torch "
+                                           f"tests' worker: add it to TORCH_TESTS in tests/conftest.py"))
 
 
 @pytest.fixture(scope="session", autouse=True)
