@@ -20,7 +20,9 @@ and after training, one env per seed, stepped together (a round is won when the 
 destroyed and the learner lives). The
 third command above beats SittingDuck in 9 of 10 held-out rounds after about 8 s on one core
 (tests/test_examples.py runs it; the same 10,240 steps in 2 envs of 512 steps, seed 3, also win 9
-but take about 40% longer: SB3 asks the policy once per step of all the envs).
+but take about 40% longer: SB3 asks the policy once per step of all the envs). On the same 10
+rounds random actions win 0 and the best of ``ppo_vector.CONSTANTS``' 36 constant actions wins 5
+(picked on those rounds, so an upper bound for a constant).
 """
 from __future__ import annotations
 
