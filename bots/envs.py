@@ -60,8 +60,7 @@ from robozoo.arena import validation
 from robozoo.arena.commands import Intent
 from robozoo.bots.actions import PAPER_ACTIONS, TACTICS_ACTIONS
 from robozoo.bots.driver import BotDriver
-from robozoo.bots.learner import LearnerRobot
-from robozoo.bots.learner import learner_class as _learner_class
+from robozoo.bots.learner import LearnerRobot, learner_class
 from robozoo.bots.registry import bot_name, resolve
 
 ACTION_SETS = {"paper": PAPER_ACTIONS, "tactics": TACTICS_ACTIONS}
@@ -120,18 +119,13 @@ class _Learner(LearnerRobot):
         return (yield DECIDE)
 
 
-def learner_class(actions: tuple[str, ...], base: type = _Learner) -> type:
-    """The learner's robot class for one action set."""
-    return _learner_class(actions, base)
-
-
 class _LearnerProgram(BotDriver):
     """The learner's robot, driven as every bot is (``BotDriver``: the same peer and the same
     per-battle state across rounds), stopping at each ``DECIDE`` for the env's action. Make one
     per battle. The learner's code is robozoo's, so an error in it is raised, not scored as a crash."""
 
     def __init__(self, actions: tuple[str, ...], name: str = "learner"):
-        super().__init__(learner_class(actions), name)
+        super().__init__(learner_class(actions, _Learner), name)
         self.yielded = None
 
     def _advance(self) -> Intent:

@@ -7,8 +7,8 @@ left, 5 px ahead or back, fire power 1), a gun turn of 10 deg, or a tactics macr
 yields ``DECIDE`` and is sent the action (``robozoo.bots.envs``); the ``dqn`` bot asks its policy
 (``robozoo.agents.dqn.bot``). It is a basic Robocode ``Robot``, as the paper's agent is: no wall
 damage, and a bullet fired from ``on_scanned_robot`` with the gun on the radar gets fire assist.
-So a policy trained in the env plays by the same rules in tournaments (``tests/test_vector_env.py``
-plays the same battle both ways).
+So a policy trained in the env plays by the same rules in tournaments (``tests/test_dqn_bot.py``
+replays the ``dqn`` bot's decisions in the env and gets its battle tick for tick).
 
 ==================  ==============================================================================
 hook                what it does

@@ -23,8 +23,8 @@ sys.dont_write_bytecode = False
 
 # the suite's JVMs (real Robocode, javac, the Java bot) live a few seconds each: there the JIT's
 # optimizing compiler and the parallel collector cost more CPU than they give back, so they run
-# with the client compiler and the serial collector (the bridge and Java-bot tests: 17.1 -> 13.4 s
-# of user CPU, the same results); a JAVA_TOOL_OPTIONS of the caller's own is kept
+# with the client compiler and the serial collector (the bridge and Java-bot tests: 17.1 -> 12.9 and
+# 13.4 s of user CPU in two runs, the same results); a JAVA_TOOL_OPTIONS of the caller's own is kept
 os.environ.setdefault("JAVA_TOOL_OPTIONS", "-XX:TieredStopAtLevel=1 -XX:+UseSerialGC")
 
 # each takes 1.6 s or more in the suite (measured with --durations; the real-engine battle against
@@ -78,15 +78,20 @@ TORCH_TESTS = (
 TORCH_ELSEWHERE = ("test_robocode_bridge.py::test_a_short_real_engine_battle",)
 
 
+def _test_name(item) -> str:
+    """``test_file.py::test_name`` of a test, without its parameters (how the lists above name it)."""
+    return item.nodeid.split("/")[-1].split("[")[0]
+
+
 @pytest.hookimpl(tryfirst=True)     # before pytest-xdist's own hook reads the groups
 def pytest_collection_modifyitems(config, items):
     def rank(item) -> int:
-        path = item.nodeid.split("/")[-1].split("[")[0]
-        return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
+        name = _test_name(item)
+        return LONG_FIRST.index(name) if name in LONG_FIRST else len(LONG_FIRST)
     items.sort(key=rank)
     for item in items:
-        path = item.nodeid.split("/")[-1].split("[")[0]
-        if path in TORCH_TESTS or path.split("::")[0] in TORCH_TESTS:
+        name = _test_name(item)
+        if name in TORCH_TESTS or name.split("::")[0] in TORCH_TESTS:
             item.add_marker(pytest.mark.xdist_group("torch"))
 
 
@@ -98,7 +103,7 @@ def pytest_runtest_call(item):
     yield
     if (not had and "torch" in sys.modules and item.get_closest_marker("xdist_group") is None
             and getattr(item.config.option, "loadgroup", False)         # (a worker of --dist loadgroup)
-            and item.nodeid.split("/")[-1].split("[")[0] not in TORCH_ELSEWHERE):
+            and _test_name(item) not in TORCH_ELSEWHERE):
         import warnings
         warnings.warn(pytest.PytestWarning(f"{item.nodeid.split('/')[-1]} imported torch outside the torch "
                                            f"tests' worker: add it to TORCH_TESTS in tests/conftest.py"))

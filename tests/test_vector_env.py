@@ -12,7 +12,8 @@ from robozoo.arena.commands import Intent
 from robozoo.arena.settings import BattleSettings
 from robozoo.arena.validation import ActionError
 from robozoo.bots.driver import BotDriver
-from robozoo.bots.envs import ArenaEnv, DECIDE, _Learner, learner_class
+from robozoo.bots.envs import ArenaEnv, DECIDE, _Learner
+from robozoo.bots.learner import learner_class
 from robozoo.bots.registry import resolve
 from robozoo.bots.vector_env import ArenaVectorEnv
 
