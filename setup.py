@@ -101,6 +101,15 @@ def native_extensions():
                     dst.write_text(text)
         exts.append(Extension(f"robozoo.arena._native.{name}", [str(BUILD / "robozoo" / "arena" / "_native" / f"{name}.py")],
                               extra_compile_args=CFLAGS))
+    # the vector env's batched lanes: a C core (arena/native_lanes.h) behind a Cython face
+    lanes = ROOT / BUILD / "robozoo" / "arena"
+    for name in ("native_lanes.pyx", "native_lanes.h"):
+        src, dst = ROOT / "arena" / name, lanes / name
+        if not dst.exists() or dst.read_text() != src.read_text():
+            shutil.copy(src, dst)
+    exts.append(Extension("robozoo.arena.native_lanes", [str(BUILD / "robozoo" / "arena" / "native_lanes.pyx")],
+                          include_dirs=[str(BUILD / "robozoo" / "arena")], extra_compile_args=CFLAGS,
+                          depends=[str(BUILD / "robozoo" / "arena" / "native_lanes.h")]))
     return cythonize(exts, include_path=[str(BUILD)], language_level=3, quiet=True,
                      compiler_directives={"binding": False, "embedsignature": False})
 

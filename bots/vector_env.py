@@ -25,6 +25,13 @@ copy            True          return copies of the observation and reward buffer
 engine          None          ``"native"`` or ``"python"`` (None: ``robozoo.arena.engines.ENGINE``)
 num_workers     1             processes that step the envs (each a share of them, in shared
                               memory; one per core pays): 1 steps them in this process
+core            "auto"        ``"batch"``: the C core of ``robozoo.arena.native_lanes`` steps
+                              every env in one call, with the opponent played natively (a Box
+                              ``action_type``, one opponent, ``walls`` or ``sittingduck``, infos
+                              ``"stats"``); ``"loop"``: each env's round loop with the bot's own
+                              Python code (any bot, any action type); ``"auto"``: ``"batch"``
+                              where it applies and is built, else ``"loop"``. Both play the same
+                              battles to the bit (``tests/test_native_lanes.py``)
 ==============  ============  ==================================================================
 
 Spaces: ``single_observation_space`` is the single env's ``Box(33)``; ``single_action_space``
@@ -65,6 +72,7 @@ from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
 
 INFOS = ("stats", "rich")
+CORES = ("auto", "batch", "loop")
 # up to this many envs, a step converts its Box actions row by row in Python floats
 # (``pettingzoo_env.box_command``, bit for bit ``box_commands``): numpy's calls cost about 27 us a
 # step whatever the batch, Python about 2.5 us a row
@@ -85,7 +93,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
                  finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = HANG_TIMEOUT_S,
                  nan: str = "raise", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  infos: str = "stats", copy: bool = True, engine: str | None = None,
-                 num_workers: int = 1, render_mode: str | None = None):
+                 num_workers: int = 1, core: str = "auto", render_mode: str | None = None):
         if render_mode is not None:
             raise ValueError(f"render_mode={render_mode!r}: the vector env does not draw; render one "
                              f"battle with gymnasium.make('robozoo:robozoo/Arena-v0', render_mode=...)")
@@ -118,8 +126,17 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
             raise ValueError("infos='rich' needs num_workers=1: Python event objects stay in the process that plays them")
         lanes_class = compiled("vector", engine).Lanes        # refuses an engine that is not built
         self.engine = engine_name(arena_class(engine))
+        self.core = _core(core, opponent if opponents is None else opponents, action_type, infos, self.engine)
         self.lanes = self._pool = None
-        if self.num_workers == 1:
+        if self.num_workers == 1 and self.core == "batch":
+            if reward not in REWARDS:
+                raise ValueError(f"reward {reward!r} is not one of {', '.join(REWARDS)} (a vector env computes "
+                                 f"its reward natively)")
+            from robozoo.arena.native_lanes import NativeLanes
+            self.lanes = NativeLanes(self.num_envs, names, _native_bot(factories[0]), config,
+                                     action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
+                                     finish_rounds=finish_rounds)
+        elif self.num_workers == 1:
             self.lanes = lanes_class(self.num_envs, names, factories, config,
                                      program=(lambda: _LearnerProgram(actions)) if self.discrete else None,
                                      action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
@@ -134,7 +151,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
                           width=width, height=height, gun_cooling_rate=gun_cooling_rate,
                           inactivity_time=inactivity_time, num_rounds=num_rounds, finish_rounds=finish_rounds,
                           turn_budget_ms=turn_budget_ms, hang_timeout_s=hang_timeout_s, nan=nan,
-                          autoreset_mode=self.autoreset_mode.value, engine=engine)
+                          autoreset_mode=self.autoreset_mode.value, engine=engine, core=self.core)
             from robozoo.bots.vector_workers import WorkerPool
             self._pool = WorkerPool(self.num_envs, self.num_workers, kwargs, self.discrete)
         self.robot_names = names
@@ -195,7 +212,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
             values = np.asarray(validation.discrete_batch(actions, n, self.actions), dtype=np.int64)
         else:
             checked = validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan)
-            if self._pool is None and n <= SCALAR_ROWS:       # the same doubles, row by row
+            if self._pool is None and n <= SCALAR_ROWS and self.core == "loop":   # the same doubles, row by row
                 obs, rewards, term, trunc, infos = self.step_values(
                     [_pz.box_command(row, self.action_type) for row in checked.tolist()])
                 return self._out(obs), self._out(rewards), term, trunc, infos
@@ -203,12 +220,13 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         if self._pool is not None:
             obs, rewards, term, trunc, infos = self._pool.step(values)
             return self._out(obs), self._out(rewards), term, trunc, infos
-        obs, rewards, term, trunc, infos = self.step_values(values.tolist())
+        obs, rewards, term, trunc, infos = self.step_values(values if self.core == "batch" else values.tolist())
         return self._out(obs), self._out(rewards), term, trunc, infos
 
     def step_values(self, values: list):
         """``step`` with actions already checked and converted (one ``Intent``'s six numbers or an
-        action number per env): the in-process step, also what each worker runs on its envs."""
+        action number per env; with the batch core, an ``(n, 6)`` float64 array): the in-process
+        step, also what each worker runs on its envs."""
         lanes, n = self.lanes, self.num_envs
         same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
         ended = self._ended
@@ -247,6 +265,8 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         """Each env's battle so far (``BattleResult``: its rounds' scores, as ``run_battle`` reports them)."""
         if self._pool is not None:
             raise ValueError("results() needs num_workers=1: the battles live in the worker processes")
+        if self.core == "batch":
+            return [_battle_result(self.lanes, i) for i in range(self.num_envs)]
         return [lane.result for lane in self.lanes.lanes]
 
     # ------------------------------------------------------------------ helpers
@@ -283,6 +303,58 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
             infos["events"] = np.array(lanes.events + [None], dtype=object)[:-1]
             infos["_status"] = infos["_events"] = np.ones(self.num_envs, dtype=np.bool_)
         return infos
+
+
+def _native_bot(factory) -> str | None:
+    """The name of the C core's controller that plays exactly this opponent (None: none does):
+    the shipped class itself, never a subclass or a user's bot of the same name."""
+    cls = getattr(factory, "cls", None)
+    if cls is None:
+        return None
+    from robozoo.bots.standard.sittingduck import SittingDuck
+    from robozoo.bots.standard.walls import Walls
+    return {Walls: "walls", SittingDuck: "sittingduck"}.get(cls)
+
+
+def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> str:
+    """Which core steps the envs ("batch" or "loop"), for ``core`` ("auto", "batch", "loop")."""
+    if core not in CORES:
+        raise ValueError(f"core={core!r} is not one of {', '.join(map(repr, CORES))}")
+    if core == "loop":
+        return "loop"
+    factories = _opponents(opponents)
+    why = None
+    if action_type == "discrete":
+        why = "action_type='discrete' (the batch core plays Box actions)"
+    elif len(factories) != 1 or _native_bot(factories[0]) is None:
+        why = "its opponents (the batch core plays one opponent, walls or sittingduck)"
+    elif infos != "stats":
+        why = "infos='rich' (the batch core makes no Python events)"
+    elif engine != "native":
+        why = "engine='python' (the batch core is native)"
+    else:
+        try:
+            from robozoo.arena import native_lanes  # noqa: F401
+        except ImportError:
+            why = "the batch core, which is not built (reinstall with 'pip install -e .' and a C compiler)"
+    if why is None:
+        return "batch"
+    if core == "batch":
+        raise ValueError(f"core='batch' does not take {why}: use core='loop' or 'auto'")
+    return "loop"
+
+
+def _battle_result(lanes, i: int):
+    """Env ``i``'s battle so far as ``run_battle`` reports it, from the batch core's round records."""
+    from robozoo.arena.results import BattleResult, RoundResult
+    from robozoo.arena.scoring import Score
+    names = list(lanes.names)
+    result = BattleResult(names=names, bots=list(names), seed=lanes.seed_of(i), crashes=dict.fromkeys(names, 0),
+                          skipped_turns=dict.fromkeys(names, 0), engine="native")
+    for scores, ticks, alive in lanes.rounds_played(i):
+        result.rounds.append(RoundResult(scores={n: Score(**s) for n, s in zip(names, scores)}, ticks=ticks,
+                                         survivors=[n for n, a in zip(names, alive) if a]))
+    return result
 
 
 def make_vec(num_envs: int = 1, **kwargs) -> ArenaVectorEnv:

@@ -67,7 +67,7 @@ def _worker(conn) -> None:
                 elif cmd == "step":
                     gc.disable()                         # as ArenaVectorEnv.step does
                     try:
-                        values = (a["discrete"] if discrete else a["box"]).tolist()
+                        values = a["box"] if env.core == "batch" else (a["discrete"] if discrete else a["box"]).tolist()
                         obs, rew, term, trunc, infos = env.step_values(values)
                     finally:
                         gc.enable()

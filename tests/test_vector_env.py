@@ -73,7 +73,7 @@ def _record_ticks(env: ArenaVectorEnv, lane: int):
 @pytest.mark.parametrize("mode", MODES, ids=lambda m: "-".join(map(str, m.values())))
 def test_a_lane_plays_run_battles_battle_tick_for_tick(mode):
     """The learner's recorded actions, replayed in play_battle, give the same ticks and scores."""
-    env = ArenaVectorEnv(num_envs=2, opponent="walls", num_rounds=2, **SMALL, **mode)
+    env = ArenaVectorEnv(num_envs=2, opponent="walls", num_rounds=2, core="loop", **SMALL, **mode)
     intents, worlds = _record_ticks(env, lane=1)
     env.reset(seed=0)
     env.action_space.seed(0)
@@ -240,7 +240,7 @@ def test_native_core_and_python_rules_step_the_same_batch():
     from robozoo.arena import engines
     if engines.native_engine() is None:
         pytest.fail("the native core is not built: reinstall with `pip install -e .`")
-    kw = dict(num_envs=4, opponent="walls", max_cycles=60, **SMALL)
+    kw = dict(num_envs=4, opponent="walls", max_cycles=60, core="loop", **SMALL)
     native, python = ArenaVectorEnv(engine="native", **kw), ArenaVectorEnv(engine="python", **kw)
     assert type(native.lanes).__module__ == "robozoo.arena._native.vector"
     assert type(python.lanes).__module__ == "robozoo.arena.vector"

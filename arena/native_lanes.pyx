@@ -1,0 +1,213 @@
+# cython: language_level=3, boundscheck=False, wraparound=False
+"""The thin Python face of ``native_lanes.h``: many lanes of one learner against a native sample bot.
+
+``NativeLanes`` has the interface of ``robozoo.arena.vector.Lanes`` that the vector env uses
+(``new_battle``, ``restart``, ``step``, the result arrays), for the battles the C core plays:
+a Box-action learner against ``walls`` or ``sittingduck``, one opponent. Each battle's
+``random.Random(seed)`` state is drawn here, in Python, and handed to the core, so a lane's
+battle is the battle ``run_battle`` plays with the same seed (``tests/test_native_lanes.py``).
+"""
+import random
+
+import numpy as np
+from libc.stdint cimport uint8_t, uint32_t, int64_t
+from libc.stdlib cimport calloc, free
+
+cdef extern from "native_lanes.h":
+    ctypedef struct Score:
+        double survival, last_survivor_bonus, bullet_damage, bullet_kill_bonus, ram_damage, ram_kill_bonus
+        long firsts, seconds, thirds
+    ctypedef struct RoundRecord:
+        Score scores[2]
+        int ticks
+        int survivors[2]
+    ctypedef struct Bullet:
+        pass
+    ctypedef struct Arena:
+        int round_num
+        Bullet *bullets
+    ctypedef struct Lane:
+        Arena arena
+        RoundRecord *rounds
+        int n_rounds
+        int in_round
+    ctypedef struct Lanes:
+        int n, action_repeat, reward_energy, max_cycles, finish_rounds, bot_kind, learner_advanced
+        double width, height, cooling_rate
+        long inactivity_time
+        int rounds
+        Lane *lanes
+        float *obs
+        double *rewards
+        uint8_t *terminated
+        uint8_t *truncated
+        uint8_t *won
+        double *episode_return
+        int64_t *episode_length
+        int64_t *episode_ticks
+    void lane_new_battle(Lanes *L, int i, const uint32_t *mt, int index) nogil
+    int lane_restart_round(Lanes *L, int i) nogil
+    int lane_step(Lanes *L, int i, const double *act) nogil
+
+BOTS = {"sittingduck": 0, "walls": 1}
+_ERRORS = {-1: "out of memory for bullets", -2: "more events in one tick than the core holds",
+           -3: "the native opponent's event queue or handlers overflowed"}
+
+
+cdef class NativeLanes:
+    """``n`` lanes of one learner (Box commands) against the native ``opponent``."""
+
+    cdef Lanes L
+    cdef public object obs, rewards, terminated, truncated, episode_return, episode_length, episode_ticks, won
+    cdef public object names, config, engine, opponent
+    cdef public long n
+    cdef list _seeds
+    cdef tuple _args
+    cdef dict _kwargs
+
+    def __cinit__(self):
+        self.L.lanes = NULL
+
+    def __init__(self, long n, names, str opponent, config, *, long action_repeat=1, str reward="score",
+                 max_cycles=None, bint finish_rounds=True):
+        if n < 1:
+            raise ValueError(f"num_envs must be at least 1, got {n}")
+        if opponent not in BOTS:
+            raise ValueError(f"the native lanes play {', '.join(BOTS)}, not {opponent!r}")
+        self._args = (n, list(names), opponent, config)
+        self._kwargs = dict(action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, finish_rounds=finish_rounds)
+        self.n = n
+        self.names = list(names)
+        self.config = config
+        self.engine = "native"
+        self.opponent = opponent
+        self.L.n = n
+        self.L.action_repeat = action_repeat
+        self.L.reward_energy = reward == "energy"
+        self.L.max_cycles = 0 if max_cycles is None else int(max_cycles)
+        self.L.finish_rounds = finish_rounds
+        self.L.bot_kind = BOTS[opponent]
+        self.L.learner_advanced = 1
+        self.L.width, self.L.height = config.width, config.height
+        self.L.cooling_rate = config.gun_cooling_rate
+        self.L.inactivity_time = config.inactivity_time
+        self.L.rounds = config.rounds
+        self.L.lanes = <Lane *>calloc(n, sizeof(Lane))
+        if self.L.lanes == NULL:
+            raise MemoryError
+        for i in range(n):
+            self.L.lanes[i].rounds = <RoundRecord *>calloc(config.rounds, sizeof(RoundRecord))
+            if self.L.lanes[i].rounds == NULL:
+                raise MemoryError
+        self.obs = np.zeros((n, 33), dtype=np.float32)
+        self.rewards = np.zeros(n, dtype=np.float64)
+        self.terminated = np.zeros(n, dtype=np.bool_)
+        self.truncated = np.zeros(n, dtype=np.bool_)
+        self.won = np.zeros(n, dtype=np.bool_)
+        self.episode_return = np.zeros(n, dtype=np.float64)
+        self.episode_length = np.zeros(n, dtype=np.int64)
+        self.episode_ticks = np.zeros(n, dtype=np.int64)
+        cdef float[:, ::1] obs = self.obs
+        cdef double[::1] rewards = self.rewards, ret = self.episode_return
+        cdef uint8_t[::1] term = self.terminated.view(np.uint8), trunc = self.truncated.view(np.uint8)
+        cdef uint8_t[::1] won = self.won.view(np.uint8)
+        cdef int64_t[::1] length = self.episode_length, ticks = self.episode_ticks
+        self.L.obs = &obs[0, 0]
+        self.L.rewards = &rewards[0]
+        self.L.terminated = &term[0]
+        self.L.truncated = &trunc[0]
+        self.L.won = &won[0]
+        self.L.episode_return = &ret[0]
+        self.L.episode_length = &length[0]
+        self.L.episode_ticks = &ticks[0]
+        self._seeds = [None] * n
+
+    def __dealloc__(self):
+        if self.L.lanes != NULL:
+            for i in range(self.L.n):
+                free(self.L.lanes[i].rounds)
+                free(self.L.lanes[i].arena.bullets)
+            free(self.L.lanes)
+
+    @property
+    def max_cycles(self):
+        return self._kwargs["max_cycles"]
+
+    @property
+    def action_repeat(self):
+        return self._kwargs["action_repeat"]
+
+    @property
+    def reward(self):
+        return self._kwargs["reward"]
+
+    @property
+    def finish_rounds(self):
+        return self._kwargs["finish_rounds"]
+
+    def __reduce__(self):
+        # fresh lanes of the same kind (the env refuses to copy itself mid-battle: robozoo.arena.pettingzoo_env.NoCopy)
+        return _rebuild, (self._args, self._kwargs)
+
+    def new_battle(self, long i, seed):
+        """Lane ``i`` starts a new battle with ``seed`` (its arena's ``random.Random(seed)``)."""
+        cdef uint32_t mt[624]
+        state = random.Random(seed).getstate()[1]
+        for k in range(624):
+            mt[k] = state[k]
+        self._seeds[i] = seed
+        lane_new_battle(&self.L, i, mt, state[624])
+
+    def restart(self, long i, next_seed):
+        """Lane ``i``'s next episode: the battle's next round, or a new battle after its last."""
+        if not lane_restart_round(&self.L, i):
+            self.new_battle(i, next_seed())
+
+    def step(self, actions, active=None):
+        """One step of every lane: ``actions`` is ``(n, 6)`` commands in Robocode units (float64);
+        ``active[i]`` False leaves lane i as it is."""
+        arr = np.ascontiguousarray(actions, dtype=np.float64)
+        if arr.ndim != 2 or arr.shape[0] != self.n or arr.shape[1] != 6:
+            raise ValueError(f"actions of shape {np.shape(actions)}, expected ({self.n}, 6)")
+        cdef double[:, ::1] view = arr
+        cdef double *acts = &view[0, 0]
+        cdef uint8_t *act_mask = NULL
+        cdef uint8_t[::1] mask
+        if active is not None:
+            mask = np.ascontiguousarray(active, dtype=np.bool_).view(np.uint8)
+            act_mask = &mask[0]
+        cdef long i
+        cdef int rc = 0
+        with nogil:
+            for i in range(self.L.n):
+                if act_mask != NULL and not act_mask[i]:
+                    continue
+                rc = lane_step(&self.L, i, acts + 6 * i)
+                if rc:
+                    break
+        if rc:
+            raise RuntimeError(f"native lanes: {_ERRORS.get(rc, rc)} (lane {i})")
+
+    def rounds_played(self, long i):
+        """Lane ``i``'s battle so far: one ``(scores, ticks, survivors)`` per finished round, scores as
+        two dicts of Robocode's score fields (frozen at the last death, as ``RoundLoop.finish``)."""
+        cdef Lane *lane = &self.L.lanes[i]
+        out = []
+        for r in range(lane.n_rounds):
+            rec = lane.rounds[r]
+            scores = []
+            for k in range(2):
+                s = rec.scores[k]
+                scores.append(dict(survival=s.survival, last_survivor_bonus=s.last_survivor_bonus,
+                                   bullet_damage=s.bullet_damage, bullet_kill_bonus=s.bullet_kill_bonus,
+                                   ram_damage=s.ram_damage, ram_kill_bonus=s.ram_kill_bonus,
+                                   firsts=s.firsts, seconds=s.seconds, thirds=s.thirds))
+            out.append((scores, rec.ticks, [bool(rec.survivors[0]), bool(rec.survivors[1])]))
+        return out
+
+    def seed_of(self, long i):
+        return self._seeds[i]
+
+
+def _rebuild(args, kwargs):
+    return NativeLanes(*args, **kwargs)

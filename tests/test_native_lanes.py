@@ -1,0 +1,114 @@
+"""The vector env's batch core (robozoo.arena.native_lanes, C) against its round-loop core (the
+engine's rules and the bots' own Python code): the same battles, bit for bit.
+
+The loop core is itself held to ``play_battle`` tick for tick (tests/test_vector_env.py), so a
+batch env plays the battles ``run_battle`` plays with the same bots, settings and seed.
+"""
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+
+from robozoo.bots.vector_env import ArenaVectorEnv
+
+CASES = [
+    dict(opponent="walls", action_type="normalized"),
+    dict(opponent="walls", action_type="raw", action_repeat=3, reward="energy", num_rounds=3),
+    dict(opponent="walls", action_type="normalized", width=400, height=400, gun_cooling_rate=0.5, max_cycles=150),
+    dict(opponent="walls", action_type="normalized", width=1200, height=1200, inactivity_time=30, num_rounds=2),
+    dict(opponent="walls", action_type="normalized", finish_rounds=False, autoreset_mode=AutoresetMode.SAME_STEP),
+    dict(opponent="sittingduck", action_type="raw", inactivity_time=50, num_rounds=2),
+]
+
+
+def _actions(env, rng, extreme: bool):
+    """Random Box actions; ``extreme``: also the bounds, -0.0, subnormals, huge values and NaN."""
+    a = env.action_space.sample().astype(np.float64)
+    if extreme:
+        odd = np.array([0.0, -0.0, 5e-324, -5e-324, 1e300, -1e300, np.inf, -np.inf, np.nan, 1.0, -1.0])
+        pick = rng.random(a.shape) < 0.2
+        a[pick] = rng.choice(odd, size=int(pick.sum()))
+    return a
+
+
+def _play(env, steps, seed, extreme=False):
+    rng = np.random.default_rng(seed)
+    env.action_space.seed(seed)
+    out = [env.reset(seed=seed)[0].copy()]
+    for _ in range(steps):
+        obs, rew, term, trunc, info = env.step(_actions(env, rng, extreme))
+        ep = info.get("episode")
+        final = info.get("final_obs")
+        out.append((obs.copy(), rew.copy(), term.copy(), trunc.copy(),
+                    None if ep is None else tuple(np.asarray(v).copy() for v in ep.values()),
+                    None if final is None else [None if f is None else f.copy() for f in final]))
+    return out
+
+
+def _assert_same(a, b):
+    assert len(a) == len(b)
+    for t, (x, y) in enumerate(zip(a, b)):
+        if not isinstance(x, tuple):
+            np.testing.assert_array_equal(x, y, err_msg=f"reset observation")
+            continue
+        for name, u, v in zip(("obs", "reward", "terminated", "truncated", "episode", "final_obs"), x, y):
+            if u is None or v is None:
+                assert u is None and v is None, (t, name)
+            elif isinstance(u, (tuple, list)):
+                for p, q in zip(u, v):
+                    np.testing.assert_array_equal(p, q, err_msg=f"step {t}: {name}")
+            else:
+                np.testing.assert_array_equal(u, v, err_msg=f"step {t}: {name}")
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: "-".join(f"{k}={v}" for k, v in c.items() if k != "opponent")
+                         + "-" + c["opponent"])
+def test_the_batch_core_plays_the_loop_cores_battles(case):
+    """Every observation, reward, end, episode statistic and round score, to the bit."""
+    kw = dict(num_envs=6, nan="noop", **case)
+    batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
+    assert batch.core == "batch" and loop.core == "loop"
+    steps = 700
+    a, b = _play(batch, steps, seed=7, extreme=True), _play(loop, steps, seed=7, extreme=True)
+    _assert_same(a, b)
+    assert any(x[4] is not None for x in a[1:]), "no episode ended: the case tests no round end"
+    for mine, theirs in zip(batch.results(), loop.results()):
+        assert mine.seed == theirs.seed
+        assert [(r.scores, r.ticks, r.survivors) for r in mine.rounds] == \
+               [(r.scores, r.ticks, r.survivors) for r in theirs.rounds]
+
+
+def test_many_battles_fuzzed():
+    """Many short battles with hostile numbers among the commands (bounds, -0.0, subnormals, huge
+    values, NaN), 1v1 against Walls on a small field so that rams, wall hits and kills are common."""
+    kw = dict(num_envs=64, opponent="walls", action_type="raw", nan="noop", width=400, height=400,
+              gun_cooling_rate=0.8, max_cycles=60)
+    batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
+    a, b = _play(batch, 320, seed=11, extreme=True), _play(loop, 320, seed=11, extreme=True)
+    _assert_same(a, b)
+    episodes = sum(int(x[3].sum() + x[2].sum()) for x in a[1:])
+    assert episodes >= 300, episodes
+
+
+def test_worker_processes_of_the_batch_core_step_the_same_battles():
+    kw = dict(num_envs=5, opponent="walls", max_cycles=40, autoreset_mode=AutoresetMode.SAME_STEP,
+              width=400, height=400)
+    one, two = ArenaVectorEnv(core="loop", **kw), ArenaVectorEnv(num_workers=2, **kw)
+    try:
+        assert two.core == "batch"
+        _assert_same(_play(one, 120, seed=5), _play(two, 120, seed=5))
+    finally:
+        two.close()
+
+
+def test_auto_picks_the_batch_core_only_where_it_plays_the_same_bot():
+    assert ArenaVectorEnv(opponent="walls").core == "batch"
+    assert ArenaVectorEnv(opponent="sample.Walls").core == "batch"          # Robocode's class name
+    assert ArenaVectorEnv(opponent="spinbot").core == "loop"
+    assert ArenaVectorEnv(opponent="walls", action_type="discrete").core == "loop"
+    assert ArenaVectorEnv(opponents=["walls", "walls"]).core == "loop"
+    assert ArenaVectorEnv(opponent="walls", infos="rich").core == "loop"
+    assert ArenaVectorEnv(opponent="walls", engine="python").core == "loop"
+    with pytest.raises(ValueError, match=r"^core='batch' does not take its opponents .* use core='loop'"):
+        ArenaVectorEnv(opponent="spinbot", core="batch")
+    with pytest.raises(ValueError, match=r"^core='fast' is not one of"):
+        ArenaVectorEnv(opponent="walls", core="fast")
