@@ -12,6 +12,7 @@ import random
 import numpy as np
 from libc.stdint cimport uint8_t, uint32_t, int64_t
 from libc.stdlib cimport calloc, free
+from cython.parallel cimport prange
 
 cdef extern from "native_lanes.h":
     ctypedef struct Score:
@@ -68,14 +69,20 @@ cdef class NativeLanes:
     def __cinit__(self):
         self.L.lanes = NULL
 
+    cdef public int threads
+
     def __init__(self, long n, names, str opponent, config, *, long action_repeat=1, str reward="score",
-                 max_cycles=None, bint finish_rounds=True):
+                 max_cycles=None, bint finish_rounds=True, int threads=1):
         if n < 1:
             raise ValueError(f"num_envs must be at least 1, got {n}")
+        if threads < 1:
+            raise ValueError(f"num_threads must be at least 1, got {threads}")
+        self.threads = threads
         if opponent not in BOTS:
             raise ValueError(f"the native lanes play {', '.join(BOTS)}, not {opponent!r}")
         self._args = (n, list(names), opponent, config)
-        self._kwargs = dict(action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, finish_rounds=finish_rounds)
+        self._kwargs = dict(action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, finish_rounds=finish_rounds,
+                            threads=threads)
         self.n = n
         self.names = list(names)
         self.config = config
@@ -176,17 +183,32 @@ cdef class NativeLanes:
         if active is not None:
             mask = np.ascontiguousarray(active, dtype=np.bool_).view(np.uint8)
             act_mask = &mask[0]
-        cdef long i
-        cdef int rc = 0
-        with nogil:
-            for i in range(self.L.n):
-                if act_mask != NULL and not act_mask[i]:
-                    continue
-                rc = lane_step(&self.L, i, acts + 6 * i)
-                if rc:
-                    break
-        if rc:
-            raise RuntimeError(f"native lanes: {_ERRORS.get(rc, rc)} (lane {i})")
+        cdef long i, bad = -1
+        cdef int rc = 0, err = 0
+        cdef Lanes *L = &self.L
+        cdef int[::1] codes
+        if self.threads == 1:
+            with nogil:
+                for i in range(L.n):
+                    if act_mask != NULL and not act_mask[i]:
+                        continue
+                    rc = lane_step(L, i, acts + 6 * i)
+                    if rc:
+                        err, bad = rc, i
+                        break
+        else:
+            # the lanes are independent: the threads take contiguous shares of them (each lane's
+            # battle is the same whichever thread plays it)
+            errs = np.zeros(L.n, dtype=np.int32)
+            codes = errs
+            for i in prange(L.n, nogil=True, num_threads=self.threads, schedule="static"):
+                if act_mask == NULL or act_mask[i]:
+                    codes[i] = lane_step(L, i, acts + 6 * i)
+            if errs.any():
+                bad = int(np.flatnonzero(errs)[0])
+                err = int(errs[bad])
+        if err:
+            raise RuntimeError(f"native lanes: {_ERRORS.get(err, err)} (lane {bad})")
 
     def rounds_played(self, long i):
         """Lane ``i``'s battle so far: one ``(scores, ticks, survivors)`` per finished round, scores as

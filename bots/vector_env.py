@@ -32,6 +32,9 @@ core            "auto"        ``"batch"``: the C core of ``robozoo.arena.native_
                               Python code (any bot, any action type); ``"auto"``: ``"batch"``
                               where it applies and is built, else ``"loop"``. Both play the same
                               battles to the bit (``tests/test_native_lanes.py``)
+num_threads     1             the batch core's threads: each takes a share of the envs inside the
+                              one native call (the GIL released), so one process uses several
+                              cores without the workers' copies; the battles do not depend on it
 ==============  ============  ==================================================================
 
 Spaces: ``single_observation_space`` is the single env's ``Box(33)``; ``single_action_space``
@@ -93,7 +96,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
                  finish_rounds: bool = True, turn_budget_ms: float | None = None, hang_timeout_s: float = HANG_TIMEOUT_S,
                  nan: str = "raise", autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
                  infos: str = "stats", copy: bool = True, engine: str | None = None,
-                 num_workers: int = 1, core: str = "auto", render_mode: str | None = None):
+                 num_workers: int = 1, core: str = "auto", num_threads: int = 1, render_mode: str | None = None):
         if render_mode is not None:
             raise ValueError(f"render_mode={render_mode!r}: the vector env does not draw; render one "
                              f"battle with gymnasium.make('robozoo:robozoo/Arena-v0', render_mode=...)")
@@ -127,6 +130,9 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         lanes_class = compiled("vector", engine).Lanes        # refuses an engine that is not built
         self.engine = engine_name(arena_class(engine))
         self.core = _core(core, opponent if opponents is None else opponents, action_type, infos, self.engine)
+        if int(num_threads) != 1 and self.core != "batch":
+            raise ValueError(f"num_threads={num_threads!r} needs the batch core (core='batch'); the loop core "
+                             f"steps its envs in one thread: use num_workers for more cores")
         self.lanes = self._pool = None
         if self.num_workers == 1 and self.core == "batch":
             if reward not in REWARDS:
@@ -135,7 +141,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
             from robozoo.arena.native_lanes import NativeLanes
             self.lanes = NativeLanes(self.num_envs, names, _native_bot(factories[0]), config,
                                      action_repeat=action_repeat, reward=reward, max_cycles=max_cycles,
-                                     finish_rounds=finish_rounds)
+                                     finish_rounds=finish_rounds, threads=int(num_threads))
         elif self.num_workers == 1:
             self.lanes = lanes_class(self.num_envs, names, factories, config,
                                      program=(lambda: _LearnerProgram(actions)) if self.discrete else None,

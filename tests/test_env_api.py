@@ -378,7 +378,12 @@ def test_the_env_bench_runs_every_row(capsys):
 def test_the_env_bench_draws_the_vector_envs_curve(tmp_path):
     from tools import env_bench
     rows = [("CartPole-v1, one env", 1e5), ("robozoo Gym env, one env", 2e4),
-            ("robozoo vector env, 1 arenas, 1 process", 1e4), ("robozoo vector env, 64 arenas, 1 process", 5e4),
-            ("robozoo vector env, 64 arenas, 2 processes", 4e4), ("robozoo vector env, 1024 arenas, 2 processes", 8e4)]
-    env_bench.plot_curve(rows, str(tmp_path / "curve.png"))
+            ("robozoo vector env, batch core, 1 arenas, 1 thread", 2e5),
+            ("robozoo vector env, batch core, 64 arenas, 1 thread", 5e5),
+            ("robozoo vector env, batch core, 64 arenas, 2 threads", 8e5),
+            ("robozoo vector env, loop core, 64 arenas, 1 process", 5e4),
+            ("robozoo vector env, loop core, 1024 arenas, 2 processes", 8e4)]
+    lines = env_bench.plot_curve(rows, str(tmp_path / "curve.png"))
+    assert lines == {"batch core, 1 thread": [(1, 2e5), (64, 5e5)], "batch core, 2 threads": [(64, 8e5)],
+                     "loop core, 1 process": [(64, 5e4)], "loop core, 2 processes": [(1024, 8e4)]}
     assert (tmp_path / "curve.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

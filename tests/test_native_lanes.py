@@ -112,3 +112,12 @@ def test_auto_picks_the_batch_core_only_where_it_plays_the_same_bot():
         ArenaVectorEnv(opponent="spinbot", core="batch")
     with pytest.raises(ValueError, match=r"^core='fast' is not one of"):
         ArenaVectorEnv(opponent="walls", core="fast")
+
+
+def test_threads_of_the_batch_core_play_the_same_battles():
+    """num_threads=2 splits the envs between two threads inside the one native call: the same outputs."""
+    kw = dict(num_envs=9, opponent="walls", max_cycles=50, width=400, height=400)
+    one, two = ArenaVectorEnv(**kw), ArenaVectorEnv(num_threads=2, **kw)
+    _assert_same(_play(one, 150, seed=2), _play(two, 150, seed=2))
+    with pytest.raises(ValueError, match=r"^num_threads=2 needs the batch core .* use num_workers"):
+        ArenaVectorEnv(opponent="spinbot", num_threads=2)

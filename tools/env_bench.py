@@ -2,7 +2,7 @@
 
     python -m tools.env_bench                  # everything (about 20 s)
     python -m tools.env_bench --seconds 1      # shorter runs of the own measurements
-    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 3 min)
+    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 4 min)
     python -m tools.env_bench --vector --plot curve.png   # ... and its steps/s against its arenas, drawn
 
 Printed: PettingZoo's ``performance_benchmark`` on the AEC env (its own 5 s loop and output),
@@ -12,8 +12,10 @@ the Gymnasium env's steps/s with the paper's blocking actions and with the tacti
 
 ``--vector``: agent steps/s of the batched vector env (``gymnasium.make_vec(...,
 vectorization_mode="vector_entry_point")``, one-tick normalized Box steps, the Box(33)
-observation, against Walls) at 1, 16, 64, 256, 1,024 and 4,096 arenas in one process and split between
-two worker processes, beside today's Gym env alone and under Gymnasium's ``AsyncVectorEnv`` (2
+observation, against Walls): its batch core (C, Walls played natively) at 1, 16, 64, 256, 1,024 and
+4,096 arenas in one thread, in two threads of one process and split between two worker processes, and
+its loop core (the engine's round loop, Walls's own Python code) at 1, 64, 1,024 and 4,096 arenas in
+one and two processes, beside today's Gym env alone and under Gymnasium's ``AsyncVectorEnv`` (2
 processes), and Gymnasium's ``CartPole-v1`` through ``make_vec`` in both its vectorization modes;
 each row's ratio to the Gym env and to CartPole alone. Every row's random actions are drawn before
 its clock starts and cycled (Gymnasium's ``Box.sample`` costs more than a step of the env). Run it
@@ -140,14 +142,18 @@ def vector_rows(seconds: float) -> list[tuple[str, float]]:
             ("robozoo Gym env, AsyncVectorEnv, 2 envs (2 processes)",
              _batch_rate(gymnasium.make_vec("robozoo/Arena-v0", 2, vectorization_mode="async",
                                             vector_kwargs={"shared_memory": True}, **arena), seconds))]
-    for workers in (1, 2):
-        for n in (1, 16, 64, 256, 1024, 4096):
-            if workers > n:
+    # the batch core (C, native Walls): one thread, two threads in one process, two worker processes;
+    # the loop core (the engine's round loop, Walls's Python code): one and two processes
+    kinds = [("batch", dict(num_threads=1), "1 thread"), ("batch", dict(num_threads=2), "2 threads"),
+             ("batch", dict(num_workers=2), "2 processes"),
+             ("loop", dict(num_workers=1), "1 process"), ("loop", dict(num_workers=2), "2 processes")]
+    for core, kw, how in kinds:
+        for n in ((1, 16, 64, 256, 1024, 4096) if core == "batch" else (1, 64, 1024, 4096)):
+            if kw.get("num_workers", 1) > n:
                 continue
             env = gymnasium.make_vec("robozoo/Arena-v0", n, vectorization_mode="vector_entry_point",
-                                     num_workers=workers, copy=False, **arena)
-            rows.append((f"robozoo vector env, {n} arenas, {workers} process{'es' if workers > 1 else ''}",
-                         _batch_rate(env, seconds)))
+                                     copy=False, core=core, **kw, **arena)
+            rows.append((f"robozoo vector env, {core} core, {n} arenas, {how}", _batch_rate(env, seconds)))
     return rows
 
 
@@ -196,9 +202,9 @@ def gym_rate_cartpole(seconds: float) -> float:
             return n / elapsed
 
 
-def plot_curve(rows: list[tuple[str, float]], path: str) -> None:
+def plot_curve(rows: list[tuple[str, float]], path: str) -> dict:
     """The vector env's steps/s against its arenas (one line per process count), beside the Gym
-    env and CartPole-v1 alone (``vector_rows``' rows)."""
+    env and CartPole-v1 alone (``vector_rows``' rows). Returns the lines drawn: kind -> (arenas, steps/s)."""
     import re
 
     import matplotlib
@@ -206,13 +212,12 @@ def plot_curve(rows: list[tuple[str, float]], path: str) -> None:
     import matplotlib.pyplot as plt
     lines: dict[int, list[tuple[int, float]]] = {}
     for label, rate in rows:
-        m = re.match(r"robozoo vector env, (\d+) arenas, (\d+) process", label)
+        m = re.match(r"robozoo vector env, (\w+) core, (\d+) arenas, (.+)$", label)
         if m:
-            lines.setdefault(int(m[2]), []).append((int(m[1]), rate))
+            lines.setdefault(f"{m[1]} core, {m[3]}", []).append((int(m[2]), rate))
     fig, ax = plt.subplots(figsize=(6, 3.6))
-    for workers, points in sorted(lines.items()):
-        ax.plot([n for n, _ in points], [r for _, r in points], marker="o",
-                label=f"vector env, {workers} process{'es' if workers > 1 else ''}")
+    for kind, points in lines.items():
+        ax.plot([n for n, _ in points], [r for _, r in points], marker="o", label=f"vector env, {kind}")
     rate = dict(rows)
     ax.axhline(rate["robozoo Gym env, one env"], color="grey", linestyle="--", label="Gym env, one env")
     ax.axhline(rate["CartPole-v1, one env"], color="black", linestyle=":", label="CartPole-v1, one env")
@@ -225,6 +230,7 @@ def plot_curve(rows: list[tuple[str, float]], path: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+    return lines
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -243,9 +249,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{'agent steps/s (random actions drawn beforehand, one-tick steps, vs walls)':<58} {'steps/s':>10} {'x gym env':>10} {'x CartPole':>11}")
         for label, rate in rows:
             print(f"{label:<58} {rate:10.0f} {rate / gym:10.1f} {rate / cartpole:11.2f}")
-        best = max(rate for label, rate in rows if "1 process" in label)
+        best = max(rate for label, rate in rows if "loop core" in label and "1 process" in label)
         engine, driver = step_breakdown(s)
-        print(f"one agent step in one process, at the best rate above: {1e6 / best:.1f} us; of it, the "
+        print(f"one agent step of the loop core in one process, at its best rate above: {1e6 / best:.1f} us; of it, the "
               f"engine's tick {engine:.1f} us, Walls's driver and status {driver:.1f} us, the rest "
               f"(round loop, observation, reward, buffers, round ends) {1e6 / best - engine - driver:.1f} us")
         if args.plot:
