@@ -108,7 +108,7 @@ def native_extensions():
         if not dst.exists() or dst.read_text() != src.read_text():
             shutil.copy(src, dst)
     exts.append(Extension("robozoo.arena.native_lanes", [str(BUILD / "robozoo" / "arena" / "native_lanes.pyx")],
-                          include_dirs=[str(BUILD / "robozoo" / "arena")], extra_compile_args=CFLAGS + ["-fopenmp"],
+                          include_dirs=[str(BUILD / "robozoo" / "arena")], extra_compile_args=CFLAGS + ["-fno-math-errno", "-fopenmp"],
                           extra_link_args=["-fopenmp"],
                           depends=[str(BUILD / "robozoo" / "arena" / "native_lanes.h")]))
     return cythonize(exts, include_path=[str(BUILD)], language_level=3, quiet=True,

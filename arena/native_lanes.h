@@ -244,6 +244,26 @@ static uint32_t mt_next(MT *r) {
     y ^= (y >> 11); y ^= (y << 7) & 0x9d2c5680u; y ^= (y << 15) & 0xefc60000u; y ^= (y >> 18);
     return y;
 }
+/* random.Random(seed) for a seed of at most 64 bits (_randommodule.c: init_by_array over its 32-bit words) */
+static void mt_seed(MT *r, uint64_t seed) {
+    uint32_t key[2] = {(uint32_t)seed, (uint32_t)(seed >> 32)}, *mt = r->mt;
+    int len = key[1] ? 2 : 1, i = 1, j = 0, k;
+    mt[0] = 19650218u;
+    for (k = 1; k < 624; k++) mt[k] = 1812433253u * (mt[k - 1] ^ (mt[k - 1] >> 30)) + (uint32_t)k;
+    for (k = 624 > len ? 624 : len; k; k--) {
+        mt[i] = (mt[i] ^ ((mt[i - 1] ^ (mt[i - 1] >> 30)) * 1664525u)) + key[j] + (uint32_t)j;
+        i++; j++;
+        if (i >= 624) { mt[0] = mt[623]; i = 1; }
+        if (j >= len) j = 0;
+    }
+    for (k = 623; k; k--) {
+        mt[i] = (mt[i] ^ ((mt[i - 1] ^ (mt[i - 1] >> 30)) * 1566083941u)) - (uint32_t)i;
+        i++;
+        if (i >= 624) { mt[0] = mt[623]; i = 1; }
+    }
+    mt[0] = 0x80000000u;
+    r->index = 624;
+}
 static inline double mt_random(MT *r) {
     uint32_t a = mt_next(r) >> 5, b = mt_next(r) >> 6;
     return (a * 67108864.0 + b) * (1.0 / 9007199254740992.0);
@@ -960,7 +980,7 @@ static void knowledge_learn(Knowledge *k, const Body *b, const Events *evs) {
 }
 static const float OBS_LOW[33] = {0,0,-1,-1,-1,-1,-1,-1,-1,0,0,-1,-1,-1,-1,0,0, 0,0,-1,-1,-1,-1,0,0,-1,-1,-1, 0,0,0,0,0};
 static const float OBS_HIGH[33] = {1,1,1,1,1,1,1,1,1,2,1,1,1,1,1,1,1, 1,1,1,1,1,1,1,2,1,1,1, 1,1,1,1,1};
-static void knowledge_values(const Knowledge *k, const Arena *a, const Body *b, int flags, float *out) {
+static void knowledge_values(const Knowledge *k, const Arena *a, const Body *b, double diagonal, int flags, float *out) {
     double v[33], hr = b->heading * NL_RAD, gr = b->gun_heading * NL_RAD, rr = b->radar_heading * NL_RAD;
     int others = 0, n_others = a->n - 1, i;
     for (i = 0; i < a->n; i++) if (a->bodies[i].alive && &a->bodies[i] != b) others++;
@@ -971,7 +991,7 @@ static void knowledge_values(const Knowledge *k, const Arena *a, const Body *b, 
     if (k->seen) {
         double dx = k->x - b->x, dy = k->y - b->y, ab = atan2(dx, dy), rh = k->heading * NL_RAD;
         v[17] = 1.0; v[18] = tanh((double)(a->time - k->time) / AGE_SCALE); v[19] = sin(ab - gr); v[20] = cos(ab - gr);
-        v[21] = sin(ab - hr); v[22] = cos(ab - hr); v[23] = py_hypot(dx, dy) / py_hypot(a->width, a->height);
+        v[21] = sin(ab - hr); v[22] = cos(ab - hr); v[23] = py_hypot(dx, dy) / diagonal;
         v[24] = k->energy / 100.0; v[25] = sin(rh); v[26] = cos(rh); v[27] = k->velocity / MAX_VELOCITY;
     } else {
         static const double unseen[11] = {0.0, 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0};
@@ -1006,6 +1026,7 @@ typedef struct {
 typedef struct {
     int n, action_repeat, reward_energy, max_cycles, finish_rounds, bot_kind, learner_advanced;
     double width, height, cooling_rate; long inactivity_time; int rounds;
+    double diagonal;                 /* math.hypot(width, height), the observation's distance scale */
     Lane *lanes;
     float *obs; double *rewards; uint8_t *terminated, *truncated, *won; double *episode_return; int64_t *episode_length, *episode_ticks;
 } Lanes;
@@ -1039,7 +1060,7 @@ static void lane_start_round(Lanes *L, int i) {
     lane->steps = 0; lane->last_score = 0.0;
     energies(a, &lane->last_energy_me, &lane->last_energy_rivals);
     lane->ep_return = 0.0; lane->ep_ticks = 0;
-    knowledge_values(&lane->knowledge, a, &a->bodies[0], 0, L->obs + 33 * (size_t)i);
+    knowledge_values(&lane->knowledge, a, &a->bodies[0], L->diagonal, 0, L->obs + 33 * (size_t)i);
 }
 /* RoundLoop.finish: the round's scores as frozen at the last death */
 static void lane_end_round(Lanes *L, int i) {
@@ -1087,6 +1108,23 @@ static double lane_reward(Lanes *L, Lane *lane) {
         lane->last_energy_me = me; lane->last_energy_rivals = rivals; return r;
     }
 }
+/* robozoo.arena.pettingzoo_env.box_command: one Box action in Robocode units (np.clip's bounds, NaN: no command) */
+static inline double np_clip(double x, double lo, double hi) { x = lo >= x ? lo : x; return hi <= x ? hi : x; }
+static void box_command(const double *in, int normalized, double *out) {
+    static const double LOW[6] = {-1000.0, -360.0, -360.0, -360.0, 0.0, 0.0};
+    static const double HIGH[6] = {1000.0, 360.0, 360.0, 360.0, MAX_BULLET_POWER, MAX_VELOCITY};
+    static const double NAN_DEFAULT[6] = {0.0, 0.0, 0.0, 0.0, 0.0, MAX_VELOCITY};
+    double v[6]; int k;
+    for (k = 0; k < 6; k++) v[k] = in[k];
+    if (normalized) {
+        for (k = 0; k < 6; k++) if (v[k] == v[k]) v[k] = np_clip(v[k], -1.0, 1.0);
+        v[0] *= 100.0; v[1] *= MAX_TURN_RATE; v[2] *= GUN_TURN_RATE; v[3] *= RADAR_TURN_RATE;
+        v[4] = v[4] <= 0 ? 0.0 : 0.1 + 2.9 * v[4];
+        v[5] = 4.0 * (v[5] + 1.0);
+    }
+    for (k = 0; k < 6; k++) out[k] = v[k] != v[k] ? NAN_DEFAULT[k] : np_clip(v[k], LOW[k], HIGH[k]);
+}
+
 /* Lanes._step_lane for a Box learner: the action's six numbers re-issued for action_repeat ticks */
 static int lane_step(Lanes *L, int i, const double *act) {
     Lane *lane = &L->lanes[i]; Arena *a = &lane->arena; Body *body = &a->bodies[0];
@@ -1109,7 +1147,7 @@ static int lane_step(Lanes *L, int i, const double *act) {
     trunc = !term && L->max_cycles > 0 && lane->steps >= L->max_cycles;
     lane->ep_return += reward; lane->ep_ticks += ticks;
     L->rewards[i] = reward; L->terminated[i] = (uint8_t)term; L->truncated[i] = (uint8_t)trunc;
-    knowledge_values(&lane->knowledge, a, body, flags, L->obs + 33 * (size_t)i);
+    knowledge_values(&lane->knowledge, a, body, L->diagonal, flags, L->obs + 33 * (size_t)i);
     if (term || trunc) {
         lane->intents[0] = NULL;
         L->episode_return[i] = lane->ep_return; L->episode_length[i] = lane->steps; L->episode_ticks[i] = lane->ep_ticks;

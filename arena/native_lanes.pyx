@@ -10,7 +10,7 @@ battle is the battle ``run_battle`` plays with the same seed (``tests/test_nativ
 import random
 
 import numpy as np
-from libc.stdint cimport uint8_t, uint32_t, int64_t
+from libc.stdint cimport uint8_t, uint32_t, int64_t, uint64_t
 from libc.stdlib cimport calloc, free
 from cython.parallel cimport prange
 
@@ -37,6 +37,7 @@ cdef extern from "native_lanes.h":
         double width, height, cooling_rate
         long inactivity_time
         int rounds
+        double diagonal
         Lane *lanes
         float *obs
         double *rewards
@@ -46,6 +47,12 @@ cdef extern from "native_lanes.h":
         double *episode_return
         int64_t *episode_length
         int64_t *episode_ticks
+    ctypedef struct MT:
+        uint32_t mt[624]
+        int index
+    void mt_seed(MT *r, uint64_t seed) nogil
+    double py_hypot(double x, double y) nogil
+    void box_command(const double *inp, int normalized, double *out) nogil
     void lane_new_battle(Lanes *L, int i, const uint32_t *mt, int index) nogil
     int lane_restart_round(Lanes *L, int i) nogil
     int lane_step(Lanes *L, int i, const double *act) nogil
@@ -53,6 +60,14 @@ cdef extern from "native_lanes.h":
 BOTS = {"sittingduck": 0, "walls": 1}
 _ERRORS = {-1: "out of memory for bullets", -2: "more events in one tick than the core holds",
            -3: "the native opponent's event queue or handlers overflowed"}
+
+
+cdef inline int _step_one(Lanes *L, long i, const double *row, int convert, int normalized) noexcept nogil:
+    cdef double cmd[6]
+    if convert:
+        box_command(row, normalized, cmd)
+        return lane_step(L, i, cmd)
+    return lane_step(L, i, row)
 
 
 cdef class NativeLanes:
@@ -99,6 +114,7 @@ cdef class NativeLanes:
         self.L.cooling_rate = config.gun_cooling_rate
         self.L.inactivity_time = config.inactivity_time
         self.L.rounds = config.rounds
+        self.L.diagonal = py_hypot(config.width, config.height)
         self.L.lanes = <Lane *>calloc(n, sizeof(Lane))
         if self.L.lanes == NULL:
             raise MemoryError
@@ -157,22 +173,28 @@ cdef class NativeLanes:
         return _rebuild, (self._args, self._kwargs)
 
     def new_battle(self, long i, seed):
-        """Lane ``i`` starts a new battle with ``seed`` (its arena's ``random.Random(seed)``)."""
-        cdef uint32_t mt[624]
-        state = random.Random(seed).getstate()[1]
-        for k in range(624):
-            mt[k] = state[k]
+        """Lane ``i`` starts a new battle with ``seed`` (its arena's ``random.Random(seed)``, seeded
+        in C for an int of at most 64 bits, by Python's own ``random`` for any other seed)."""
+        cdef MT r
         self._seeds[i] = seed
-        lane_new_battle(&self.L, i, mt, state[624])
+        if type(seed) is int and -2 ** 64 < seed < 2 ** 64:
+            mt_seed(&r, <uint64_t>abs(seed))
+        else:
+            state = random.Random(seed).getstate()[1]
+            for k in range(624):
+                r.mt[k] = state[k]
+            r.index = state[624]
+        lane_new_battle(&self.L, i, r.mt, r.index)
 
     def restart(self, long i, next_seed):
         """Lane ``i``'s next episode: the battle's next round, or a new battle after its last."""
         if not lane_restart_round(&self.L, i):
             self.new_battle(i, next_seed())
 
-    def step(self, actions, active=None):
-        """One step of every lane: ``actions`` is ``(n, 6)`` commands in Robocode units (float64);
-        ``active[i]`` False leaves lane i as it is."""
+    def step(self, actions, active=None, str action_type=None):
+        """One step of every lane: ``actions`` is ``(n, 6)`` commands in Robocode units (float64), or
+        with ``action_type`` ("raw" or "normalized") the env's checked Box actions, converted here as
+        ``pettingzoo_env.box_commands`` converts them; ``active[i]`` False leaves lane i as it is."""
         arr = np.ascontiguousarray(actions, dtype=np.float64)
         if arr.ndim != 2 or arr.shape[0] != self.n or arr.shape[1] != 6:
             raise ValueError(f"actions of shape {np.shape(actions)}, expected ({self.n}, 6)")
@@ -187,12 +209,21 @@ cdef class NativeLanes:
         cdef int rc = 0, err = 0
         cdef Lanes *L = &self.L
         cdef int[::1] codes
+        cdef int convert = action_type is not None, normalized = action_type == "normalized"
+        cdef double cmd[6]
+        cdef double *row
+        if convert and action_type not in ("raw", "normalized"):
+            raise ValueError(f"action_type {action_type!r}: the batch core converts 'raw' and 'normalized' actions")
         if self.threads == 1:
             with nogil:
                 for i in range(L.n):
                     if act_mask != NULL and not act_mask[i]:
                         continue
-                    rc = lane_step(L, i, acts + 6 * i)
+                    row = acts + 6 * i
+                    if convert:
+                        box_command(row, normalized, cmd)
+                        row = cmd
+                    rc = lane_step(L, i, row)
                     if rc:
                         err, bad = rc, i
                         break
@@ -203,7 +234,7 @@ cdef class NativeLanes:
             codes = errs
             for i in prange(L.n, nogil=True, num_threads=self.threads, schedule="static"):
                 if act_mask == NULL or act_mask[i]:
-                    codes[i] = lane_step(L, i, acts + 6 * i)
+                    codes[i] = _step_one(L, i, acts + 6 * i, convert, normalized)
             if errs.any():
                 bad = int(np.flatnonzero(errs)[0])
                 err = int(errs[bad])

@@ -218,7 +218,10 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
             values = np.asarray(validation.discrete_batch(actions, n, self.actions), dtype=np.int64)
         else:
             checked = validation.box_batch(actions, n, _pz.ACTION_FIELDS, self.nan)
-            if self._pool is None and n <= SCALAR_ROWS and self.core == "loop":   # the same doubles, row by row
+            if self._pool is None and self.core == "batch":     # converted in C, bit for bit box_commands
+                obs, rewards, term, trunc, infos = self.step_values(checked, self.action_type)
+                return self._out(obs), self._out(rewards), term, trunc, infos
+            if self._pool is None and n <= SCALAR_ROWS:       # the same doubles, row by row
                 obs, rewards, term, trunc, infos = self.step_values(
                     [_pz.box_command(row, self.action_type) for row in checked.tolist()])
                 return self._out(obs), self._out(rewards), term, trunc, infos
@@ -226,24 +229,26 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         if self._pool is not None:
             obs, rewards, term, trunc, infos = self._pool.step(values)
             return self._out(obs), self._out(rewards), term, trunc, infos
-        obs, rewards, term, trunc, infos = self.step_values(values if self.core == "batch" else values.tolist())
+        obs, rewards, term, trunc, infos = self.step_values(values.tolist())
         return self._out(obs), self._out(rewards), term, trunc, infos
 
-    def step_values(self, values: list):
+    def step_values(self, values, action_type: str | None = None):
         """``step`` with actions already checked and converted (one ``Intent``'s six numbers or an
-        action number per env; with the batch core, an ``(n, 6)`` float64 array): the in-process
-        step, also what each worker runs on its envs."""
+        action number per env; with the batch core, an ``(n, 6)`` float64 array, or the checked Box
+        actions themselves with their ``action_type``, converted in C): the in-process step, also what
+        each worker runs on its envs."""
+        kw = {} if action_type is None else {"action_type": action_type}
         lanes, n = self.lanes, self.num_envs
         same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
         ended = self._ended
         if ended.any():                                   # NEXT_STEP: last step's ends reset now
-            lanes.step(values, active=~ended)
+            lanes.step(values, active=~ended, **kw)
             for i in np.flatnonzero(ended):
                 lanes.restart(int(i), self._seed_of(int(i)))
                 lanes.rewards[i] = 0.0
                 lanes.terminated[i] = lanes.truncated[i] = False
         else:
-            lanes.step(values)
+            lanes.step(values, **kw)
         done = lanes.terminated | lanes.truncated
         infos = self._infos(done)
         if same_step and done.any():

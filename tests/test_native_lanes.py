@@ -121,3 +121,15 @@ def test_threads_of_the_batch_core_play_the_same_battles():
     _assert_same(_play(one, 150, seed=2), _play(two, 150, seed=2))
     with pytest.raises(ValueError, match=r"^num_threads=2 needs the batch core .* use num_workers"):
         ArenaVectorEnv(opponent="spinbot", num_threads=2)
+
+
+def test_a_battle_seed_is_pythons_random_seed():
+    """The core seeds each battle's random.Random itself (64-bit ints) or takes Python's state (others)."""
+    seeds = [0, 1, 2 ** 31 - 1, 2 ** 32 + 5, 2 ** 63 + 1, 2 ** 64 - 1, 2 ** 64, 2 ** 70 + 9]
+    kw = dict(num_envs=len(seeds), opponent="walls", max_cycles=30, width=400, height=400)
+    batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
+    for env in (batch, loop):
+        env.action_space.seed(1)
+    a = [batch.reset(seed=seeds)[0].copy()] + [batch.step(batch.action_space.sample())[0].copy() for _ in range(40)]
+    b = [loop.reset(seed=seeds)[0].copy()] + [loop.step(loop.action_space.sample())[0].copy() for _ in range(40)]
+    np.testing.assert_array_equal(np.array(a), np.array(b))
