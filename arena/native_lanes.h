@@ -9,6 +9,7 @@
  * re-issued every tick of a step), robot 1 a shipped sample bot played natively:
  *   - Walls (robozoo.bots.standard.walls), a basic Robot, through a small model of the bot API's
  *     blocking calls and event dispatch (robozoo.bots.api: _Peer.process_events, Robot.ahead, ...);
+ *   - SpinBot (robozoo.bots.standard.spinbot), an AdvancedRobot, through the same model;
  *   - SittingDuck, which sends nothing.
  * Every double is computed as Python computes it: the same libm calls, no FMA contraction
  * (setup.py's CFLAGS), Python's min/max/% on floats, CPython's math.hypot (vector_norm) and
@@ -286,7 +287,7 @@ enum { EV_SCANNED, EV_HIT_BY_BULLET, EV_HIT_WALL, EV_HIT_ROBOT, EV_BULLET_HIT, E
 static const int EV_PRIORITY[EV_KINDS] = {10, 20, 30, 40, 50, 55, 60, 70, 100, -1};
 static const int EV_CRITICAL[EV_KINDS] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1};
 typedef struct {
-    int kind, time, other;
+    int kind, time, other, fault;        /* fault: HitRobotEvent.is_my_fault */
     double bearing, distance, energy, heading, velocity;
 } Event;
 #define NL_EVENTS 64
@@ -637,7 +638,7 @@ static void check_rams(Arena *a, int bi) {
             kill(a, other);
             b->score.ram_kill_bonus += RAM_KILL_BONUS_FRACTION * b->damage_to[oi];
         }
-        e = push_event(&b->events, EV_HIT_ROBOT, a->time); e->other = oi; e->bearing = deg(bearing); e->energy = other->energy;
+        e = push_event(&b->events, EV_HIT_ROBOT, a->time); e->other = oi; e->bearing = deg(bearing); e->energy = other->energy; e->fault = 1;
         e = push_event(&other->events, EV_HIT_ROBOT, a->time); e->other = bi;
         e->bearing = deg(rel_angle(NL_PI + angle - other->heading_rad)); e->energy = b->energy;
     }
@@ -743,8 +744,10 @@ static int arena_tick(Arena *a, Intent *const *intents) {
     return 0;
 }
 
-/* ------------------------------------------------------------------ the bot API, for Walls (robozoo.bots.api) */
-enum { BOT_SITTINGDUCK = 0, BOT_WALLS = 1 };
+/* ------------------------------------------------------------------ the bot API, for Walls and SpinBot (robozoo.bots.api) */
+enum { BOT_SITTINGDUCK = 0, BOT_WALLS = 1, BOT_SPINBOT = 2, BOT_KINDS };
+static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1};         /* AdvancedRobot or a basic Robot */
+static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
 enum { FR_RUN, FR_SCANNED, FR_HIT_ROBOT };               /* a handler running: run() or an on_* */
 enum { CALL_NONE, CALL_AHEAD, CALL_TURN, CALL_GUN, CALL_FIRE, CALL_SCAN };
 enum { ST_STATEMENT, ST_RESUMED, ST_DISPATCH, ST_AFTER_TICK };
@@ -781,7 +784,7 @@ static void bot_update(Bot *bot, const Arena *a, const Body *b, const Events *ev
     bot_status(bot, a, b);
     bot->cmd.distance = b->distance; bot->cmd.body_turn = b->body_turn; bot->cmd.gun_turn = b->gun_turn; bot->cmd.radar_turn = b->radar_turn;
     bot->cmd.fire_power = 0.0; bot->cmd.has_assist = 0; bot->cmd.scan = 0;
-    if (bot->kind != BOT_WALLS) return;          /* SittingDuck has no handlers: its queue changes nothing */
+    if (!BOT_PROGRAM[bot->kind]) return;         /* SittingDuck has no handlers: its queue changes nothing */
     for (k = 0; k < evs->n; k++) {
         if (bot->nq >= NL_QUEUE) { bot->overflow = 1; break; }
         bot->queue[bot->nq++] = evs->e[k];
@@ -806,16 +809,16 @@ static void purge_queue(Bot *bot) {                                /* EventQueue
     bot->nq = k;
 }
 static int handler_of(int bot_kind, int ev_kind) {
-    if (bot_kind == BOT_WALLS) {
+    if (bot_kind == BOT_WALLS || bot_kind == BOT_SPINBOT) {
         if (ev_kind == EV_SCANNED) return FR_SCANNED;
         if (ev_kind == EV_HIT_ROBOT) return FR_HIT_ROBOT;
     }
     return -1;
 }
-static void set_fire(Bot *bot, double power) {                     /* Robot.set_fire (a basic Robot) */
+static void set_fire(Bot *bot, double power) {                     /* Robot.set_fire */
     if (!isfinite(power) || bot->st_gun_heat > 0.0 || bot->st_energy <= 0.0) return;
     bot->cmd.fire_power = power;
-    if (bot->top_event_valid && bot->top_event.kind == EV_SCANNED && bot->top_event.time == bot->st_time
+    if (!BOT_ADVANCED[bot->kind] && bot->top_event_valid && bot->top_event.kind == EV_SCANNED && bot->top_event.time == bot->st_time
         && bot->st_gun_heading == bot->st_radar_heading) {
         bot->cmd.has_assist = 1;
         bot->cmd.fire_assist_heading = normalize_absolute(bot->st_heading + bot->top_event.bearing);
@@ -882,6 +885,31 @@ static int walls_statement(Bot *bot, Frame *f, double width, double height) {
     }
     return 0;
 }
+/* SpinBot (robozoo.bots.standard.spinbot), an AdvancedRobot */
+static int spinbot_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:                                     /* while True: set_turn_right(10000); set_max_velocity(5); ahead(10000) */
+        bot->cmd.body_turn = 10000.0;
+        bot->cmd.max_velocity = pmin(fabs(5.0), MAX_VELOCITY);
+        f->pc = 0;
+        start_call(bot, f, CALL_AHEAD, 10000.0);
+        return 1;
+    case FR_SCANNED:                                 /* fire(3) */
+        if (f->pc == 0) { f->pc = 1; start_call(bot, f, CALL_FIRE, 3.0); return 1; }
+        return 0;
+    case FR_HIT_ROBOT:                               /* if -10 < bearing < 10: fire(3); if is_my_fault: turn_right(10) */
+        if (f->pc == 0) {
+            f->pc = 1;
+            if (-10 < f->event.bearing && f->event.bearing < 10) { start_call(bot, f, CALL_FIRE, 3.0); return 1; }
+        }
+        if (f->pc == 1) {
+            f->pc = 2;
+            if (f->event.fault) { start_call(bot, f, CALL_TURN, 10.0); return 1; }
+        }
+        return 0;
+    }
+    return 0;
+}
 /* the handler on top of the stack returned (or was interrupted): back into its caller's dispatch */
 static void pop_frame(Bot *bot, int interrupted) {
     Frame *f = &bot->frames[bot->depth - 1];
@@ -896,13 +924,14 @@ static void pop_frame(Bot *bot, int interrupted) {
 /* run the robot's program up to its next tick (the driver's next(program)): after update() */
 static void bot_advance(Bot *bot, double width, double height) {
     int guard = 0;
-    if (bot->kind != BOT_WALLS || !bot->alive_program) return;
+    if (!BOT_PROGRAM[bot->kind] || !bot->alive_program) return;
     while (guard++ < 100000) {
         Frame *f = &bot->frames[bot->depth - 1];
         switch (f->state) {
         case ST_STATEMENT:
-            if (walls_statement(bot, f, width, height)) return;         /* yielded: the tick's commands are bot->cmd */
-            if (f->kind == FR_RUN) { bot->alive_program = 0; return; }  /* (Walls's run never returns) */
+            if (bot->kind == BOT_WALLS ? walls_statement(bot, f, width, height) : spinbot_statement(bot, f))
+                return;                                                 /* yielded: the tick's commands are bot->cmd */
+            if (f->kind == FR_RUN) { bot->alive_program = 0; return; }  /* (the programs' run never returns) */
             pop_frame(bot, 0);
             break;
         case ST_RESUMED:                                                /* _tick after its yield */
@@ -1085,7 +1114,7 @@ static void lane_new_battle(Lanes *L, int i, const uint32_t *mt, int index) {
     a->width = L->width; a->height = L->height; a->cooling_rate = L->cooling_rate; a->inactivity_time = L->inactivity_time;
     a->rounds = L->rounds; a->n = NL_ROBOTS; a->round_num = -1; a->round_over = 1;
     memcpy(a->rng.mt, mt, sizeof a->rng.mt); a->rng.index = index;
-    a->bodies[0].advanced = L->learner_advanced; a->bodies[1].advanced = L->bot_kind == BOT_SITTINGDUCK;
+    a->bodies[0].advanced = L->learner_advanced; a->bodies[1].advanced = BOT_ADVANCED[L->bot_kind];
     memset(&lane->bot, 0, sizeof lane->bot); lane->bot.kind = L->bot_kind;
     lane->total_turns = 0; lane->n_rounds = 0;
     lane_start_round(L, i);

@@ -3,7 +3,7 @@
 
 ``NativeLanes`` has the interface of ``robozoo.arena.vector.Lanes`` that the vector env uses
 (``new_battle``, ``restart``, ``step``, the result arrays), for the battles the C core plays:
-a Box-action learner against ``walls`` or ``sittingduck``, one opponent. Each battle's
+a Box-action learner against ``walls``, ``spinbot`` or ``sittingduck``, one opponent. Each battle's
 ``random.Random(seed)`` state is drawn here, in Python, and handed to the core, so a lane's
 battle is the battle ``run_battle`` plays with the same seed (``tests/test_native_lanes.py``).
 """
@@ -57,7 +57,7 @@ cdef extern from "native_lanes.h":
     int lane_restart_round(Lanes *L, int i) nogil
     int lane_step(Lanes *L, int i, const double *act) nogil
 
-BOTS = {"sittingduck": 0, "walls": 1}
+BOTS = {"sittingduck": 0, "walls": 1, "spinbot": 2}
 _ERRORS = {-1: "out of memory for bullets", -2: "more events in one tick than the core holds",
            -3: "the native opponent's event queue or handlers overflowed"}
 

@@ -27,7 +27,8 @@ num_workers     1             processes that step the envs (each a share of them
                               memory; one per core pays): 1 steps them in this process
 core            "auto"        ``"batch"``: the C core of ``robozoo.arena.native_lanes`` steps
                               every env in one call, with the opponent played natively (a Box
-                              ``action_type``, one opponent, ``walls`` or ``sittingduck``, infos
+                              ``action_type``, one opponent, ``walls``, ``spinbot`` or
+                              ``sittingduck``, infos
                               ``"stats"``); ``"loop"``: each env's round loop with the bot's own
                               Python code (any bot, any action type); ``"auto"``: ``"batch"``
                               where it applies and is built, else ``"loop"``. Both play the same
@@ -323,8 +324,9 @@ def _native_bot(factory) -> str | None:
     if cls is None:
         return None
     from robozoo.bots.standard.sittingduck import SittingDuck
+    from robozoo.bots.standard.spinbot import SpinBot
     from robozoo.bots.standard.walls import Walls
-    return {Walls: "walls", SittingDuck: "sittingduck"}.get(cls)
+    return {Walls: "walls", SpinBot: "spinbot", SittingDuck: "sittingduck"}.get(cls)
 
 
 def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> str:
@@ -338,7 +340,7 @@ def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> st
     if action_type == "discrete":
         why = "action_type='discrete' (the batch core plays Box actions)"
     elif len(factories) != 1 or _native_bot(factories[0]) is None:
-        why = "its opponents (the batch core plays one opponent, walls or sittingduck)"
+        why = "its opponents (the batch core plays one opponent: walls, spinbot or sittingduck)"
     elif infos != "stats":
         why = "infos='rich' (the batch core makes no Python events)"
     elif engine != "native":

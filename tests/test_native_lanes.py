@@ -17,6 +17,8 @@ CASES = [
     dict(opponent="walls", action_type="normalized", width=1200, height=1200, inactivity_time=30, num_rounds=2),
     dict(opponent="walls", action_type="normalized", finish_rounds=False, autoreset_mode=AutoresetMode.SAME_STEP),
     dict(opponent="sittingduck", action_type="raw", inactivity_time=50, num_rounds=2),
+    dict(opponent="spinbot", action_type="normalized", num_rounds=2),
+    dict(opponent="spinbot", action_type="raw", action_repeat=2, width=400, height=400, reward="energy"),
 ]
 
 
@@ -103,13 +105,14 @@ def test_worker_processes_of_the_batch_core_step_the_same_battles():
 def test_auto_picks_the_batch_core_only_where_it_plays_the_same_bot():
     assert ArenaVectorEnv(opponent="walls").core == "batch"
     assert ArenaVectorEnv(opponent="sample.Walls").core == "batch"          # Robocode's class name
-    assert ArenaVectorEnv(opponent="spinbot").core == "loop"
+    assert ArenaVectorEnv(opponent="spinbot").core == "batch"
+    assert ArenaVectorEnv(opponent="crazy").core == "loop"
     assert ArenaVectorEnv(opponent="walls", action_type="discrete").core == "loop"
     assert ArenaVectorEnv(opponents=["walls", "walls"]).core == "loop"
     assert ArenaVectorEnv(opponent="walls", infos="rich").core == "loop"
     assert ArenaVectorEnv(opponent="walls", engine="python").core == "loop"
     with pytest.raises(ValueError, match=r"^core='batch' does not take its opponents .* use core='loop'"):
-        ArenaVectorEnv(opponent="spinbot", core="batch")
+        ArenaVectorEnv(opponent="crazy", core="batch")
     with pytest.raises(ValueError, match=r"^core='fast' is not one of"):
         ArenaVectorEnv(opponent="walls", core="fast")
 
@@ -120,7 +123,7 @@ def test_threads_of_the_batch_core_play_the_same_battles():
     one, two = ArenaVectorEnv(**kw), ArenaVectorEnv(num_threads=2, **kw)
     _assert_same(_play(one, 150, seed=2), _play(two, 150, seed=2))
     with pytest.raises(ValueError, match=r"^num_threads=2 needs the batch core .* use num_workers"):
-        ArenaVectorEnv(opponent="spinbot", num_threads=2)
+        ArenaVectorEnv(opponent="crazy", num_threads=2)
 
 
 def test_a_battle_seed_is_pythons_random_seed():
