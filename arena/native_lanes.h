@@ -9,7 +9,8 @@
  * re-issued every tick of a step), robot 1 a shipped sample bot played natively:
  *   - Walls (robozoo.bots.standard.walls), a basic Robot, through a small model of the bot API's
  *     blocking calls and event dispatch (robozoo.bots.api: _Peer.process_events, Robot.ahead, ...);
- *   - SpinBot (robozoo.bots.standard.spinbot), an AdvancedRobot, through the same model;
+ *   - SpinBot (an AdvancedRobot), MyFirstRobot, RamFire and TrackFire (basic Robots), through the
+ *     same model, each statement by statement as its Python source reads;
  *   - SittingDuck, which sends nothing.
  * Every double is computed as Python computes it: the same libm calls, no FMA contraction
  * (setup.py's CFLAGS), Python's min/max/% on floats, CPython's math.hypot (vector_norm) and
@@ -744,11 +745,11 @@ static int arena_tick(Arena *a, Intent *const *intents) {
     return 0;
 }
 
-/* ------------------------------------------------------------------ the bot API, for Walls and SpinBot (robozoo.bots.api) */
-enum { BOT_SITTINGDUCK = 0, BOT_WALLS = 1, BOT_SPINBOT = 2, BOT_KINDS };
-static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1};         /* AdvancedRobot or a basic Robot */
-static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
-enum { FR_RUN, FR_SCANNED, FR_HIT_ROBOT };               /* a handler running: run() or an on_* */
+/* ------------------------------------------------------------------ the bot API, for the native sample bots (robozoo.bots.api) */
+enum { BOT_SITTINGDUCK, BOT_WALLS, BOT_SPINBOT, BOT_MYFIRSTROBOT, BOT_RAMFIRE, BOT_TRACKFIRE, BOT_KINDS };
+static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1, 0, 0, 0};         /* AdvancedRobot or a basic Robot */
+static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1, 1, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
+enum { FR_RUN, FR_SCANNED, FR_HIT_ROBOT, FR_HIT_BY_BULLET, FR_WIN };   /* a handler running: run() or an on_* */
 enum { CALL_NONE, CALL_AHEAD, CALL_TURN, CALL_GUN, CALL_FIRE, CALL_SCAN };
 enum { ST_STATEMENT, ST_RESUMED, ST_DISPATCH, ST_AFTER_TICK };
 #define NO_PRIORITY (-1000000000)
@@ -758,6 +759,7 @@ typedef struct {
     int saved_top_priority, saved_top_event;     /* what the handler's dispatch restores */
     int has_event; Event event;                  /* the event it handles */
     int scan_was;                                /* scan() inside on_scanned_robot: the flag before it */
+    double value;                                /* a local of the handler (TrackFire's bearing from the gun) */
 } Frame;
 
 typedef struct {
@@ -771,6 +773,7 @@ typedef struct {
     int rescan_was;                              /* -1: None */
     Frame frames[NL_FRAMES]; int depth;
     int peek; double move_amount;                /* Walls's own fields */
+    int turn_direction;                          /* RamFire's */
     int overflow;
 } Bot;
 
@@ -808,10 +811,12 @@ static void purge_queue(Bot *bot) {                                /* EventQueue
         if (EV_CRITICAL[bot->queue[i].kind] || bot->queue[i].time > now - EVENT_MAX_AGE) bot->queue[k++] = bot->queue[i];
     bot->nq = k;
 }
-static int handler_of(int bot_kind, int ev_kind) {
-    if (bot_kind == BOT_WALLS || bot_kind == BOT_SPINBOT) {
-        if (ev_kind == EV_SCANNED) return FR_SCANNED;
-        if (ev_kind == EV_HIT_ROBOT) return FR_HIT_ROBOT;
+static int handler_of(int bot_kind, int ev_kind) {      /* the bot's on_* for this event, -1: none */
+    if (ev_kind == EV_SCANNED) return BOT_PROGRAM[bot_kind] ? FR_SCANNED : -1;
+    switch (bot_kind) {
+    case BOT_WALLS: case BOT_SPINBOT: case BOT_RAMFIRE: return ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : -1;
+    case BOT_MYFIRSTROBOT: return ev_kind == EV_HIT_BY_BULLET ? FR_HIT_BY_BULLET : -1;
+    case BOT_TRACKFIRE: return ev_kind == EV_WIN ? FR_WIN : -1;
     }
     return -1;
 }
@@ -910,6 +915,92 @@ static int spinbot_statement(Bot *bot, Frame *f) {
     }
     return 0;
 }
+/* MyFirstRobot (robozoo.bots.standard.myfirstrobot), a basic Robot */
+static int myfirstrobot_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:                                     /* while True: ahead(100); turn_gun_right(360); back(100); turn_gun_right(360) */
+        switch (f->pc) {
+        case 0: f->pc = 1; start_call(bot, f, CALL_AHEAD, 100.0); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_GUN, 360.0); return 1;
+        case 2: f->pc = 3; start_call(bot, f, CALL_AHEAD, -100.0); return 1;
+        case 3: f->pc = 0; start_call(bot, f, CALL_GUN, 360.0); return 1;
+        }
+        return 0;
+    case FR_SCANNED:                                 /* fire(1) */
+        if (f->pc == 0) { f->pc = 1; start_call(bot, f, CALL_FIRE, 1.0); return 1; }
+        return 0;
+    case FR_HIT_BY_BULLET:                           /* turn_left(90 - bearing) */
+        if (f->pc == 0) { f->pc = 1; start_call(bot, f, CALL_TURN, -(90 - f->event.bearing)); return 1; }
+        return 0;
+    }
+    return 0;
+}
+/* RamFire (robozoo.bots.standard.ramfire), a basic Robot */
+static int ramfire_statement(Bot *bot, Frame *f) {
+    double energy;
+    switch (f->kind) {
+    case FR_RUN:                                     /* while True: turn_right(5 * turn_direction) */
+        f->pc = 0; start_call(bot, f, CALL_TURN, 5.0 * bot->turn_direction); return 1;
+    case FR_SCANNED:                                 /* turn toward it, ram it, scan */
+        switch (f->pc) {
+        case 0: bot->turn_direction = f->event.bearing >= 0 ? 1 : -1;
+                f->pc = 1; start_call(bot, f, CALL_TURN, f->event.bearing); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_AHEAD, f->event.distance + 5); return 1;
+        case 2: f->pc = 3; start_call(bot, f, CALL_SCAN, 0.0); return 1;
+        }
+        return 0;
+    case FR_HIT_ROBOT:                               /* turn toward it, fire by its energy, push on */
+        switch (f->pc) {
+        case 0: bot->turn_direction = f->event.bearing >= 0 ? 1 : -1;
+                f->pc = 1; start_call(bot, f, CALL_TURN, f->event.bearing); return 1;
+        case 1: energy = f->event.energy; f->pc = 2;
+                if (energy > 16) { start_call(bot, f, CALL_FIRE, 3.0); return 1; }
+                if (energy > 10) { start_call(bot, f, CALL_FIRE, 2.0); return 1; }
+                if (energy > 4) { start_call(bot, f, CALL_FIRE, 1.0); return 1; }
+                if (energy > 2) { start_call(bot, f, CALL_FIRE, 0.5); return 1; }
+                if (energy > 0.4) { start_call(bot, f, CALL_FIRE, 0.1); return 1; }
+                /* fall through: no shot */
+        case 2: f->pc = 3; start_call(bot, f, CALL_AHEAD, 40.0); return 1;
+        }
+        return 0;
+    }
+    return 0;
+}
+/* TrackFire (robozoo.bots.standard.trackfire), a basic Robot */
+static int trackfire_statement(Bot *bot, Frame *f) {
+    double b;
+    switch (f->kind) {
+    case FR_RUN:                                     /* while True: turn_gun_right(10) */
+        f->pc = 0; start_call(bot, f, CALL_GUN, 10.0); return 1;
+    case FR_SCANNED:
+        switch (f->pc) {
+        case 0: b = f->value = normalize(bot->st_heading + f->event.bearing - bot->st_gun_heading);
+                f->pc = fabs(b) <= 3 ? 1 : 2;
+                start_call(bot, f, CALL_GUN, b); return 1;
+        case 1: f->pc = 2;                           /* aimed: fire if the gun is cool */
+                if (bot->st_gun_heat == 0) { start_call(bot, f, CALL_FIRE, pmin(3 - fabs(f->value), bot->st_energy - 0.1)); return 1; }
+                /* fall through */
+        case 2: f->pc = 3;
+                if (f->value == 0) { start_call(bot, f, CALL_SCAN, 0.0); return 1; }
+                return 0;
+        }
+        return 0;
+    case FR_WIN:                                     /* a victory dance: turn_right(36000) */
+        if (f->pc == 0) { f->pc = 1; start_call(bot, f, CALL_TURN, 36000.0); return 1; }
+        return 0;
+    }
+    return 0;
+}
+static int bot_statement(Bot *bot, Frame *f, double width, double height) {
+    switch (bot->kind) {
+    case BOT_WALLS: return walls_statement(bot, f, width, height);
+    case BOT_SPINBOT: return spinbot_statement(bot, f);
+    case BOT_MYFIRSTROBOT: return myfirstrobot_statement(bot, f);
+    case BOT_RAMFIRE: return ramfire_statement(bot, f);
+    case BOT_TRACKFIRE: return trackfire_statement(bot, f);
+    }
+    return 0;
+}
 /* the handler on top of the stack returned (or was interrupted): back into its caller's dispatch */
 static void pop_frame(Bot *bot, int interrupted) {
     Frame *f = &bot->frames[bot->depth - 1];
@@ -929,8 +1020,7 @@ static void bot_advance(Bot *bot, double width, double height) {
         Frame *f = &bot->frames[bot->depth - 1];
         switch (f->state) {
         case ST_STATEMENT:
-            if (bot->kind == BOT_WALLS ? walls_statement(bot, f, width, height) : spinbot_statement(bot, f))
-                return;                                                 /* yielded: the tick's commands are bot->cmd */
+            if (bot_statement(bot, f, width, height)) return;           /* yielded: the tick's commands are bot->cmd */
             if (f->kind == FR_RUN) { bot->alive_program = 0; return; }  /* (the programs' run never returns) */
             pop_frame(bot, 0);
             break;
@@ -980,6 +1070,7 @@ static void bot_start_round(Bot *bot, const Arena *a, const Body *b) {
     intent_defaults(&bot->cmd);
     bot_status(bot, a, b);
     bot->top_priority = NO_PRIORITY;
+    bot->turn_direction = 1;
     bot->alive_program = 1;
     bot->depth = 1;
     bot->frames[0].kind = FR_RUN; bot->frames[0].state = ST_STATEMENT; bot->frames[0].scan_was = -1;

@@ -3,7 +3,7 @@
 
 ``NativeLanes`` has the interface of ``robozoo.arena.vector.Lanes`` that the vector env uses
 (``new_battle``, ``restart``, ``step``, the result arrays), for the battles the C core plays:
-a Box-action learner against ``walls``, ``spinbot`` or ``sittingduck``, one opponent. Each battle's
+a Box-action learner against one of the sample bots in ``BOTS``. Each battle's
 ``random.Random(seed)`` state is drawn here, in Python, and handed to the core, so a lane's
 battle is the battle ``run_battle`` plays with the same seed (``tests/test_native_lanes.py``).
 """
@@ -24,8 +24,13 @@ cdef extern from "native_lanes.h":
         int survivors[2]
     ctypedef struct Bullet:
         pass
+    ctypedef struct Body:
+        double x, y, heading_rad, gun_heading_rad, radar_heading_rad, velocity, energy, gun_heat, distance
+        int alive
     ctypedef struct Arena:
-        int round_num
+        int round_num, time, end_timer, inactive_turns, n_bullets
+        double inactivity_energy
+        Body bodies[2]
         Bullet *bullets
     ctypedef struct Lane:
         Arena arena
@@ -57,7 +62,7 @@ cdef extern from "native_lanes.h":
     int lane_restart_round(Lanes *L, int i) nogil
     int lane_step(Lanes *L, int i, const double *act) nogil
 
-BOTS = {"sittingduck": 0, "walls": 1, "spinbot": 2}
+BOTS = {"sittingduck": 0, "walls": 1, "spinbot": 2, "myfirstrobot": 3, "ramfire": 4, "trackfire": 5}
 _ERRORS = {-1: "out of memory for bullets", -2: "more events in one tick than the core holds",
            -3: "the native opponent's event queue or handlers overflowed"}
 
@@ -258,9 +263,24 @@ cdef class NativeLanes:
             out.append((scores, rec.ticks, [bool(rec.survivors[0]), bool(rec.survivors[1])]))
         return out
 
+    def state(self, long i):
+        """Lane ``i``'s world now, as ``arena_state`` reads a loop lane's arena (the differential test)."""
+        cdef Arena *a = &self.L.lanes[i].arena
+        bodies = tuple((b.x, b.y, b.heading_rad, b.gun_heading_rad, b.radar_heading_rad, b.velocity, b.energy,
+                        b.gun_heat, b.distance, bool(b.alive)) for b in a.bodies)
+        return (a.time, a.round_num, a.end_timer, a.inactive_turns, a.inactivity_energy, a.n_bullets, bodies)
+
     def seed_of(self, long i):
         return self._seeds[i]
 
 
 def _rebuild(args, kwargs):
     return NativeLanes(*args, **kwargs)
+
+
+def arena_state(arena):
+    """An engine ``Arena``'s world in ``NativeLanes.state``'s layout."""
+    bodies = tuple((b.x, b.y, b.heading_rad, b.gun_heading_rad, b.radar_heading_rad, b.velocity, b.energy,
+                    b.gun_heat, b.distance, bool(b.alive)) for b in arena.bodies)
+    return (arena.time, arena.round_num, arena.end_timer, arena.inactive_turns, arena.inactivity_energy,
+            len(arena.bullets), bodies)

@@ -27,8 +27,8 @@ num_workers     1             processes that step the envs (each a share of them
                               memory; one per core pays): 1 steps them in this process
 core            "auto"        ``"batch"``: the C core of ``robozoo.arena.native_lanes`` steps
                               every env in one call, with the opponent played natively (a Box
-                              ``action_type``, one opponent, ``walls``, ``spinbot`` or
-                              ``sittingduck``, infos
+                              ``action_type``, one opponent: walls, spinbot, sittingduck,
+                              myfirstrobot, ramfire or trackfire; infos
                               ``"stats"``); ``"loop"``: each env's round loop with the bot's own
                               Python code (any bot, any action type); ``"auto"``: ``"batch"``
                               where it applies and is built, else ``"loop"``. Both play the same
@@ -323,10 +323,12 @@ def _native_bot(factory) -> str | None:
     cls = getattr(factory, "cls", None)
     if cls is None:
         return None
-    from robozoo.bots.standard.sittingduck import SittingDuck
-    from robozoo.bots.standard.spinbot import SpinBot
-    from robozoo.bots.standard.walls import Walls
-    return {Walls: "walls", SpinBot: "spinbot", SittingDuck: "sittingduck"}.get(cls)
+    try:
+        from robozoo.arena.native_lanes import BOTS
+    except ImportError:                  # not built: the loop core plays (see _core)
+        return None
+    from robozoo.bots.registry import resolve
+    return next((name for name in BOTS if resolve(name) is cls), None)
 
 
 def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> str:
@@ -337,19 +339,20 @@ def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> st
         return "loop"
     factories = _opponents(opponents)
     why = None
-    if action_type == "discrete":
+    try:
+        from robozoo.arena import native_lanes  # noqa: F401
+    except ImportError:
+        why = "the batch core, which is not built (reinstall with 'pip install -e .' and a C compiler)"
+    if why is not None:
+        pass
+    elif action_type == "discrete":
         why = "action_type='discrete' (the batch core plays Box actions)"
     elif len(factories) != 1 or _native_bot(factories[0]) is None:
-        why = "its opponents (the batch core plays one opponent: walls, spinbot or sittingduck)"
+        why = "its opponents (the batch core plays one opponent, a sample bot it plays natively)"
     elif infos != "stats":
         why = "infos='rich' (the batch core makes no Python events)"
     elif engine != "native":
         why = "engine='python' (the batch core is native)"
-    else:
-        try:
-            from robozoo.arena import native_lanes  # noqa: F401
-        except ImportError:
-            why = "the batch core, which is not built (reinstall with 'pip install -e .' and a C compiler)"
     if why is None:
         return "batch"
     if core == "batch":

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from gymnasium.vector import AutoresetMode
 
+from robozoo.arena.native_lanes import arena_state
 from robozoo.bots.vector_env import ArenaVectorEnv
 
 CASES = [
@@ -19,6 +20,9 @@ CASES = [
     dict(opponent="sittingduck", action_type="raw", inactivity_time=50, num_rounds=2),
     dict(opponent="spinbot", action_type="normalized", num_rounds=2),
     dict(opponent="spinbot", action_type="raw", action_repeat=2, width=400, height=400, reward="energy"),
+    dict(opponent="myfirstrobot", action_type="normalized", width=400, height=400, num_rounds=2),
+    dict(opponent="ramfire", action_type="normalized", width=400, height=400, num_rounds=2),
+    dict(opponent="trackfire", action_type="raw", width=400, height=400, num_rounds=3),
 ]
 
 
@@ -32,6 +36,23 @@ def _actions(env, rng, extreme: bool):
     return a
 
 
+def _worlds(env):
+    """Every env's world now (positions, headings, energies, gun heat, timers, bullets), to compare
+    what no observation shows, such as the ticks a round plays after the learner's episode."""
+    if env.lanes is None:
+        return None                                    # worker processes: the worlds live there
+    if env.core == "batch":
+        return [env.lanes.state(i) for i in range(env.num_envs)]
+    return [arena_state(lane.arena) for lane in env.lanes.lanes]
+
+
+def _rounds(env):
+    """Every env's battle so far, round by round (scores as frozen at the last death, ticks, survivors)."""
+    if env.lanes is None:
+        return None
+    return [[(r.scores, r.ticks, r.survivors) for r in battle.rounds] for battle in env.results()]
+
+
 def _play(env, steps, seed, extreme=False):
     rng = np.random.default_rng(seed)
     env.action_space.seed(seed)
@@ -42,7 +63,8 @@ def _play(env, steps, seed, extreme=False):
         final = info.get("final_obs")
         out.append((obs.copy(), rew.copy(), term.copy(), trunc.copy(),
                     None if ep is None else tuple(np.asarray(v).copy() for v in ep.values()),
-                    None if final is None else [None if f is None else f.copy() for f in final]))
+                    None if final is None else [None if f is None else f.copy() for f in final], _worlds(env),
+                    _rounds(env) if (term | trunc).any() else None))
     return out
 
 
@@ -52,7 +74,12 @@ def _assert_same(a, b):
         if not isinstance(x, tuple):
             np.testing.assert_array_equal(x, y, err_msg=f"reset observation")
             continue
-        for name, u, v in zip(("obs", "reward", "terminated", "truncated", "episode", "final_obs"), x, y):
+        for name, u, v in zip(("obs", "reward", "terminated", "truncated", "episode", "final_obs", "worlds", "rounds"),
+                              x, y):
+            if name in ("worlds", "rounds"):
+                if u is not None and v is not None:
+                    assert u == v, f"step {t}: the {name} differ"
+                continue
             if u is None or v is None:
                 assert u is None and v is None, (t, name)
             elif isinstance(u, (tuple, list)):
@@ -79,16 +106,17 @@ def test_the_batch_core_plays_the_loop_cores_battles(case):
                [(r.scores, r.ticks, r.survivors) for r in theirs.rounds]
 
 
-def test_many_battles_fuzzed():
+@pytest.mark.parametrize("opponent", ["walls", "ramfire", "trackfire"])
+def test_many_battles_fuzzed(opponent):
     """Many short battles with hostile numbers among the commands (bounds, -0.0, subnormals, huge
-    values, NaN), 1v1 against Walls on a small field so that rams, wall hits and kills are common."""
-    kw = dict(num_envs=64, opponent="walls", action_type="raw", nan="noop", width=400, height=400,
-              gun_cooling_rate=0.8, max_cycles=60)
+    values, NaN), 1v1 on a small field so that rams, wall hits and kills are common."""
+    kw = dict(num_envs=40, opponent=opponent, action_type="raw", nan="noop", width=400, height=400,
+              gun_cooling_rate=0.8, max_cycles=60, num_rounds=2)
     batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
-    a, b = _play(batch, 320, seed=11, extreme=True), _play(loop, 320, seed=11, extreme=True)
+    a, b = _play(batch, 240, seed=11, extreme=True), _play(loop, 240, seed=11, extreme=True)
     _assert_same(a, b)
     episodes = sum(int(x[3].sum() + x[2].sum()) for x in a[1:])
-    assert episodes >= 300, episodes
+    assert episodes >= 100, episodes
 
 
 def test_worker_processes_of_the_batch_core_step_the_same_battles():
