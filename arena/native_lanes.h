@@ -9,8 +9,8 @@
  * re-issued every tick of a step), robot 1 a shipped sample bot played natively:
  *   - Walls (robozoo.bots.standard.walls), a basic Robot, through a small model of the bot API's
  *     blocking calls and event dispatch (robozoo.bots.api: _Peer.process_events, Robot.ahead, ...);
- *   - SpinBot (an AdvancedRobot), MyFirstRobot, RamFire and TrackFire (basic Robots), through the
- *     same model, each statement by statement as its Python source reads;
+ *   - SpinBot, Crazy and Target (AdvancedRobots), MyFirstRobot, RamFire, TrackFire and Fire (basic
+ *     Robots), through the same model, each statement by statement as its Python source reads;
  *   - SittingDuck, which sends nothing.
  * Every double is computed as Python computes it: the same libm calls, no FMA contraction
  * (setup.py's CFLAGS), Python's min/max/% on floats, CPython's math.hypot (vector_norm) and
@@ -284,9 +284,10 @@ static void shuffle_ints(MT *r, int *items, int len) {   /* engine._shuffle */
 
 /* ------------------------------------------------------------------ events (robozoo.arena.events) */
 enum { EV_SCANNED, EV_HIT_BY_BULLET, EV_HIT_WALL, EV_HIT_ROBOT, EV_BULLET_HIT, EV_BULLET_HIT_BULLET,
-       EV_BULLET_MISSED, EV_ROBOT_DEATH, EV_WIN, EV_DEATH, EV_KINDS };
-static const int EV_PRIORITY[EV_KINDS] = {10, 20, 30, 40, 50, 55, 60, 70, 100, -1};
-static const int EV_CRITICAL[EV_KINDS] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1};
+       EV_BULLET_MISSED, EV_ROBOT_DEATH, EV_WIN, EV_DEATH, EV_CUSTOM, EV_KINDS };
+/* EV_CUSTOM: a bot's own Condition come true (robozoo.bots.api.CustomEvent, priority 80) */
+static const int EV_PRIORITY[EV_KINDS] = {10, 20, 30, 40, 50, 55, 60, 70, 100, -1, 80};
+static const int EV_CRITICAL[EV_KINDS] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0};
 typedef struct {
     int kind, time, other, fault;        /* fault: HitRobotEvent.is_my_fault */
     double bearing, distance, energy, heading, velocity;
@@ -746,11 +747,13 @@ static int arena_tick(Arena *a, Intent *const *intents) {
 }
 
 /* ------------------------------------------------------------------ the bot API, for the native sample bots (robozoo.bots.api) */
-enum { BOT_SITTINGDUCK, BOT_WALLS, BOT_SPINBOT, BOT_MYFIRSTROBOT, BOT_RAMFIRE, BOT_TRACKFIRE, BOT_KINDS };
-static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1, 0, 0, 0};         /* AdvancedRobot or a basic Robot */
-static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1, 1, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
-enum { FR_RUN, FR_SCANNED, FR_HIT_ROBOT, FR_HIT_BY_BULLET, FR_WIN };   /* a handler running: run() or an on_* */
-enum { CALL_NONE, CALL_AHEAD, CALL_TURN, CALL_GUN, CALL_FIRE, CALL_SCAN };
+enum { BOT_SITTINGDUCK, BOT_WALLS, BOT_SPINBOT, BOT_MYFIRSTROBOT, BOT_RAMFIRE, BOT_TRACKFIRE, BOT_FIRE, BOT_CRAZY,
+       BOT_TARGET, BOT_KINDS };
+static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1, 0, 0, 0, 0, 1, 1};         /* AdvancedRobot or a basic Robot */
+static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1, 1, 1, 1, 1, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
+enum { FR_RUN, FR_SCANNED, FR_HIT_ROBOT, FR_HIT_BY_BULLET, FR_WIN, FR_HIT_WALL, FR_CUSTOM };   /* run() or an on_* */
+/* the blocking calls (CALL_WAIT_TURN: wait_for(turn_remaining == 0); CALL_IDLE: run() has returned, the robot idles) */
+enum { CALL_NONE, CALL_AHEAD, CALL_TURN, CALL_GUN, CALL_FIRE, CALL_SCAN, CALL_WAIT_TURN, CALL_IDLE };
 enum { ST_STATEMENT, ST_RESUMED, ST_DISPATCH, ST_AFTER_TICK };
 #define NO_PRIORITY (-1000000000)
 
@@ -774,6 +777,9 @@ typedef struct {
     Frame frames[NL_FRAMES]; int depth;
     int peek; double move_amount;                /* Walls's own fields */
     int turn_direction;                          /* RamFire's */
+    int dist;                                    /* Fire's sidestep */
+    int moving_forward;                          /* Crazy's */
+    int has_condition; double trigger;           /* Target's custom event and its energy trigger */
     int overflow;
 } Bot;
 
@@ -812,11 +818,21 @@ static void purge_queue(Bot *bot) {                                /* EventQueue
     bot->nq = k;
 }
 static int handler_of(int bot_kind, int ev_kind) {      /* the bot's on_* for this event, -1: none */
-    if (ev_kind == EV_SCANNED) return BOT_PROGRAM[bot_kind] ? FR_SCANNED : -1;
     switch (bot_kind) {
-    case BOT_WALLS: case BOT_SPINBOT: case BOT_RAMFIRE: return ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : -1;
-    case BOT_MYFIRSTROBOT: return ev_kind == EV_HIT_BY_BULLET ? FR_HIT_BY_BULLET : -1;
-    case BOT_TRACKFIRE: return ev_kind == EV_WIN ? FR_WIN : -1;
+    case BOT_WALLS: case BOT_SPINBOT: case BOT_RAMFIRE:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : -1;
+    case BOT_MYFIRSTROBOT:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_HIT_BY_BULLET ? FR_HIT_BY_BULLET : -1;
+    case BOT_TRACKFIRE:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_WIN ? FR_WIN : -1;
+    case BOT_FIRE:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_HIT_BY_BULLET ? FR_HIT_BY_BULLET
+             : ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : -1;
+    case BOT_CRAZY:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_HIT_WALL ? FR_HIT_WALL
+             : ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : -1;
+    case BOT_TARGET:
+        return ev_kind == EV_CUSTOM ? FR_CUSTOM : -1;
     }
     return -1;
 }
@@ -853,6 +869,8 @@ static int call_done(Bot *bot, Frame *f) {
     case CALL_AHEAD: return bot->cmd.distance == 0.0;
     case CALL_TURN: return bot->cmd.body_turn == 0.0;
     case CALL_GUN: return bot->cmd.gun_turn == 0.0;
+    case CALL_WAIT_TURN: return bot->cmd.body_turn == 0.0;
+    case CALL_IDLE: return 0;
     case CALL_SCAN:
         if (f->scan_was >= 0) { bot->rescan_was = -1; if (!f->scan_was) bot->interruptible_scanned = 0; }
         return 1;
@@ -991,6 +1009,72 @@ static int trackfire_statement(Bot *bot, Frame *f) {
     }
     return 0;
 }
+/* Fire (robozoo.bots.standard.fire), a basic Robot */
+static int fire_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:                                     /* while True: turn_gun_right(5) */
+        f->pc = 0; start_call(bot, f, CALL_GUN, 5.0); return 1;
+    case FR_SCANNED:                                 /* fire(3) when close and strong, else fire(1); then scan() */
+        switch (f->pc) {
+        case 0: f->pc = 1;
+                start_call(bot, f, CALL_FIRE, (f->event.distance < 50 && bot->st_energy > 50) ? 3.0 : 1.0); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_SCAN, 0.0); return 1;
+        }
+        return 0;
+    case FR_HIT_BY_BULLET:                           /* turn across the bullet's line, step aside, scan */
+        switch (f->pc) {
+        case 0: f->pc = 1; start_call(bot, f, CALL_TURN, normalize(90 - (bot->st_heading - f->event.heading))); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_AHEAD, (double)bot->dist); return 1;
+        case 2: bot->dist *= -1; f->pc = 3; start_call(bot, f, CALL_SCAN, 0.0); return 1;
+        }
+        return 0;
+    case FR_HIT_ROBOT:                               /* gun onto the rammer, fire(3) */
+        switch (f->pc) {
+        case 0: f->pc = 1; start_call(bot, f, CALL_GUN, normalize(f->event.bearing + bot->st_heading - bot->st_gun_heading)); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_FIRE, 3.0); return 1;
+        }
+        return 0;
+    }
+    return 0;
+}
+/* Crazy (robozoo.bots.standard.crazy), an AdvancedRobot */
+static void crazy_reverse_direction(Bot *bot) {
+    if (bot->moving_forward) { bot->cmd.distance = -40000.0; bot->moving_forward = 0; }
+    else { bot->cmd.distance = 40000.0; bot->moving_forward = 1; }
+}
+static int crazy_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:        /* while True: set_ahead(40000); set_turn_right(90), wait; set_turn_left(180), wait; set_turn_right(180), wait */
+        switch (f->pc) {
+        case 0: bot->cmd.distance = 40000.0; bot->moving_forward = 1; bot->cmd.body_turn = 90.0;
+                f->pc = 1; start_call(bot, f, CALL_WAIT_TURN, 0.0); return 1;
+        case 1: bot->cmd.body_turn = -180.0; f->pc = 2; start_call(bot, f, CALL_WAIT_TURN, 0.0); return 1;
+        case 2: bot->cmd.body_turn = 180.0; f->pc = 0; start_call(bot, f, CALL_WAIT_TURN, 0.0); return 1;
+        }
+        return 0;
+    case FR_HIT_WALL: crazy_reverse_direction(bot); return 0;
+    case FR_SCANNED:
+        if (f->pc == 0) { f->pc = 1; start_call(bot, f, CALL_FIRE, 1.0); return 1; }
+        return 0;
+    case FR_HIT_ROBOT: if (f->event.fault) crazy_reverse_direction(bot); return 0;
+    }
+    return 0;
+}
+/* Target (robozoo.bots.standard.target), an AdvancedRobot: a custom event when its energy falls to the trigger */
+static int target_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:                                     /* add_custom_event(energy <= trigger); run() returns */
+        if (f->pc == 0) { bot->has_condition = 1; f->pc = 1; start_call(bot, f, CALL_IDLE, 0.0); return 1; }
+        return 0;
+    case FR_CUSTOM:                                  /* trigger -= 20; turn_left(65); ahead(100) */
+        switch (f->pc) {
+        case 0: bot->trigger -= 20; f->pc = 1; start_call(bot, f, CALL_TURN, -65.0); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_AHEAD, 100.0); return 1;
+        }
+        return 0;
+    }
+    return 0;
+}
 static int bot_statement(Bot *bot, Frame *f, double width, double height) {
     switch (bot->kind) {
     case BOT_WALLS: return walls_statement(bot, f, width, height);
@@ -998,6 +1082,9 @@ static int bot_statement(Bot *bot, Frame *f, double width, double height) {
     case BOT_MYFIRSTROBOT: return myfirstrobot_statement(bot, f);
     case BOT_RAMFIRE: return ramfire_statement(bot, f);
     case BOT_TRACKFIRE: return trackfire_statement(bot, f);
+    case BOT_FIRE: return fire_statement(bot, f);
+    case BOT_CRAZY: return crazy_statement(bot, f);
+    case BOT_TARGET: return target_statement(bot, f);
     }
     return 0;
 }
@@ -1025,8 +1112,16 @@ static void bot_advance(Bot *bot, double width, double height) {
             pop_frame(bot, 0);
             break;
         case ST_RESUMED:                                                /* _tick after its yield */
-            f->state = bot->nq ? ST_DISPATCH : ST_AFTER_TICK;
-            if (bot->nq) purge_queue(bot);                              /* process_events' entry */
+            f->state = (bot->nq || bot->has_condition) ? ST_DISPATCH : ST_AFTER_TICK;
+            if (f->state == ST_DISPATCH) {                              /* process_events' entry */
+                purge_queue(bot);
+                if (bot->has_condition && bot->st_energy <= bot->trigger) {   /* Target's Condition.test() */
+                    Event *e;
+                    if (bot->nq >= NL_QUEUE) { bot->overflow = 1; return; }
+                    e = &bot->queue[bot->nq++];
+                    memset(e, 0, sizeof *e); e->kind = EV_CUSTOM; e->time = bot->st_time;
+                }
+            }
             break;
         case ST_DISPATCH: {                                             /* process_events' loop */
             int p, h; Event e;
@@ -1070,7 +1165,7 @@ static void bot_start_round(Bot *bot, const Arena *a, const Body *b) {
     intent_defaults(&bot->cmd);
     bot_status(bot, a, b);
     bot->top_priority = NO_PRIORITY;
-    bot->turn_direction = 1;
+    bot->turn_direction = 1; bot->dist = 50; bot->trigger = 80.0;      /* the bots' __init__ */
     bot->alive_program = 1;
     bot->depth = 1;
     bot->frames[0].kind = FR_RUN; bot->frames[0].state = ST_STATEMENT; bot->frames[0].scan_was = -1;

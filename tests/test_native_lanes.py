@@ -23,6 +23,9 @@ CASES = [
     dict(opponent="myfirstrobot", action_type="normalized", width=400, height=400, num_rounds=2),
     dict(opponent="ramfire", action_type="normalized", width=400, height=400, num_rounds=2),
     dict(opponent="trackfire", action_type="raw", width=400, height=400, num_rounds=3),
+    dict(opponent="fire", action_type="raw", width=400, height=400, gun_cooling_rate=0.8, num_rounds=2),
+    dict(opponent="crazy", action_type="normalized", width=400, height=400, num_rounds=2),
+    dict(opponent="target", action_type="raw", width=400, height=400, gun_cooling_rate=0.8, num_rounds=3),
 ]
 
 
@@ -106,7 +109,7 @@ def test_the_batch_core_plays_the_loop_cores_battles(case):
                [(r.scores, r.ticks, r.survivors) for r in theirs.rounds]
 
 
-@pytest.mark.parametrize("opponent", ["walls", "ramfire", "trackfire"])
+@pytest.mark.parametrize("opponent", ["walls", "ramfire", "trackfire", "target"])
 def test_many_battles_fuzzed(opponent):
     """Many short battles with hostile numbers among the commands (bounds, -0.0, subnormals, huge
     values, NaN), 1v1 on a small field so that rams, wall hits and kills are common."""
@@ -134,13 +137,14 @@ def test_auto_picks_the_batch_core_only_where_it_plays_the_same_bot():
     assert ArenaVectorEnv(opponent="walls").core == "batch"
     assert ArenaVectorEnv(opponent="sample.Walls").core == "batch"          # Robocode's class name
     assert ArenaVectorEnv(opponent="spinbot").core == "batch"
-    assert ArenaVectorEnv(opponent="crazy").core == "loop"
+    assert ArenaVectorEnv(opponent="crazy").core == "batch"
+    assert ArenaVectorEnv(opponent="corners").core == "loop"
     assert ArenaVectorEnv(opponent="walls", action_type="discrete").core == "loop"
     assert ArenaVectorEnv(opponents=["walls", "walls"]).core == "loop"
     assert ArenaVectorEnv(opponent="walls", infos="rich").core == "loop"
     assert ArenaVectorEnv(opponent="walls", engine="python").core == "loop"
     with pytest.raises(ValueError, match=r"^core='batch' does not take its opponents .* use core='loop'"):
-        ArenaVectorEnv(opponent="crazy", core="batch")
+        ArenaVectorEnv(opponent="corners", core="batch")
     with pytest.raises(ValueError, match=r"^core='fast' is not one of"):
         ArenaVectorEnv(opponent="walls", core="fast")
 
@@ -151,7 +155,7 @@ def test_threads_of_the_batch_core_play_the_same_battles():
     one, two = ArenaVectorEnv(**kw), ArenaVectorEnv(num_threads=2, **kw)
     _assert_same(_play(one, 150, seed=2), _play(two, 150, seed=2))
     with pytest.raises(ValueError, match=r"^num_threads=2 needs the batch core .* use num_workers"):
-        ArenaVectorEnv(opponent="crazy", num_threads=2)
+        ArenaVectorEnv(opponent="corners", num_threads=2)
 
 
 def test_a_battle_seed_is_pythons_random_seed():
