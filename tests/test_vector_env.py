@@ -138,8 +138,7 @@ def test_a_lane_is_the_single_env(mode):
         if term_s or trunc_s:
             assert info["_episode"][0] and info["episode"]["won"][0] == info_s["won"]
             ended = 1
-            if venv.lanes.lanes[0].arena.round_num + 1 >= 1:
-                break            # a new battle would draw its seed from each env's own RNG
+            break                # one round a battle: a new battle would draw its seed from each env's own RNG
 
 
 def test_make_vec_the_gymnasium_way():
