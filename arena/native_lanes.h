@@ -9,8 +9,9 @@
  * re-issued every tick of a step), robot 1 a shipped sample bot played natively:
  *   - Walls (robozoo.bots.standard.walls), a basic Robot, through a small model of the bot API's
  *     blocking calls and event dispatch (robozoo.bots.api: _Peer.process_events, Robot.ahead, ...);
- *   - SpinBot, Crazy and Target (AdvancedRobots), MyFirstRobot, RamFire, TrackFire and Fire (basic
- *     Robots), through the same model, each statement by statement as its Python source reads;
+ *   - SpinBot, Crazy, Target and VelociRobot (AdvancedRobots), MyFirstRobot, RamFire, TrackFire, Fire,
+ *     Tracker and Corners (basic Robots), through the same model, statement by statement as its
+ *     Python source reads;
  *   - SittingDuck, which sends nothing.
  * Every double is computed as Python computes it: the same libm calls, no FMA contraction
  * (setup.py's CFLAGS), Python's min/max/% on floats, CPython's math.hypot (vector_norm) and
@@ -748,12 +749,13 @@ static int arena_tick(Arena *a, Intent *const *intents) {
 
 /* ------------------------------------------------------------------ the bot API, for the native sample bots (robozoo.bots.api) */
 enum { BOT_SITTINGDUCK, BOT_WALLS, BOT_SPINBOT, BOT_MYFIRSTROBOT, BOT_RAMFIRE, BOT_TRACKFIRE, BOT_FIRE, BOT_CRAZY,
-       BOT_TARGET, BOT_KINDS };
-static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1, 0, 0, 0, 0, 1, 1};         /* AdvancedRobot or a basic Robot */
-static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1, 1, 1, 1, 1, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
+       BOT_TARGET, BOT_TRACKER, BOT_CORNERS, BOT_VELOCIROBOT, BOT_KINDS };
+static const int BOT_ADVANCED[BOT_KINDS] = {1, 0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1};         /* AdvancedRobot or a basic Robot */
+static const int BOT_PROGRAM[BOT_KINDS] = {0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};          /* a program to run (SittingDuck's run() returns at once) */
 enum { FR_RUN, FR_SCANNED, FR_HIT_ROBOT, FR_HIT_BY_BULLET, FR_WIN, FR_HIT_WALL, FR_CUSTOM };   /* run() or an on_* */
 /* the blocking calls (CALL_WAIT_TURN: wait_for(turn_remaining == 0); CALL_IDLE: run() has returned, the robot idles) */
-enum { CALL_NONE, CALL_AHEAD, CALL_TURN, CALL_GUN, CALL_FIRE, CALL_SCAN, CALL_WAIT_TURN, CALL_IDLE };
+enum { CALL_NONE, CALL_AHEAD, CALL_TURN, CALL_GUN, CALL_FIRE, CALL_SCAN, CALL_WAIT_TURN, CALL_IDLE, CALL_STOP, CALL_RESUME,
+       CALL_TICK };      /* CALL_TICK: execute(), one tick */
 enum { ST_STATEMENT, ST_RESUMED, ST_DISPATCH, ST_AFTER_TICK };
 #define NO_PRIORITY (-1000000000)
 
@@ -780,12 +782,20 @@ typedef struct {
     int dist;                                    /* Fire's sidestep */
     int moving_forward;                          /* Crazy's */
     int has_condition; double trigger;           /* Target's custom event and its energy trigger */
+    int count, tracking; double gun_turn_amt;    /* Tracker's */
+    int opponents, stop_when_see_robot, gun_increment, loop_i;   /* Corners's ... */
+    int battle_corner;                           /* ... and its corner, kept for the battle (self.battle.corner) */
+    int stopped_valid; double stopped[4], last_saved[4];   /* stop()'s saved movement; last_saved outlives a round */
+    int st_others;
+    int turn_counter; double velocity_rate, turn_rate, gun_rotation_rate, radar_rotation_rate;   /* VelociRobot's */
     int overflow;
 } Bot;
 
 static void bot_status(Bot *bot, const Arena *a, const Body *b) {
     bot->st_heading = b->heading; bot->st_gun_heading = b->gun_heading; bot->st_radar_heading = b->radar_heading;
     bot->st_energy = b->energy; bot->st_gun_heat = b->gun_heat; bot->st_time = a->time;
+    bot->st_others = 0;
+    for (int i = 0; i < a->n; i++) if (a->bodies[i].alive && &a->bodies[i] != b) bot->st_others++;
 }
 /* _Peer.update: the new status, the remaining amounts, and the tick's events */
 static void bot_update(Bot *bot, const Arena *a, const Body *b, const Events *evs) {
@@ -833,6 +843,13 @@ static int handler_of(int bot_kind, int ev_kind) {      /* the bot's on_* for th
              : ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : -1;
     case BOT_TARGET:
         return ev_kind == EV_CUSTOM ? FR_CUSTOM : -1;
+    case BOT_TRACKER:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_HIT_ROBOT ? FR_HIT_ROBOT : ev_kind == EV_WIN ? FR_WIN : -1;
+    case BOT_CORNERS:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : -1;
+    case BOT_VELOCIROBOT:
+        return ev_kind == EV_SCANNED ? FR_SCANNED : ev_kind == EV_HIT_BY_BULLET ? FR_HIT_BY_BULLET
+             : ev_kind == EV_HIT_WALL ? FR_HIT_WALL : -1;
     }
     return -1;
 }
@@ -853,6 +870,21 @@ static void start_call(Bot *bot, Frame *f, int call, double amount) {
     case CALL_TURN: bot->cmd.body_turn = amount; break;
     case CALL_GUN: bot->cmd.gun_turn = amount; break;
     case CALL_FIRE: set_fire(bot, amount); break;
+    case CALL_STOP:                                   /* Robot.set_stop */
+        if (!bot->stopped_valid) {
+            bot->stopped_valid = 1;
+            bot->stopped[0] = bot->last_saved[0] = bot->cmd.distance; bot->stopped[1] = bot->last_saved[1] = bot->cmd.body_turn;
+            bot->stopped[2] = bot->last_saved[2] = bot->cmd.gun_turn; bot->stopped[3] = bot->last_saved[3] = bot->cmd.radar_turn;
+        }
+        bot->cmd.distance = bot->cmd.body_turn = bot->cmd.gun_turn = bot->cmd.radar_turn = 0.0;
+        break;
+    case CALL_RESUME:                                 /* Robot.set_resume */
+        if (bot->stopped_valid) {
+            bot->cmd.distance = bot->stopped[0]; bot->cmd.body_turn = bot->stopped[1];
+            bot->cmd.gun_turn = bot->stopped[2]; bot->cmd.radar_turn = bot->stopped[3];
+            bot->stopped_valid = 0;
+        }
+        break;
     case CALL_SCAN:
         bot->cmd.scan = 1;
         if (bot->top_priority != EV_PRIORITY[EV_SCANNED]) { f->scan_was = -1; break; }
@@ -1075,6 +1107,129 @@ static int target_statement(Bot *bot, Frame *f) {
     }
     return 0;
 }
+/* Tracker (robozoo.bots.standard.tracker), a basic Robot (in 1v1 the one rival is always the tracked one) */
+static int tracker_statement(Bot *bot, Frame *f) {
+    const Event *e = &f->event;
+    switch (f->kind) {
+    case FR_RUN:
+        switch (f->pc) {
+        case 0: bot->cmd.adjust_gun = 1;                  /* set_adjust_gun_for_robot_turn(True) */
+                f->pc = 2; start_call(bot, f, CALL_GUN, bot->gun_turn_amt); return 1;
+        case 2: bot->count += 1;                          /* the search sweep, wider after a while */
+                if (bot->count > 2) bot->gun_turn_amt = -10.0;
+                if (bot->count > 5) bot->gun_turn_amt = 10.0;
+                if (bot->count > 11) bot->tracking = 0;
+                f->pc = 2; start_call(bot, f, CALL_GUN, bot->gun_turn_amt); return 1;
+        }
+        return 0;
+    case FR_SCANNED:
+        switch (f->pc) {
+        case 0: bot->tracking = 1; bot->count = 0;
+                bot->gun_turn_amt = normalize(e->bearing + bot->st_heading - bot->st_radar_heading);
+                f->pc = e->distance > 150 ? 1 : 10;
+                start_call(bot, f, CALL_GUN, bot->gun_turn_amt); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_TURN, e->bearing); return 1;        /* far: drive up to it */
+        case 2: f->pc = 3; start_call(bot, f, CALL_AHEAD, e->distance - 140); return 1;
+        case 10: f->pc = 11; start_call(bot, f, CALL_FIRE, 3.0); return 1;             /* near: fire hard */
+        case 11: f->pc = 12;
+                 if (e->distance < 100) {
+                     start_call(bot, f, CALL_AHEAD, (-90 < e->bearing && e->bearing <= 90) ? -40.0 : 40.0); return 1;
+                 }
+                 /* fall through */
+        case 12: f->pc = 13; start_call(bot, f, CALL_SCAN, 0.0); return 1;
+        }
+        return 0;
+    case FR_HIT_ROBOT:
+        switch (f->pc) {
+        case 0: bot->tracking = 1;
+                bot->gun_turn_amt = normalize(e->bearing + bot->st_heading - bot->st_radar_heading);
+                f->pc = 1; start_call(bot, f, CALL_GUN, bot->gun_turn_amt); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_FIRE, 3.0); return 1;
+        case 2: f->pc = 3; start_call(bot, f, CALL_AHEAD, -50.0); return 1;
+        }
+        return 0;
+    case FR_WIN:                                          /* 50 times: turn_right(30); turn_left(30) */
+        switch (f->pc) {
+        case 0: if (f->value >= 50) return 0;
+                f->pc = 1; start_call(bot, f, CALL_TURN, 30.0); return 1;
+        case 1: f->value += 1; f->pc = 0; start_call(bot, f, CALL_TURN, -30.0); return 1;
+        }
+        return 0;
+    }
+    return 0;
+}
+/* Corners (robozoo.bots.standard.corners), a basic Robot: its corner is kept for the battle */
+static inline double corners_fire_power(const Bot *bot, double distance) {      /* smart_fire */
+    if (distance > 200 || bot->st_energy < 15) return 1.0;
+    if (distance > 50) return 2.0;
+    return 3.0;
+}
+static int corners_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:
+        switch (f->pc) {
+        case 0: bot->opponents = bot->st_others;                                   /* go_corner() */
+                bot->stop_when_see_robot = 0;
+                f->pc = 1; start_call(bot, f, CALL_TURN, normalize(bot->battle_corner - bot->st_heading)); return 1;
+        case 1: bot->stop_when_see_robot = 1; f->pc = 2; start_call(bot, f, CALL_AHEAD, 5000.0); return 1;
+        case 2: f->pc = 3; start_call(bot, f, CALL_TURN, -90.0); return 1;
+        case 3: f->pc = 4; start_call(bot, f, CALL_AHEAD, 5000.0); return 1;
+        case 4: f->pc = 5; start_call(bot, f, CALL_GUN, -90.0); return 1;
+        case 5: bot->gun_increment = 3; bot->loop_i = 0;                              /* the sweep: 30 steps each way */
+                /* fall through */
+        case 6: if (bot->loop_i >= 30) { bot->gun_increment *= -1; bot->loop_i = 0; }
+                bot->loop_i += 1;
+                f->pc = 6; start_call(bot, f, CALL_GUN, -(double)bot->gun_increment); return 1;
+        }
+        return 0;
+    case FR_SCANNED:
+        switch (f->pc) {
+        case 0: if (!bot->stop_when_see_robot) { f->pc = 9; start_call(bot, f, CALL_FIRE, corners_fire_power(bot, f->event.distance)); return 1; }
+                f->pc = 1; start_call(bot, f, CALL_STOP, 0.0); return 1;
+        case 1: f->pc = 2; start_call(bot, f, CALL_FIRE, corners_fire_power(bot, f->event.distance)); return 1;
+        case 2: f->pc = 3; start_call(bot, f, CALL_SCAN, 0.0); return 1;
+        case 3: f->pc = 4; start_call(bot, f, CALL_RESUME, 0.0); return 1;
+        }
+        return 0;
+    }
+    return 0;
+}
+/* Corners.on_death: after a bad round, the next corner */
+static void corners_died(Bot *bot) {
+    int corner;
+    if (bot->opponents == 0) return;
+    if ((double)(bot->opponents - bot->st_others) / (double)bot->opponents < 0.75) {
+        corner = bot->battle_corner + 90;
+        bot->battle_corner = corner == 270 ? -90 : corner;
+    }
+}
+/* VelociRobot (robozoo.bots.standard.velocirobot), a RateControlRobot (robozoo.bots.ratecontrol) */
+static void ratecontrol_execute(Bot *bot) {           /* RateControlRobot.execute: the rates as commands */
+    bot->cmd.max_velocity = pmin(fabs(bot->velocity_rate), MAX_VELOCITY);
+    if (bot->velocity_rate > 0) bot->cmd.distance = INFINITY;
+    else if (bot->velocity_rate < 0) bot->cmd.distance = -INFINITY;
+    else bot->cmd.distance = 0.0;
+    bot->cmd.gun_turn = bot->gun_rotation_rate;
+    bot->cmd.radar_turn = bot->radar_rotation_rate;
+    bot->cmd.body_turn = bot->turn_rate;
+}
+static int velocirobot_statement(Bot *bot, Frame *f) {
+    switch (f->kind) {
+    case FR_RUN:
+        if (f->pc == 0) { bot->gun_rotation_rate = 15.0; f->pc = 1; }
+        if (bot->turn_counter % 64 == 0) { bot->turn_rate = 0.0; bot->velocity_rate = 4.0; }   /* straight, forward at 4 */
+        if (bot->turn_counter % 64 == 32) bot->velocity_rate = -6.0;                            /* backward at 6 */
+        bot->turn_counter += 1;
+        ratecontrol_execute(bot);
+        start_call(bot, f, CALL_TICK, 0.0); return 1;
+    case FR_SCANNED:
+        if (f->pc == 0) { f->pc = 1; start_call(bot, f, CALL_FIRE, 1.0); return 1; }
+        return 0;
+    case FR_HIT_BY_BULLET: bot->turn_rate = 5.0; return 0;
+    case FR_HIT_WALL: bot->velocity_rate = -bot->velocity_rate; return 0;
+    }
+    return 0;
+}
 static int bot_statement(Bot *bot, Frame *f, double width, double height) {
     switch (bot->kind) {
     case BOT_WALLS: return walls_statement(bot, f, width, height);
@@ -1085,6 +1240,9 @@ static int bot_statement(Bot *bot, Frame *f, double width, double height) {
     case BOT_FIRE: return fire_statement(bot, f);
     case BOT_CRAZY: return crazy_statement(bot, f);
     case BOT_TARGET: return target_statement(bot, f);
+    case BOT_TRACKER: return tracker_statement(bot, f);
+    case BOT_CORNERS: return corners_statement(bot, f);
+    case BOT_VELOCIROBOT: return velocirobot_statement(bot, f);
     }
     return 0;
 }
@@ -1159,13 +1317,18 @@ static void bot_advance(Bot *bot, double width, double height) {
 }
 /* BotDriver.start_round: a fresh robot object and peer; run its code up to its first tick */
 static void bot_start_round(Bot *bot, const Arena *a, const Body *b) {
-    int keep = bot->interruptible_scanned, kind = bot->kind;
+    int keep = bot->interruptible_scanned, kind = bot->kind, corner = bot->battle_corner, k;
+    double saved[4];
+    for (k = 0; k < 4; k++) saved[k] = bot->last_saved[k];
     memset(bot, 0, sizeof *bot);
-    bot->kind = kind; bot->interruptible_scanned = keep; bot->rescan_was = -1;
+    bot->kind = kind; bot->interruptible_scanned = keep; bot->rescan_was = -1; bot->battle_corner = corner;
+    /* Robocode starts every round stopped, with the movement the last stop() saved (issue 12) */
+    for (k = 0; k < 4; k++) bot->last_saved[k] = bot->stopped[k] = saved[k];
+    bot->stopped_valid = 1;
     intent_defaults(&bot->cmd);
     bot_status(bot, a, b);
     bot->top_priority = NO_PRIORITY;
-    bot->turn_direction = 1; bot->dist = 50; bot->trigger = 80.0;      /* the bots' __init__ */
+    bot->turn_direction = 1; bot->dist = 50; bot->trigger = 80.0; bot->gun_turn_amt = 10.0;   /* the bots' __init__ */
     bot->alive_program = 1;
     bot->depth = 1;
     bot->frames[0].kind = FR_RUN; bot->frames[0].state = ST_STATEMENT; bot->frames[0].scan_was = -1;
@@ -1174,6 +1337,7 @@ static void bot_start_round(Bot *bot, const Arena *a, const Body *b) {
 /* BotDriver.died: a robot that dies inside scan() from on_scanned_robot still restores the flag */
 static void bot_died(Bot *bot) {
     if (bot->rescan_was == 0) bot->interruptible_scanned = 0;
+    if (bot->kind == BOT_CORNERS) corners_died(bot);
     bot->alive_program = 0;
 }
 
@@ -1261,6 +1425,7 @@ static int round_tick(Lane *lane) {
     } else if (!lane->opponent_dead) {
         lane->opponent_dead = 1;
         lane->intents[1] = NULL;
+        bot_status(&lane->bot, a, b);                 /* BotDriver.died: the status of its death, then on_death */
         bot_died(&lane->bot);
     }
     return 0;

@@ -62,7 +62,7 @@ cdef extern from "native_lanes.h":
     int lane_restart_round(Lanes *L, int i) nogil
     int lane_step(Lanes *L, int i, const double *act) nogil
 
-BOTS = {"sittingduck": 0, "walls": 1, "spinbot": 2, "myfirstrobot": 3, "ramfire": 4, "trackfire": 5, "fire": 6, "crazy": 7, "target": 8}
+BOTS = {"sittingduck": 0, "walls": 1, "spinbot": 2, "myfirstrobot": 3, "ramfire": 4, "trackfire": 5, "fire": 6, "crazy": 7, "target": 8, "tracker": 9, "corners": 10, "velocirobot": 11}
 _ERRORS = {-1: "out of memory for bullets", -2: "more events in one tick than the core holds",
            -3: "the native opponent's event queue or handlers overflowed"}
 

@@ -27,8 +27,8 @@ num_workers     1             processes that step the envs (each a share of them
                               memory; one per core pays): 1 steps them in this process
 core            "auto"        ``"batch"``: the C core of ``robozoo.arena.native_lanes`` steps
                               every env in one call, with the opponent played natively (a Box
-                              ``action_type``, one opponent: a sample bot but corners,
-                              tracker and velocirobot; infos
+                              ``action_type``, one opponent: any of the 12 sample bots;
+                              infos
                               ``"stats"``); ``"loop"``: each env's round loop with the bot's own
                               Python code (any bot, any action type); ``"auto"``: ``"batch"``
                               where it applies and is built, else ``"loop"``. Both play the same

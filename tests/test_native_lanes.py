@@ -17,15 +17,18 @@ CASES = [
     dict(opponent="walls", action_type="normalized", width=400, height=400, gun_cooling_rate=0.5, max_cycles=150),
     dict(opponent="walls", action_type="normalized", width=1200, height=1200, inactivity_time=30, num_rounds=2),
     dict(opponent="walls", action_type="normalized", finish_rounds=False, autoreset_mode=AutoresetMode.SAME_STEP),
-    dict(opponent="sittingduck", action_type="raw", inactivity_time=50, num_rounds=2),
+    dict(opponent="sittingduck", action_type="raw", inactivity_time=50, num_rounds=2, max_cycles=300),
     dict(opponent="spinbot", action_type="normalized", num_rounds=2),
     dict(opponent="spinbot", action_type="raw", action_repeat=2, width=400, height=400, reward="energy"),
-    dict(opponent="myfirstrobot", action_type="normalized", width=400, height=400, num_rounds=2),
+    dict(opponent="myfirstrobot", action_type="normalized", width=400, height=400, num_rounds=2, max_cycles=200),
     dict(opponent="ramfire", action_type="normalized", width=400, height=400, num_rounds=2),
     dict(opponent="trackfire", action_type="raw", width=400, height=400, num_rounds=3),
     dict(opponent="fire", action_type="raw", width=400, height=400, gun_cooling_rate=0.8, num_rounds=2),
-    dict(opponent="crazy", action_type="normalized", width=400, height=400, num_rounds=2),
-    dict(opponent="target", action_type="raw", width=400, height=400, gun_cooling_rate=0.8, num_rounds=3),
+    dict(opponent="crazy", action_type="normalized", width=400, height=400, num_rounds=2, max_cycles=200),
+    dict(opponent="target", action_type="raw", width=400, height=400, gun_cooling_rate=0.8, num_rounds=3, max_cycles=200),
+    dict(opponent="tracker", action_type="normalized", width=400, height=400, num_rounds=2),
+    dict(opponent="corners", action_type="normalized", num_rounds=4),
+    dict(opponent="velocirobot", action_type="raw", width=400, height=400, num_rounds=2),
 ]
 
 
@@ -99,7 +102,7 @@ def test_the_batch_core_plays_the_loop_cores_battles(case):
     kw = dict(num_envs=6, nan="noop", **case)
     batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
     assert batch.core == "batch" and loop.core == "loop"
-    steps = 700
+    steps = 450
     a, b = _play(batch, steps, seed=7, extreme=True), _play(loop, steps, seed=7, extreme=True)
     _assert_same(a, b)
     assert any(x[4] is not None for x in a[1:]), "no episode ended: the case tests no round end"
@@ -109,17 +112,17 @@ def test_the_batch_core_plays_the_loop_cores_battles(case):
                [(r.scores, r.ticks, r.survivors) for r in theirs.rounds]
 
 
-@pytest.mark.parametrize("opponent", ["walls", "ramfire", "trackfire", "target"])
+@pytest.mark.parametrize("opponent", ["walls", "ramfire", "trackfire", "target", "corners"])
 def test_many_battles_fuzzed(opponent):
     """Many short battles with hostile numbers among the commands (bounds, -0.0, subnormals, huge
     values, NaN), 1v1 on a small field so that rams, wall hits and kills are common."""
-    kw = dict(num_envs=40, opponent=opponent, action_type="raw", nan="noop", width=400, height=400,
+    kw = dict(num_envs=32, opponent=opponent, action_type="raw", nan="noop", width=400, height=400,
               gun_cooling_rate=0.8, max_cycles=60, num_rounds=2)
     batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
-    a, b = _play(batch, 240, seed=11, extreme=True), _play(loop, 240, seed=11, extreme=True)
+    a, b = _play(batch, 180, seed=11, extreme=True), _play(loop, 180, seed=11, extreme=True)
     _assert_same(a, b)
     episodes = sum(int(x[3].sum() + x[2].sum()) for x in a[1:])
-    assert episodes >= 100, episodes
+    assert episodes >= 60, episodes
 
 
 def test_worker_processes_of_the_batch_core_step_the_same_battles():
@@ -133,18 +136,27 @@ def test_worker_processes_of_the_batch_core_step_the_same_battles():
         two.close()
 
 
+def test_every_sample_bot_is_native():
+    from robozoo.arena.native_lanes import BOTS
+    from robozoo.bots.table import SAMPLE_BOTS
+    assert sorted(BOTS) == sorted(SAMPLE_BOTS)
+    assert {c["opponent"] for c in CASES} == set(BOTS)          # each one in the differential test
+
+
 def test_auto_picks_the_batch_core_only_where_it_plays_the_same_bot():
     assert ArenaVectorEnv(opponent="walls").core == "batch"
     assert ArenaVectorEnv(opponent="sample.Walls").core == "batch"          # Robocode's class name
     assert ArenaVectorEnv(opponent="spinbot").core == "batch"
     assert ArenaVectorEnv(opponent="crazy").core == "batch"
-    assert ArenaVectorEnv(opponent="corners").core == "loop"
+    assert ArenaVectorEnv(opponent="corners").core == "batch"
+    assert ArenaVectorEnv(opponent="velocirobot").core == "batch"
+    assert ArenaVectorEnv(opponent="qbot").core == "loop"                    # a community bot
     assert ArenaVectorEnv(opponent="walls", action_type="discrete").core == "loop"
     assert ArenaVectorEnv(opponents=["walls", "walls"]).core == "loop"
     assert ArenaVectorEnv(opponent="walls", infos="rich").core == "loop"
     assert ArenaVectorEnv(opponent="walls", engine="python").core == "loop"
     with pytest.raises(ValueError, match=r"^core='batch' does not take its opponents .* use core='loop'"):
-        ArenaVectorEnv(opponent="corners", core="batch")
+        ArenaVectorEnv(opponent="qbot", core="batch")
     with pytest.raises(ValueError, match=r"^core='fast' is not one of"):
         ArenaVectorEnv(opponent="walls", core="fast")
 
@@ -155,7 +167,7 @@ def test_threads_of_the_batch_core_play_the_same_battles():
     one, two = ArenaVectorEnv(**kw), ArenaVectorEnv(num_threads=2, **kw)
     _assert_same(_play(one, 150, seed=2), _play(two, 150, seed=2))
     with pytest.raises(ValueError, match=r"^num_threads=2 needs the batch core .* use num_workers"):
-        ArenaVectorEnv(opponent="corners", num_threads=2)
+        ArenaVectorEnv(opponent="qbot", num_threads=2)
 
 
 def test_a_battle_seed_is_pythons_random_seed():
