@@ -1395,7 +1395,8 @@ static inline int event_flags(const Events *evs) {       /* EVENT_FLAGS: bullet 
 typedef struct { Score scores[NL_ROBOTS]; int ticks; int survivors[NL_ROBOTS]; } RoundRecord;
 typedef struct {
     Arena arena;
-    Bot bot;
+    Bot bot;                         /* robot 1: the native opponent */
+    Bot first; int first_dead;       /* robot 0 when it is a native bot too (Lanes.first_kind >= 0): a bot-vs-bot battle */
     Knowledge knowledge;
     Intent learner, *intents[NL_ROBOTS];
     int opponent_dead, in_round, steps, total_turns;
@@ -1404,6 +1405,7 @@ typedef struct {
 } Lane;
 typedef struct {
     int n, action_repeat, reward_energy, max_cycles, finish_rounds, bot_kind, learner_advanced;
+    int first_kind;                  /* -1: robot 0 is the learner; else robot 0's native bot */
     double width, height, cooling_rate; long inactivity_time; int rounds;
     double diagonal;                 /* math.hypot(width, height), the observation's distance scale */
     Lane *lanes;
@@ -1414,27 +1416,38 @@ static void energies(const Arena *a, double *me, double *rivals) {
     int i; *me = a->bodies[0].energy; *rivals = 0.0;
     for (i = 1; i < a->n; i++) if (a->bodies[i].alive) *rivals += a->bodies[i].energy;
 }
-/* RoundLoop.tick: the arena's tick, then the opponent's status and events */
-static int round_tick(Lane *lane) {
-    Arena *a = &lane->arena; Body *b = &a->bodies[1]; int rc = arena_tick(a, lane->intents);
-    if (rc) return rc;
+/* RoundLoop.tick's step of one driven robot: its status and events, or its death */
+static int drive(Lane *lane, int i, Bot *bot, int *dead) {
+    Arena *a = &lane->arena; Body *b = &a->bodies[i];
     if (b->alive) {
-        bot_update(&lane->bot, a, b, &b->events);
-        bot_advance(&lane->bot, a->width, a->height);
-        if (lane->bot.overflow) return -3;
-    } else if (!lane->opponent_dead) {
-        lane->opponent_dead = 1;
-        lane->intents[1] = NULL;
-        bot_status(&lane->bot, a, b);                 /* BotDriver.died: the status of its death, then on_death */
-        bot_died(&lane->bot);
+        bot_update(bot, a, b, &b->events);
+        bot_advance(bot, a->width, a->height);
+        if (bot->overflow) return -3;
+    } else if (!*dead) {
+        *dead = 1;
+        lane->intents[i] = NULL;
+        bot_status(bot, a, b);                        /* BotDriver.died: the status of its death, then on_death */
+        bot_died(bot);
     }
     return 0;
+}
+/* RoundLoop.tick: the arena's tick, then each driven robot's status and events, in robot order */
+static int round_tick(Lane *lane, int first_driven) {
+    int rc = arena_tick(&lane->arena, lane->intents);
+    if (rc) return rc;
+    if (first_driven && (rc = drive(lane, 0, &lane->first, &lane->first_dead))) return rc;
+    return drive(lane, 1, &lane->bot, &lane->opponent_dead);
 }
 static void lane_start_round(Lanes *L, int i) {
     Lane *lane = &L->lanes[i]; Arena *a = &lane->arena;
     arena_start_round(a);
+    lane->intents[0] = NULL;
+    if (L->first_kind >= 0) {
+        bot_start_round(&lane->first, a, &a->bodies[0]);
+        lane->intents[0] = &lane->first.cmd; lane->first_dead = 0;
+    }
     bot_start_round(&lane->bot, a, &a->bodies[1]);
-    lane->intents[0] = NULL; lane->intents[1] = &lane->bot.cmd;
+    lane->intents[1] = &lane->bot.cmd;
     lane->opponent_dead = 0; lane->in_round = 1;
     memset(&lane->knowledge, 0, sizeof lane->knowledge);
     lane->steps = 0; lane->last_score = 0.0;
@@ -1465,8 +1478,10 @@ static void lane_new_battle(Lanes *L, int i, const uint32_t *mt, int index) {
     a->width = L->width; a->height = L->height; a->cooling_rate = L->cooling_rate; a->inactivity_time = L->inactivity_time;
     a->rounds = L->rounds; a->n = NL_ROBOTS; a->round_num = -1; a->round_over = 1;
     memcpy(a->rng.mt, mt, sizeof a->rng.mt); a->rng.index = index;
-    a->bodies[0].advanced = L->learner_advanced; a->bodies[1].advanced = BOT_ADVANCED[L->bot_kind];
+    a->bodies[0].advanced = L->first_kind >= 0 ? BOT_ADVANCED[L->first_kind] : L->learner_advanced;
+    a->bodies[1].advanced = BOT_ADVANCED[L->bot_kind];
     memset(&lane->bot, 0, sizeof lane->bot); lane->bot.kind = L->bot_kind;
+    memset(&lane->first, 0, sizeof lane->first); lane->first.kind = L->first_kind >= 0 ? L->first_kind : 0;
     lane->total_turns = 0; lane->n_rounds = 0;
     lane_start_round(L, i);
 }
@@ -1515,7 +1530,7 @@ static int lane_step(Lanes *L, int i, const double *act) {
     c->fire_power = act[4]; c->max_velocity = act[5];
     lane->intents[0] = c;
     for (;;) {
-        if ((rc = round_tick(lane))) return rc;
+        if ((rc = round_tick(lane, 0))) return rc;
         ticks++;
         if (body->events.n) { flags |= event_flags(&body->events); knowledge_learn(&lane->knowledge, body, &body->events); }
         reward += lane_reward(L, lane);
@@ -1535,10 +1550,21 @@ static int lane_step(Lanes *L, int i, const double *act) {
         for (k = 1; k < a->n; k++) if (a->bodies[k].alive) won = 0;
         L->won[i] = (uint8_t)won;
         if (term && !a->round_over && L->finish_rounds)
-            while (!a->round_over) if ((rc = round_tick(lane))) return rc;
+            while (!a->round_over) if ((rc = round_tick(lane, 0))) return rc;
         lane_end_round(L, i);
     }
     return 0;
+}
+
+/* play_battle's round loop for a bot-vs-bot lane (after lane_new_battle): every round to the end */
+static int lane_play_battle(Lanes *L, int i) {
+    Lane *lane = &L->lanes[i]; int rc;
+    for (;;) {
+        while (!lane->arena.round_over) if ((rc = round_tick(lane, 1))) return rc;
+        lane_end_round(L, i);
+        if (lane->arena.round_num + 1 >= L->rounds) return 0;
+        lane_start_round(L, i);
+    }
 }
 
 #endif

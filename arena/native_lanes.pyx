@@ -38,7 +38,7 @@ cdef extern from "native_lanes.h":
         int n_rounds
         int in_round
     ctypedef struct Lanes:
-        int n, action_repeat, reward_energy, max_cycles, finish_rounds, bot_kind, learner_advanced
+        int n, action_repeat, reward_energy, max_cycles, finish_rounds, bot_kind, learner_advanced, first_kind
         double width, height, cooling_rate
         long inactivity_time
         int rounds
@@ -61,6 +61,7 @@ cdef extern from "native_lanes.h":
     void lane_new_battle(Lanes *L, int i, const uint32_t *mt, int index) nogil
     int lane_restart_round(Lanes *L, int i) nogil
     int lane_step(Lanes *L, int i, const double *act) nogil
+    int lane_play_battle(Lanes *L, int i) nogil
 
 BOTS = {"sittingduck": 0, "walls": 1, "spinbot": 2, "myfirstrobot": 3, "ramfire": 4, "trackfire": 5, "fire": 6, "crazy": 7, "target": 8, "tracker": 9, "corners": 10, "velocirobot": 11}
 _ERRORS = {-1: "out of memory for bullets", -2: "more events in one tick than the core holds",
@@ -92,17 +93,19 @@ cdef class NativeLanes:
     cdef public int threads
 
     def __init__(self, long n, names, str opponent, config, *, long action_repeat=1, str reward="score",
-                 max_cycles=None, bint finish_rounds=True, int threads=1):
+                 max_cycles=None, bint finish_rounds=True, int threads=1, str first=None):
         if n < 1:
             raise ValueError(f"num_envs must be at least 1, got {n}")
         if threads < 1:
             raise ValueError(f"num_threads must be at least 1, got {threads}")
         self.threads = threads
-        if opponent not in BOTS:
-            raise ValueError(f"the native lanes play {', '.join(BOTS)}, not {opponent!r}")
+        for bot in (opponent, first):
+            if bot is not None and bot not in BOTS:
+                raise ValueError(f"the native lanes play {', '.join(BOTS)}, not {bot!r}")
         self._args = (n, list(names), opponent, config)
         self._kwargs = dict(action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, finish_rounds=finish_rounds,
-                            threads=threads)
+                            threads=threads, first=first)
+        self.L.first_kind = -1 if first is None else BOTS[first]
         self.n = n
         self.names = list(names)
         self.config = config
@@ -245,6 +248,25 @@ cdef class NativeLanes:
                 err = int(errs[bad])
         if err:
             raise RuntimeError(f"native lanes: {_ERRORS.get(err, err)} (lane {bad})")
+
+    def play_battles(self, seeds):
+        """Bot-vs-bot lanes (``first`` given): lane ``i`` plays a whole battle of ``seeds[i]``, as
+        ``play_battle`` plays it; the rounds are then in ``rounds_played(i)``."""
+        if self.L.first_kind < 0:
+            raise ValueError("play_battles needs lanes of two native bots: give first=<bot name>")
+        if len(seeds) != self.n:
+            raise ValueError(f"{len(seeds)} seeds for {self.n} lanes")
+        cdef long i
+        cdef Lanes *L = &self.L
+        for k, seed in enumerate(seeds):
+            self.new_battle(k, seed)
+        errs = np.zeros(self.n, dtype=np.int32)
+        cdef int[::1] codes = errs
+        for i in prange(L.n, nogil=True, num_threads=self.threads, schedule="dynamic"):
+            codes[i] = lane_play_battle(L, i)
+        if errs.any():
+            bad = int(np.flatnonzero(errs)[0])
+            raise RuntimeError(f"native lanes: {_ERRORS.get(int(errs[bad]), int(errs[bad]))} (lane {bad})")
 
     def rounds_played(self, long i):
         """Lane ``i``'s battle so far: one ``(scores, ticks, survivors)`` per finished round, scores as

@@ -22,6 +22,30 @@ from robozoo.bots import wheels
 from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, resolve
 
 
+def _native_battle(bots, names: list[str], config: BattleSettings, seed: int, engine: str | None) -> BattleResult | None:
+    """The battle of two sample bots played in the batch core, or None where it cannot be."""
+    from robozoo.arena.engines import ENGINE
+    if (engine or ENGINE) != "native" or any(is_plugin(b) for b in bots):
+        return None
+    try:
+        from robozoo.arena.native_lanes import BOTS, NativeLanes
+    except ImportError:                     # not built: the round loop plays
+        return None
+    kinds = [next((k for k in BOTS if resolve(k) is resolve(b)), None) for b in bots]
+    if None in kinds:
+        return None
+    from robozoo.arena.results import RoundResult
+    from robozoo.arena.scoring import Score
+    lanes = NativeLanes(1, names, kinds[1], config, first=kinds[0])
+    lanes.play_battles([seed])
+    result = BattleResult(names=list(names), bots=[b if isinstance(b, str) else b.__name__ for b in bots], seed=seed,
+                          crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0), engine="native")
+    for scores, ticks, alive in lanes.rounds_played(0):
+        result.rounds.append(RoundResult(scores={n: Score(**s) for n, s in zip(names, scores)}, ticks=ticks,
+                                         survivors=[n for n, a in zip(names, alive) if a]))
+    return result
+
+
 def sandboxed(spec: str | type, isolate: bool = True, trusted: Sequence[str] = ()) -> bool:
     """Whether ``spec`` runs in a sandbox: a plugin, isolation on, and not trusted. Trust goes by
     identity only: ``trusted`` holds exact registry names (a plugin package's entry point) or exact
@@ -68,8 +92,15 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
                hang_timeout_s: float = HANG_TIMEOUT_S, on_tick: Callable[[Arena], None] | None = None,
                start_positions: list[tuple[float, float, float]] | None = None,
                isolate: bool = True, trusted: Sequence[str] = (), limits=None,
-               engine: str | None = None, bot_time_per_round_s: float | None = None) -> BattleResult:
+               engine: str | None = None, bot_time_per_round_s: float | None = None,
+               native_bots: bool = True) -> BattleResult:
     """Fight ``rounds`` rounds between ``bots`` (registry names, plugin specs or classes).
+
+    Two of the 12 sample bots (their shipped classes, by name or class) play in the vector env's batch
+    core, C with both bots native (``robozoo.arena.native_lanes``), where nothing asks for the Python
+    round loop: no ``on_tick``, no ``start_positions``, no ``turn_budget_ms``, the native engine. The
+    result is the loop's to the bit (``tests/test_native_lanes.py`` plays every pairing both ways);
+    ``native_bots=False`` plays the bots' Python code instead.
 
     The battle settings' defaults and limits are ``robozoo.arena.settings``'s (``**settings.run_kwargs()``
     passes a ``BattleSettings``). The guard and its arguments are ``robozoo.arena.battle.play_battle``'s. ``isolate``/``trusted``:
@@ -84,6 +115,10 @@ def run_battle(bots: Sequence[str | type], rounds: int = DEFAULT.rounds, seed: i
         raise ValueError("a battle needs at least two bots")
     names = robot_names([bot_name(b) for b in bots])
     config = BattleSettings(width, height, rounds, gun_cooling_rate, inactivity_time)
+    if native_bots and on_tick is None and start_positions is None and turn_budget_ms is None and len(bots) == 2:
+        result = _native_battle(bots, names, config, seed, engine)
+        if result is not None:
+            return result
     controllers = []
     boxes = []
     try:

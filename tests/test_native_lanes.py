@@ -180,3 +180,22 @@ def test_a_battle_seed_is_pythons_random_seed():
     a = [batch.reset(seed=seeds)[0].copy()] + [batch.step(batch.action_space.sample())[0].copy() for _ in range(40)]
     b = [loop.reset(seed=seeds)[0].copy()] + [loop.step(loop.action_space.sample())[0].copy() for _ in range(40)]
     np.testing.assert_array_equal(np.array(a), np.array(b))
+
+
+@pytest.mark.parametrize("field", [(400, 400), (800, 600), (1200, 1200)])
+def test_every_pairing_of_native_bots_is_the_loops_battle(field):
+    """run_battle of two sample bots plays in the batch core: every pairing (a bot against itself too)
+    gives the round loop's BattleResult, with the bots' Python code, to the bit."""
+    import itertools
+
+    from robozoo.arena.native_lanes import BOTS
+    from robozoo.arena.settings import BattleSettings
+    from robozoo.bots.battle import _native_battle, run_battle
+    kw = dict(rounds=1, seed=3, width=field[0], height=field[1])
+    assert _native_battle(["walls", "corners"], ["walls", "corners"], BattleSettings(*field, rounds=1), 3, None) is not None
+    for a, b in itertools.combinations_with_replacement(sorted(BOTS), 2):
+        native, loop = run_battle([a, b], **kw), run_battle([a, b], native_bots=False, **kw)
+        assert native.as_dict() == loop.as_dict(), (a, b)
+    tracer = []
+    assert run_battle(["walls", "corners"], on_tick=lambda arena: tracer.append(arena.time), **kw).rounds
+    assert tracer, "on_tick asks for the round loop"

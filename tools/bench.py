@@ -84,7 +84,7 @@ def tick_alone(engine: str, bots: list[str], rounds: int, seed: int) -> float:
     chosen = battle.arena_class
     battle.arena_class = lambda name=None: Timed
     try:
-        in_process(engine, bots, rounds, seed)
+        in_process(engine, bots, rounds, seed, native_bots=False)   # the loop, not the batch core
     finally:
         battle.arena_class = chosen
     if not spent[1]:
@@ -159,7 +159,10 @@ def main(argv: list[str] | None = None) -> int:
         else:
             procs["real"] = lambda: real_process(bots, a.rounds, a.seed)
     whole = alternate(procs, a.runs)
-    inproc = alternate({"native": lambda: in_process("native", bots, a.rounds, a.seed),
+    # run_battle of two sample bots plays them in the batch core (C, both bots native); "native" is the
+    # native engine with the bots' own Python code, as any other bot plays
+    inproc = alternate({"batch": lambda: in_process("native", bots, a.rounds, a.seed),
+                        "native": lambda: in_process("native", bots, a.rounds, a.seed, native_bots=False),
                         "python": lambda: in_process("python", bots, a.rounds, a.seed)}, a.runs)
     ticks = inproc["native"][0][1]
     alone = alternate({"native": lambda: tick_alone("native", bots, a.rounds, a.seed),
@@ -197,9 +200,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  real Robocode: {real_note}")
     print()
     print(f"{'in-process (run_battle)':52s} {'s/battle':>9s} {'ticks/s':>9s} {'us/tick':>8s} {'vs python':>10s}")
-    for k in ("native", "python"):
+    labels = {"batch": "batch core (run_battle's default for two sample bots)",
+              "native": "native core, the bots' Python code", "python": "python"}
+    for k in ("batch", "native", "python"):
         t = _med(inproc[k])
-        print(f"  {k:50s} {t:9.3f} {ticks / t:9.0f} {1e6 * t / ticks:8.1f} {_med(inproc['python']) / t:9.2f}x")
+        print(f"  {labels[k]:50s} {t:9.3f} {ticks / t:9.0f} {1e6 * t / ticks:8.1f} {_med(inproc['python']) / t:9.2f}x")
     for k in ("native", "python"):
         t = _med(alone[k])
         print(f"  {'  its engine tick alone, ' + k:50s} {'':9s} {1 / t:9.0f} {1e6 * t:8.1f} {_med(alone['python']) / t:9.2f}x")
