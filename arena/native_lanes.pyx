@@ -10,6 +10,7 @@ battle is the battle ``run_battle`` plays with the same seed (``tests/test_nativ
 import random
 
 import numpy as np
+from robozoo.arena.vector import result_arrays
 from libc.stdint cimport uint8_t, uint32_t, int64_t, uint64_t
 from libc.stdlib cimport calloc, free
 from cython.parallel cimport prange
@@ -81,7 +82,7 @@ cdef class NativeLanes:
 
     cdef Lanes L
     cdef public object obs, rewards, terminated, truncated, episode_return, episode_length, episode_ticks, won
-    cdef public object names, config, engine, opponent
+    cdef public object names, config, engine, opponent, max_cycles, reward, action_repeat, finish_rounds
     cdef public long n
     cdef list _seeds
     cdef tuple _args
@@ -107,6 +108,7 @@ cdef class NativeLanes:
                             threads=threads, first=first)
         self.L.first_kind = -1 if first is None else BOTS[first]
         self.n = n
+        self.max_cycles, self.reward, self.action_repeat, self.finish_rounds = max_cycles, reward, action_repeat, finish_rounds
         self.names = list(names)
         self.config = config
         self.engine = "native"
@@ -130,14 +132,11 @@ cdef class NativeLanes:
             self.L.lanes[i].rounds = <RoundRecord *>calloc(config.rounds, sizeof(RoundRecord))
             if self.L.lanes[i].rounds == NULL:
                 raise MemoryError
-        self.obs = np.zeros((n, 33), dtype=np.float32)
-        self.rewards = np.zeros(n, dtype=np.float64)
-        self.terminated = np.zeros(n, dtype=np.bool_)
-        self.truncated = np.zeros(n, dtype=np.bool_)
-        self.won = np.zeros(n, dtype=np.bool_)
-        self.episode_return = np.zeros(n, dtype=np.float64)
-        self.episode_length = np.zeros(n, dtype=np.int64)
-        self.episode_ticks = np.zeros(n, dtype=np.int64)
+        arrays = result_arrays(n)                     # the loop core's arrays, shared with the C side
+        self.obs, self.rewards, self.terminated, self.truncated = (arrays["obs"], arrays["rewards"],
+                                                                   arrays["terminated"], arrays["truncated"])
+        self.episode_return, self.episode_length = arrays["episode_return"], arrays["episode_length"]
+        self.episode_ticks, self.won = arrays["episode_ticks"], arrays["won"]
         cdef float[:, ::1] obs = self.obs
         cdef double[::1] rewards = self.rewards, ret = self.episode_return
         cdef uint8_t[::1] term = self.terminated.view(np.uint8), trunc = self.truncated.view(np.uint8)
@@ -159,22 +158,6 @@ cdef class NativeLanes:
                 free(self.L.lanes[i].rounds)
                 free(self.L.lanes[i].arena.bullets)
             free(self.L.lanes)
-
-    @property
-    def max_cycles(self):
-        return self._kwargs["max_cycles"]
-
-    @property
-    def action_repeat(self):
-        return self._kwargs["action_repeat"]
-
-    @property
-    def reward(self):
-        return self._kwargs["reward"]
-
-    @property
-    def finish_rounds(self):
-        return self._kwargs["finish_rounds"]
 
     def __reduce__(self):
         # fresh lanes of the same kind (the env refuses to copy itself mid-battle: robozoo.arena.pettingzoo_env.NoCopy)

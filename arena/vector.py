@@ -32,6 +32,15 @@ from robozoo.arena.rewards import energy_reward
 from robozoo.arena.settings import HANG_TIMEOUT_S
 
 REWARDS = ("score", "energy")
+# the arrays a vector core writes each step: one row per lane (the batch core, robozoo.arena.native_lanes, too)
+RESULT_ARRAYS = {"obs": ((33,), np.float32), "rewards": ((), np.float64), "terminated": ((), np.bool_),
+                 "truncated": ((), np.bool_), "episode_return": ((), np.float64), "episode_length": ((), np.int64),
+                 "episode_ticks": ((), np.int64), "won": ((), np.bool_)}
+
+
+def result_arrays(n: int) -> dict:
+    """Zeroed ``RESULT_ARRAYS`` for ``n`` lanes."""
+    return {name: np.zeros((n, *shape), dtype=dtype) for name, (shape, dtype) in RESULT_ARRAYS.items()}
 
 
 class Lane:
@@ -75,14 +84,11 @@ class Lanes:
         self.rich = rich
         self.on_tick = on_tick          # on_tick(lane, arena) after every tick (recording, tests)
         self.lanes = [Lane() for _ in range(n)]
-        self.obs = np.zeros((n, 33), dtype=np.float32)
-        self.rewards = np.zeros(n, dtype=np.float64)
-        self.terminated = np.zeros(n, dtype=np.bool_)
-        self.truncated = np.zeros(n, dtype=np.bool_)
-        self.episode_return = np.zeros(n, dtype=np.float64)
-        self.episode_length = np.zeros(n, dtype=np.int64)
-        self.episode_ticks = np.zeros(n, dtype=np.int64)
-        self.won = np.zeros(n, dtype=np.bool_)
+        arrays = result_arrays(n)
+        self.obs, self.rewards, self.terminated, self.truncated = (arrays["obs"], arrays["rewards"],
+                                                                   arrays["terminated"], arrays["truncated"])
+        self.episode_return, self.episode_length = arrays["episode_return"], arrays["episode_length"]
+        self.episode_ticks, self.won = arrays["episode_ticks"], arrays["won"]
         self.statuses: list = [None] * n       # rich infos: each lane's status and the step's events
         self.events: list = [None] * n
         # one watchdog for every lane's bots (robozoo.arena.battle._Watchdog): entered once a step

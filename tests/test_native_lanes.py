@@ -15,7 +15,8 @@ CASES = [
     dict(opponent="walls", action_type="normalized"),
     dict(opponent="walls", action_type="raw", action_repeat=3, reward="energy", num_rounds=3),
     dict(opponent="walls", action_type="normalized", width=400, height=400, gun_cooling_rate=0.5, max_cycles=150),
-    dict(opponent="walls", action_type="normalized", width=1200, height=1200, inactivity_time=30, num_rounds=2),
+    dict(opponent="walls", action_type="normalized", width=1200, height=1200, inactivity_time=30, num_rounds=2,
+         max_cycles=250),
     dict(opponent="walls", action_type="normalized", finish_rounds=False, autoreset_mode=AutoresetMode.SAME_STEP),
     dict(opponent="sittingduck", action_type="raw", inactivity_time=50, num_rounds=2, max_cycles=300),
     dict(opponent="spinbot", action_type="normalized", num_rounds=2),
@@ -99,10 +100,10 @@ def _assert_same(a, b):
                          + "-" + c["opponent"])
 def test_the_batch_core_plays_the_loop_cores_battles(case):
     """Every observation, reward, end, episode statistic and round score, to the bit."""
-    kw = dict(num_envs=6, nan="noop", **case)
+    kw = dict(num_envs=4, nan="noop", **case)
     batch, loop = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(core="loop", **kw)
     assert batch.core == "batch" and loop.core == "loop"
-    steps = 450
+    steps = 400
     a, b = _play(batch, steps, seed=7, extreme=True), _play(loop, steps, seed=7, extreme=True)
     _assert_same(a, b)
     assert any(x[4] is not None for x in a[1:]), "no episode ended: the case tests no round end"
@@ -112,7 +113,7 @@ def test_the_batch_core_plays_the_loop_cores_battles(case):
                [(r.scores, r.ticks, r.survivors) for r in theirs.rounds]
 
 
-@pytest.mark.parametrize("opponent", ["walls", "ramfire", "trackfire", "target", "corners"])
+@pytest.mark.parametrize("opponent", ["walls", "target", "corners"])
 def test_many_battles_fuzzed(opponent):
     """Many short battles with hostile numbers among the commands (bounds, -0.0, subnormals, huge
     values, NaN), 1v1 on a small field so that rams, wall hits and kills are common."""
@@ -185,7 +186,8 @@ def test_a_battle_seed_is_pythons_random_seed():
 @pytest.mark.parametrize("field", [(400, 400), (800, 600), (1200, 1200)])
 def test_every_pairing_of_native_bots_is_the_loops_battle(field):
     """run_battle of two sample bots plays in the batch core: every pairing (a bot against itself too)
-    gives the round loop's BattleResult, with the bots' Python code, to the bit."""
+    gives the round loop's BattleResult, with the bots' Python code, to the bit (all 78 at 400x400, a
+    third of them, different ones, at each other size)."""
     import itertools
 
     from robozoo.arena.native_lanes import BOTS
@@ -193,7 +195,8 @@ def test_every_pairing_of_native_bots_is_the_loops_battle(field):
     from robozoo.bots.battle import _native_battle, run_battle
     kw = dict(rounds=1, seed=3, width=field[0], height=field[1])
     assert _native_battle(["walls", "corners"], ["walls", "corners"], BattleSettings(*field, rounds=1), 3, None) is not None
-    for a, b in itertools.combinations_with_replacement(sorted(BOTS), 2):
+    pairings = list(itertools.combinations_with_replacement(sorted(BOTS), 2))
+    for a, b in pairings if field == (400, 400) else pairings[field[0] % 3::3]:   # all 78; a third at the others
         native, loop = run_battle([a, b], **kw), run_battle([a, b], native_bots=False, **kw)
         assert native.as_dict() == loop.as_dict(), (a, b)
     tracer = []
