@@ -96,7 +96,7 @@ LANE_MUTATIONS = (
     Mutation("f32-box", "double-precision hit-box corners", LANES,
              "return single(c - HALF_ROBOT) + HALF_ROBOT;", "return c;"),
     Mutation("interruptible", "interruptible flags reset every round", LANES,
-             "int keep = bot->interruptible_scanned, kind = bot->kind;", "int keep = 0, kind = bot->kind;"),
+             "int keep = bot->interruptible_scanned, kind = bot->kind,", "int keep = 0, kind = bot->kind,"),
     Mutation("score-freeze", "results taken at the round's end, not at the last death", LANES,
              "r->scores[k] = a->has_final ? a->final_scores[k] : a->bodies[k].score;", "r->scores[k] = a->bodies[k].score;"),
     Mutation("inactivity-carry", "the inactivity energy reset every round", LANES,
