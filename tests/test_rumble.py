@@ -62,8 +62,10 @@ def test_killing_a_rumble_loses_nothing(capsys, tmp_path):
     import sys
     import time
     db = tmp_path / "k" / "r.sqlite"
+    # qbot plays its Python code (a battle of two sample bots plays natively, in milliseconds, and the
+    # whole rumble would be over before the kill)
     cmd = [sys.executable, "-m", "robozoo.tournament", "rumble", "--db", str(db), "--bots",
-           "corners,walls,spinbot,crazy", "--rounds", "2", "--workers", "1", "--quiet"]
+           "corners,walls,spinbot,qbot", "--rounds", "10", "--workers", "1", "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     t0 = time.time()
     while time.time() - t0 < 120 and proc.poll() is None:
@@ -80,7 +82,7 @@ def test_killing_a_rumble_loses_nothing(capsys, tmp_path):
     doc = rumble(capsys, db)                                   # the rest, nothing again
     assert doc["played"] == 6 - len(kept) and doc["battles"] == 6
     whole = tmp_path / "w" / "r.sqlite"
-    rumble(capsys, whole, "--bots", "corners,walls,spinbot,crazy", "--rounds", 2)
+    rumble(capsys, whole, "--bots", "corners,walls,spinbot,qbot", "--rounds", 10)
     assert battles(db) == battles(whole)
 
 
