@@ -183,7 +183,9 @@ def _wait_for_battles(db, n, proc, limit=120):
 
 
 def test_resume_after_kill_9_gives_the_uninterrupted_table(tmp_path, capsys):
-    args = ["run", "--bots", "corners,walls,spinbot,sittingduck", "--rounds", "1", "--battles", "2",
+    # qbot plays its Python code, so the battles last long enough to be killed among (two sample bots
+    # play natively, in milliseconds)
+    args = ["run", "--bots", "corners,walls,spinbot,qbot", "--rounds", "2", "--battles", "2",
             "--workers", "2", "--out", "", "--quiet"]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     killed_db = tmp_path / "killed.sqlite"
