@@ -768,7 +768,7 @@ typedef struct {
 } Frame;
 
 typedef struct {
-    int kind, alive_program, crashed;
+    int kind, alive_program;
     /* the status the robot last got (RobotStatus) */
     double st_heading, st_gun_heading, st_radar_heading, st_energy, st_gun_heat; int st_time;
     Intent cmd;

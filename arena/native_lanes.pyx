@@ -82,16 +82,13 @@ cdef class NativeLanes:
 
     cdef Lanes L
     cdef public object obs, rewards, terminated, truncated, episode_return, episode_length, episode_ticks, won
-    cdef public object names, config, engine, opponent, max_cycles, reward, action_repeat, finish_rounds
+    cdef public object names, config, engine, opponent, first, max_cycles, reward, action_repeat, finish_rounds
     cdef public long n
+    cdef public int threads
     cdef list _seeds
-    cdef tuple _args
-    cdef dict _kwargs
 
     def __cinit__(self):
         self.L.lanes = NULL
-
-    cdef public int threads
 
     def __init__(self, long n, names, str opponent, config, *, long action_repeat=1, str reward="score",
                  max_cycles=None, bint finish_rounds=True, int threads=1, str first=None):
@@ -103,16 +100,13 @@ cdef class NativeLanes:
         for bot in (opponent, first):
             if bot is not None and bot not in BOTS:
                 raise ValueError(f"the native lanes play {', '.join(BOTS)}, not {bot!r}")
-        self._args = (n, list(names), opponent, config)
-        self._kwargs = dict(action_repeat=action_repeat, reward=reward, max_cycles=max_cycles, finish_rounds=finish_rounds,
-                            threads=threads, first=first)
         self.L.first_kind = -1 if first is None else BOTS[first]
         self.n = n
         self.max_cycles, self.reward, self.action_repeat, self.finish_rounds = max_cycles, reward, action_repeat, finish_rounds
         self.names = list(names)
         self.config = config
         self.engine = "native"
-        self.opponent = opponent
+        self.opponent, self.first = opponent, first
         self.L.n = n
         self.L.action_repeat = action_repeat
         self.L.reward_energy = reward == "energy"
@@ -132,11 +126,8 @@ cdef class NativeLanes:
             self.L.lanes[i].rounds = <RoundRecord *>calloc(config.rounds, sizeof(RoundRecord))
             if self.L.lanes[i].rounds == NULL:
                 raise MemoryError
-        arrays = result_arrays(n)                     # the loop core's arrays, shared with the C side
-        self.obs, self.rewards, self.terminated, self.truncated = (arrays["obs"], arrays["rewards"],
-                                                                   arrays["terminated"], arrays["truncated"])
-        self.episode_return, self.episode_length = arrays["episode_return"], arrays["episode_length"]
-        self.episode_ticks, self.won = arrays["episode_ticks"], arrays["won"]
+        for name, array in result_arrays(n).items():    # the loop core's arrays, shared with the C side
+            setattr(self, name, array)
         cdef float[:, ::1] obs = self.obs
         cdef double[::1] rewards = self.rewards, ret = self.episode_return
         cdef uint8_t[::1] term = self.terminated.view(np.uint8), trunc = self.truncated.view(np.uint8)
@@ -161,7 +152,9 @@ cdef class NativeLanes:
 
     def __reduce__(self):
         # fresh lanes of the same kind (the env refuses to copy itself mid-battle: robozoo.arena.pettingzoo_env.NoCopy)
-        return _rebuild, (self._args, self._kwargs)
+        return _rebuild, ((self.n, self.names, self.opponent, self.config),
+                          dict(action_repeat=self.action_repeat, reward=self.reward, max_cycles=self.max_cycles,
+                               finish_rounds=self.finish_rounds, threads=self.threads, first=self.first))
 
     def new_battle(self, long i, seed):
         """Lane ``i`` starts a new battle with ``seed`` (its arena's ``random.Random(seed)``, seeded
@@ -196,41 +189,30 @@ cdef class NativeLanes:
         if active is not None:
             mask = np.ascontiguousarray(active, dtype=np.bool_).view(np.uint8)
             act_mask = &mask[0]
-        cdef long i, bad = -1
-        cdef int rc = 0, err = 0
+        cdef long i
+        cdef int rc = 0
         cdef Lanes *L = &self.L
-        cdef int[::1] codes
         cdef int convert = action_type is not None, normalized = action_type == "normalized"
-        cdef double cmd[6]
-        cdef double *row
         if convert and action_type not in ("raw", "normalized"):
             raise ValueError(f"action_type {action_type!r}: the batch core converts 'raw' and 'normalized' actions")
         if self.threads == 1:
             with nogil:
                 for i in range(L.n):
-                    if act_mask != NULL and not act_mask[i]:
-                        continue
-                    row = acts + 6 * i
-                    if convert:
-                        box_command(row, normalized, cmd)
-                        row = cmd
-                    rc = lane_step(L, i, row)
-                    if rc:
-                        err, bad = rc, i
-                        break
-        else:
-            # the lanes are independent: the threads take contiguous shares of them (each lane's
-            # battle is the same whichever thread plays it)
-            errs = np.zeros(L.n, dtype=np.int32)
-            codes = errs
-            for i in prange(L.n, nogil=True, num_threads=self.threads, schedule="static"):
-                if act_mask == NULL or act_mask[i]:
-                    codes[i] = _step_one(L, i, acts + 6 * i, convert, normalized)
-            if errs.any():
-                bad = int(np.flatnonzero(errs)[0])
-                err = int(errs[bad])
-        if err:
-            raise RuntimeError(f"native lanes: {_ERRORS.get(err, err)} (lane {bad})")
+                    if act_mask == NULL or act_mask[i]:
+                        rc = _step_one(L, i, acts + 6 * i, convert, normalized)
+                        if rc:
+                            break
+            if rc:
+                raise RuntimeError(f"native lanes: {_ERRORS.get(rc, rc)} (lane {i})")
+            return
+        # the lanes are independent: the threads take contiguous shares of them (each lane's battle is
+        # the same whichever thread plays it)
+        errs = np.zeros(L.n, dtype=np.int32)
+        cdef int[::1] codes = errs
+        for i in prange(L.n, nogil=True, num_threads=self.threads, schedule="static"):
+            if act_mask == NULL or act_mask[i]:
+                codes[i] = _step_one(L, i, acts + 6 * i, convert, normalized)
+        _raise_first(errs)
 
     def play_battles(self, seeds):
         """Bot-vs-bot lanes (``first`` given): lane ``i`` plays a whole battle of ``seeds[i]``, as
@@ -247,9 +229,7 @@ cdef class NativeLanes:
         cdef int[::1] codes = errs
         for i in prange(L.n, nogil=True, num_threads=self.threads, schedule="dynamic"):
             codes[i] = lane_play_battle(L, i)
-        if errs.any():
-            bad = int(np.flatnonzero(errs)[0])
-            raise RuntimeError(f"native lanes: {_ERRORS.get(int(errs[bad]), int(errs[bad]))} (lane {bad})")
+        _raise_first(errs)
 
     def rounds_played(self, long i):
         """Lane ``i``'s battle so far: one ``(scores, ticks, survivors)`` per finished round, scores as
@@ -275,8 +255,25 @@ cdef class NativeLanes:
                         b.gun_heat, b.distance, bool(b.alive)) for b in a.bodies)
         return (a.time, a.round_num, a.end_timer, a.inactive_turns, a.inactivity_energy, a.n_bullets, bodies)
 
-    def seed_of(self, long i):
-        return self._seeds[i]
+    def battle_result(self, long i, bots=None):
+        """Lane ``i``'s battle so far as ``run_battle`` reports it: a ``BattleResult`` of its finished
+        rounds (``bots``: the bots behind the robots, their names by default)."""
+        from robozoo.arena.results import BattleResult, RoundResult
+        from robozoo.arena.scoring import Score
+        names = list(self.names)
+        result = BattleResult(names=names, bots=list(bots or names), seed=self._seeds[i],
+                              crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0), engine="native")
+        for scores, ticks, alive in self.rounds_played(i):
+            result.rounds.append(RoundResult(scores={n: Score(**sc) for n, sc in zip(names, scores)}, ticks=ticks,
+                                             survivors=[n for n, a in zip(names, alive) if a]))
+        return result
+
+
+def _raise_first(errs):
+    """The first lane's error of a parallel step, as one line."""
+    if errs.any():
+        bad = int(np.flatnonzero(errs)[0])
+        raise RuntimeError(f"native lanes: {_ERRORS.get(int(errs[bad]), int(errs[bad]))} (lane {bad})")
 
 
 def _rebuild(args, kwargs):

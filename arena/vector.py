@@ -84,11 +84,8 @@ class Lanes:
         self.rich = rich
         self.on_tick = on_tick          # on_tick(lane, arena) after every tick (recording, tests)
         self.lanes = [Lane() for _ in range(n)]
-        arrays = result_arrays(n)
-        self.obs, self.rewards, self.terminated, self.truncated = (arrays["obs"], arrays["rewards"],
-                                                                   arrays["terminated"], arrays["truncated"])
-        self.episode_return, self.episode_length = arrays["episode_return"], arrays["episode_length"]
-        self.episode_ticks, self.won = arrays["episode_ticks"], arrays["won"]
+        for name, array in result_arrays(n).items():
+            setattr(self, name, array)
         self.statuses: list = [None] * n       # rich infos: each lane's status and the step's events
         self.events: list = [None] * n
         # one watchdog for every lane's bots (robozoo.arena.battle._Watchdog): entered once a step

@@ -19,7 +19,7 @@ from robozoo.arena.rules import MAX_SKIPPED_TURNS
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.driver import BotDriver
 from robozoo.bots import wheels
-from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, resolve
+from robozoo.bots.registry import bot_name, is_file_spec, is_plugin, native_twin, resolve
 
 
 def _native_battle(bots, names: list[str], config: BattleSettings, seed: int, engine: str | None) -> BattleResult | None:
@@ -27,23 +27,13 @@ def _native_battle(bots, names: list[str], config: BattleSettings, seed: int, en
     from robozoo.arena.engines import ENGINE
     if (engine or ENGINE) != "native" or any(is_plugin(b) for b in bots):
         return None
-    try:
-        from robozoo.arena.native_lanes import BOTS, NativeLanes
-    except ImportError:                     # not built: the round loop plays
-        return None
-    kinds = [next((k for k in BOTS if resolve(k) is resolve(b)), None) for b in bots]
+    kinds = [native_twin(b) for b in bots]
     if None in kinds:
         return None
-    from robozoo.arena.results import RoundResult
-    from robozoo.arena.scoring import Score
+    from robozoo.arena.native_lanes import NativeLanes
     lanes = NativeLanes(1, names, kinds[1], config, first=kinds[0])
     lanes.play_battles([seed])
-    result = BattleResult(names=list(names), bots=[b if isinstance(b, str) else b.__name__ for b in bots], seed=seed,
-                          crashes=dict.fromkeys(names, 0), skipped_turns=dict.fromkeys(names, 0), engine="native")
-    for scores, ticks, alive in lanes.rounds_played(0):
-        result.rounds.append(RoundResult(scores={n: Score(**s) for n, s in zip(names, scores)}, ticks=ticks,
-                                         survivors=[n for n, a in zip(names, alive) if a]))
-    return result
+    return lanes.battle_result(0, bots=[b if isinstance(b, str) else b.__name__ for b in bots])
 
 
 def sandboxed(spec: str | type, isolate: bool = True, trusted: Sequence[str] = ()) -> bool:

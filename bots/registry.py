@@ -237,6 +237,19 @@ def fingerprint(spec: str) -> str:
     return _hash_files(files)
 
 
+def native_twin(spec: str | type) -> str | None:
+    """The name under which the vector env's batch core plays ``spec`` natively
+    (``robozoo.arena.native_lanes.BOTS``): only a shipped sample bot's own class, never a subclass or a
+    user's bot of the same name. None for any other bot, or where the core is not built. ``spec`` is
+    resolved, so a plugin must not be passed (its code would load in this process)."""
+    try:
+        from robozoo.arena.native_lanes import BOTS
+    except ImportError:
+        return None
+    cls = resolve(spec)
+    return next((name for name in BOTS if resolve(name) is cls), None)
+
+
 def resolve(spec: str | type) -> type:
     """A bot class from a name, an entry point, ``path/file.py:Class`` or a class."""
     if isinstance(spec, type):

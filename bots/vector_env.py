@@ -27,8 +27,7 @@ num_workers     1             processes that step the envs (each a share of them
                               memory; one per core pays): 1 steps them in this process
 core            "auto"        ``"batch"``: the C core of ``robozoo.arena.native_lanes`` steps
                               every env in one call, with the opponent played natively (a Box
-                              ``action_type``, one opponent: any of the 12 sample bots;
-                              infos
+                              ``action_type``, one opponent: any of the 12 sample bots, infos
                               ``"stats"``); ``"loop"``: each env's round loop with the bot's own
                               Python code (any bot, any action type); ``"auto"``: ``"batch"``
                               where it applies and is built, else ``"loop"``. Both play the same
@@ -74,6 +73,7 @@ from robozoo.arena.engines import arena_class, compiled, engine_name
 from robozoo.arena.vector import REWARDS
 from robozoo.arena.settings import DEFAULT, HANG_TIMEOUT_S, BattleSettings
 from robozoo.bots.envs import _LearnerProgram, _opponents, learner_args
+from robozoo.bots.registry import native_twin
 
 INFOS = ("stats", "rich")
 CORES = ("auto", "batch", "loop")
@@ -278,7 +278,7 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
         if self._pool is not None:
             raise ValueError("results() needs num_workers=1: the battles live in the worker processes")
         if self.core == "batch":
-            return [_battle_result(self.lanes, i) for i in range(self.num_envs)]
+            return [self.lanes.battle_result(i) for i in range(self.num_envs)]
         return [lane.result for lane in self.lanes.lanes]
 
     # ------------------------------------------------------------------ helpers
@@ -318,17 +318,9 @@ class ArenaVectorEnv(_pz.NoCopy, VectorEnv):
 
 
 def _native_bot(factory) -> str | None:
-    """The name of the C core's controller that plays exactly this opponent (None: none does):
-    the shipped class itself, never a subclass or a user's bot of the same name."""
+    """The batch core's name for the bot a ``DriverFactory`` builds (``registry.native_twin``), or None."""
     cls = getattr(factory, "cls", None)
-    if cls is None:
-        return None
-    try:
-        from robozoo.arena.native_lanes import BOTS
-    except ImportError:                  # not built: the loop core plays (see _core)
-        return None
-    from robozoo.bots.registry import resolve
-    return next((name for name in BOTS if resolve(name) is cls), None)
+    return None if cls is None else native_twin(cls)
 
 
 def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> str:
@@ -338,39 +330,24 @@ def _core(core: str, opponents, action_type: str, infos: str, engine: str) -> st
     if core == "loop":
         return "loop"
     factories = _opponents(opponents)
-    why = None
     try:
         from robozoo.arena import native_lanes  # noqa: F401
+        why = None
     except ImportError:
         why = "the batch core, which is not built (reinstall with 'pip install -e .' and a C compiler)"
-    if why is not None:
-        pass
-    elif action_type == "discrete":
+    if why is None and action_type == "discrete":
         why = "action_type='discrete' (the batch core plays Box actions)"
-    elif len(factories) != 1 or _native_bot(factories[0]) is None:
+    elif why is None and (len(factories) != 1 or _native_bot(factories[0]) is None):
         why = "its opponents (the batch core plays one opponent, a sample bot it plays natively)"
-    elif infos != "stats":
+    elif why is None and infos != "stats":
         why = "infos='rich' (the batch core makes no Python events)"
-    elif engine != "native":
+    elif why is None and engine != "native":
         why = "engine='python' (the batch core is native)"
     if why is None:
         return "batch"
     if core == "batch":
         raise ValueError(f"core='batch' does not take {why}: use core='loop' or 'auto'")
     return "loop"
-
-
-def _battle_result(lanes, i: int):
-    """Env ``i``'s battle so far as ``run_battle`` reports it, from the batch core's round records."""
-    from robozoo.arena.results import BattleResult, RoundResult
-    from robozoo.arena.scoring import Score
-    names = list(lanes.names)
-    result = BattleResult(names=names, bots=list(names), seed=lanes.seed_of(i), crashes=dict.fromkeys(names, 0),
-                          skipped_turns=dict.fromkeys(names, 0), engine="native")
-    for scores, ticks, alive in lanes.rounds_played(i):
-        result.rounds.append(RoundResult(scores={n: Score(**s) for n, s in zip(names, scores)}, ticks=ticks,
-                                         survivors=[n for n, a in zip(names, alive) if a]))
-    return result
 
 
 def make_vec(num_envs: int = 1, **kwargs) -> ArenaVectorEnv:

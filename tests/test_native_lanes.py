@@ -202,3 +202,17 @@ def test_every_pairing_of_native_bots_is_the_loops_battle(field):
     tracer = []
     assert run_battle(["walls", "corners"], on_tick=lambda arena: tracer.append(arena.time), **kw).rounds
     assert tracer, "on_tick asks for the round loop"
+
+
+def test_the_batch_core_against_the_python_engine_itself():
+    """The chain above goes batch core -> loop core on the compiled engine -> the Python engine
+    (tests/test_native.py); here the batch core meets the Python rules directly, same seeds, to the bit."""
+    from robozoo.bots.battle import run_battle
+    kw = dict(num_envs=4, opponent="walls", action_type="raw", nan="noop", width=400, height=400, max_cycles=100)
+    batch, python = ArenaVectorEnv(core="batch", **kw), ArenaVectorEnv(engine="python", **kw)
+    assert python.core == "loop" and python.engine == "python"
+    _assert_same(_play(batch, 200, seed=4, extreme=True), _play(python, 200, seed=4, extreme=True))
+    for pair in (["corners", "walls"], ["tracker", "target"]):
+        native, reference = (run_battle(pair, rounds=2, seed=8, engine=e).as_dict() for e in (None, "python"))
+        assert (native.pop("engine"), reference.pop("engine")) == ("native", "python")
+        assert native == reference

@@ -2,7 +2,7 @@
 
     python -m tools.env_bench                  # everything (about 20 s)
     python -m tools.env_bench --seconds 1      # shorter runs of the own measurements
-    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 4 min)
+    python -m tools.env_bench --vector         # the vector env beside the Gym env and CartPole (about 5 min)
     python -m tools.env_bench --vector --plot curve.png   # ... and its steps/s against its arenas, drawn
 
 Printed: PettingZoo's ``performance_benchmark`` on the AEC env (its own 5 s loop and output),
